@@ -1,0 +1,8 @@
+add_executable(demix
+  main.cpp
+  cmd_params.cpp
+  cmd_collide.cpp
+)
+target_link_libraries(demix PRIVATE demix_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The command lives at build/demix, as the README promises.
+set_target_properties(demix PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

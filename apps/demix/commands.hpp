@@ -1,0 +1,15 @@
+#pragma once
+// Each subcommand of `demix` registers itself on the CLI11 app; main() dispatches and turns
+// InputError into exit code 2.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace demix::app {
+
+/// A subcommand's action, run after parsing.
+using Action = std::function<int()>;
+
+void add_params_command(CLI::App& app, Action& action);
+void add_collide_command(CLI::App& app, Action& action);
+
+}  // namespace demix::app

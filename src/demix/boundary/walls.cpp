@@ -1,0 +1,25 @@
+#include "demix/boundary/walls.hpp"
+
+#include <cmath>
+
+namespace demix {
+
+WallContact wall_contact(const PlaneWall& w, const Vec3& x, double r) {
+  const double d = dot(x - w.point, w.normal);  // signed distance into the particle region
+  return {r - d, -w.normal, x - d * w.normal};
+}
+
+WallContact wall_contact(const CylinderWall& w, const Vec3& x, double r) {
+  const Vec3 rel = x - w.axis_point;
+  const Vec3 radial = rel - dot(rel, w.axis_dir) * w.axis_dir;
+  const double rho = norm(radial);
+  const Vec3 out = rho > 0.0 ? radial / rho : Vec3{1, 0, 0};  // radial unit vector
+  if (w.particles_inside) {
+    const double gap = w.radius - rho;
+    return {r - gap, out, x + gap * out};
+  }
+  const double gap = rho - w.radius;
+  return {r - gap, -out, x - gap * out};
+}
+
+}  // namespace demix

@@ -1,0 +1,655 @@
+#include "demix/engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+#include <omp.h>
+
+#include "demix/contact/laws.hpp"
+#include "demix/contact/time_step.hpp"
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+
+/// Velocity Verlet: the spring is rotated into the current tangent plane and advanced by v_t dt.
+struct VerletSprings {
+  Vec3* spring;
+  double dt;
+  Vec3 load(std::size_t k, const Vec3& n, const Vec3& vt) const {
+    return rotate_spring_into_plane(spring[k], n) + dt * vt;
+  }
+  void store(std::size_t k, const Vec3& s, const Vec3& /*vt*/) const { spring[k] = s; }
+  void separated(std::size_t k) const { spring[k] = {}; }
+};
+
+/// RK4 stage: the spring is part of the state, ξ = ξ_0 + h k_prev, and its rate is v_t. The first
+/// stage also applies the Coulomb reset and the reset on separation to ξ_0.
+struct StageSprings {
+  Vec3* base;
+  const Vec3* slope;
+  Vec3* rate;
+  double h;
+  bool first;
+  Vec3 load(std::size_t k, const Vec3& n, const Vec3& /*vt*/) const {
+    return rotate_spring_into_plane(first ? base[k] : base[k] + h * slope[k], n);
+  }
+  void store(std::size_t k, const Vec3& s, const Vec3& vt) const {
+    rate[k] = vt;
+    if (first) base[k] = s;
+  }
+  void separated(std::size_t k) const {
+    rate[k] = {};
+    if (first) base[k] = {};
+  }
+};
+
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------------
+// Set-up and validation
+
+void Simulation::setup() {
+  Particles& p = particles;
+  if (p.size() != p.n_owned) throw InputError("setup() expects owned particles only (no ghosts)");
+  if (!(dt > 0.0)) throw InputError(fmt::format("time step {} s is invalid; allowed: > 0", dt));
+  if (model.n_species() == 0 || model.pair_entry(0, 0).kn <= 0.0) {
+    throw InputError("the contact model must be built (ContactModel::build) before setup()");
+  }
+  if (p.n_owned >= (std::size_t{1} << 31)) throw InputError("more than 2^31 particles");
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    if (p.species[i] < 0 || p.species[i] >= model.n_species()) {
+      throw InputError(fmt::format("particle {} has species {}, which does not exist", p.id[i],
+                                   p.species[i]));
+    }
+    if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0)) {
+      throw InputError(fmt::format("particle {} has radius {} m and mass {} kg; both must be > 0",
+                                   p.id[i], p.radius[i], p.mass[i]));
+    }
+    if (p.motion[i] != kFreeParticle &&
+        (p.motion[i] < 0 || p.motion[i] >= static_cast<int>(motions.size()))) {
+      throw InputError(fmt::format("particle {} refers to motion group {}, which does not exist",
+                                   p.id[i], p.motion[i]));
+    }
+    if (p.id[i] < 0 || p.id[i] >= (std::int64_t{1} << 31)) {
+      throw InputError(fmt::format("particle id {} is out of range [0, 2^31)", p.id[i]));
+    }
+  }
+  wall_slot_.clear();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    wall_slot_.push_back(model.wall_slot(wall_material(w)));
+    const int m = wall_motion(w);
+    if (m < -1 || m >= static_cast<int>(motions.size())) {
+      throw InputError(fmt::format("wall {} refers to motion {}, which does not exist", w, m));
+    }
+  }
+
+  threads_ = threads > 0 ? threads : omp_get_max_threads();
+  const double r_max = max_radius(p);
+  skin_ = skin > 0.0 ? skin : 0.2 * r_max;
+  cutoff_ = 2.0 * r_max + skin_;
+  domain.validate(cutoff_);
+  check_time_step();
+
+  const std::size_t n = p.n_owned;
+  wall_spring_.assign(n * walls.size(), {});
+  thread_force_.assign(threads_ > 1 ? threads_ : 0, std::vector<Vec3>(n));
+  thread_torque_.assign(threads_ > 1 ? threads_ : 0, std::vector<Vec3>(n));
+  p.reserve(2 * n + 64);
+  spring_.clear();
+  list_ = NeighborList{};
+  list_.first.assign(n + 1, 0);
+  rebuild();
+  force_time_ = time_;
+  compute_forces(VerletSprings{spring_.data(), 0.0}, VerletSprings{wall_spring_.data(), 0.0});
+  ready_ = true;
+}
+
+double Simulation::steps_per_shortest_contact(double v) const {
+  return shortest_contact(model, v) / dt;
+}
+
+void Simulation::check_time_step() {
+  if (min_steps_per_contact <= 0.0 && warn_steps_per_contact <= 0.0) return;
+  const double v = expected_impact_speed;
+  const double tc = shortest_contact(model, v);
+  const double steps = tc / dt;
+  if (min_steps_per_contact > 0.0 && steps < min_steps_per_contact) {
+    throw InputError(fmt::format(
+        "time step {:g} s resolves the shortest contact ({:.3g} s at {:g} m/s impact speed) with "
+        "only {:.1f} steps; at least {:g} are required: use dt <= {:.3g} s ({:g} steps: dt <= "
+        "{:.3g} s), or lower the limit explicitly",
+        dt, tc, v, steps, min_steps_per_contact, tc / min_steps_per_contact,
+        warn_steps_per_contact, tc / std::max(1.0, warn_steps_per_contact)));
+  }
+  if (warn_steps_per_contact > 0.0 && steps < warn_steps_per_contact) {
+    const std::string msg = fmt::format(
+        "warning: time step {:g} s resolves the shortest contact ({:.3g} s at {:g} m/s) with {:.1f} "
+        "steps (< {:g}); restitution errors of about 1 % are expected; dt <= {:.3g} s avoids this",
+        dt, tc, v, steps, warn_steps_per_contact, tc / warn_steps_per_contact);
+    if (warn) {
+      warn(msg);
+    } else {
+      std::cerr << msg << '\n';
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Contact parameters and wall geometry
+
+PairParams Simulation::params(std::size_t i, std::size_t j) const {
+  const Particles& p = particles;
+  if (!model.per_contact_radii) {
+    if (p.is_free(i)) return model.table_params(p.species[i], p.species[j], !p.is_free(j));
+    return model.table_params(p.species[j], p.species[i], true);
+  }
+  const double r = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+  const double m = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+  return model.pair_entry(p.species[i], p.species[j]).at(r, m);
+}
+
+PairParams Simulation::wall_params(std::size_t i, int slot) const {
+  const Particles& p = particles;
+  if (!model.per_contact_radii) return model.table_wall_params(p.species[i], slot);
+  return model.wall_entry(p.species[i], model.wall_materials[static_cast<std::size_t>(slot)])
+      .at(p.radius[i], p.mass[i]);
+}
+
+WallContact Simulation::wall_geometry(std::size_t w, const Vec3& x, double r) const {
+  if (w < walls.planes.size()) return wall_contact(walls.planes[w], x, r);
+  return wall_contact(walls.cylinders[w - walls.planes.size()], x, r);
+}
+
+int Simulation::wall_material(std::size_t w) const {
+  return w < walls.planes.size() ? walls.planes[w].material
+                                 : walls.cylinders[w - walls.planes.size()].material;
+}
+
+int Simulation::wall_motion(std::size_t w) const {
+  return w < walls.planes.size() ? walls.planes[w].motion
+                                 : walls.cylinders[w - walls.planes.size()].motion;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Forces
+
+template <class Springs>
+void Simulation::compute_forces(Springs pair_springs, Springs wall_springs) {
+  if (model.law == ContactLaw::hertz_mindlin_tsuji) {
+    pair_forces<HertzMindlinTsuji>(pair_springs, wall_springs);
+  } else {
+    pair_forces<LinearSpringDashpot>(pair_springs, wall_springs);
+  }
+}
+
+template <class Law, class Springs>
+void Simulation::pair_forces(Springs ps, Springs ws) {
+  Particles& P = particles;
+  const std::size_t n = P.n_owned;
+  const bool clamp = model.clamp_normal;
+  const int T = threads_;
+  const std::uint32_t* first = list_.first.data();
+  const std::uint32_t* other = list_.other.data();
+
+  // Particle pairs: each thread accumulates into its own buffer (T = 1: straight into the
+  // particles), so the sum for every particle has a fixed order for a given thread count.
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num();
+    Vec3* F = T == 1 ? P.force.data() : thread_force_[t].data();
+    Vec3* M = T == 1 ? P.torque.data() : thread_torque_[t].data();
+    std::fill(F, F + n, Vec3{});
+    std::fill(M, M + n, Vec3{});
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = P.pos[i];
+      const double ri = P.radius[i];
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+        const std::size_t j = other[k];
+        const Vec3 d = P.pos[j] - xi;
+        const double rsum = ri + P.radius[j];
+        const double d2 = norm2(d);
+        if (d2 >= rsum * rsum) {
+          ps.separated(k);
+          continue;
+        }
+        const double dist = std::sqrt(d2);
+        const Vec3 nrm = d / dist;
+        const double rj = P.radius[j];
+        // [3.10]: velocity of j's contact point minus i's.
+        const Vec3 vrel = (P.vel[j] + cross(P.omega[j], -rj * nrm)) - (P.vel[i] + cross(P.omega[i], ri * nrm));
+        const Vec3 vt = tangential_part(vrel, nrm);
+        const Vec3 xi_t = ps.load(k, nrm, vt);
+        const ContactForce c = evaluate_contact<Law>(params(i, j), rsum - dist, nrm, vrel, xi_t, clamp);
+        ps.store(k, c.spring, vt);
+        F[i] += c.force;
+        M[i] += cross(ri * nrm, c.tangential);
+        if (j < n) {
+          F[j] -= c.force;
+          M[j] += cross(rj * nrm, c.tangential);
+        }
+      }
+    }
+  }
+  if (T > 1) {
+#pragma omp parallel for num_threads(T) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 f, m;
+      for (int t = 0; t < T; ++t) {
+        f += thread_force_[t][i];
+        m += thread_torque_[t][i];
+      }
+      P.force[i] = f;
+      P.torque[i] = m;
+    }
+  }
+
+  // Walls and gravity: each particle only touches its own force.
+  const std::size_t nw = walls.size();
+  const double tf = force_time_;
+#pragma omp parallel for num_threads(T) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!P.is_free(i)) continue;
+    P.force[i] += P.mass[i] * gravity;
+    const double ri = P.radius[i];
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::size_t k = i * nw + w;
+      const WallContact g = wall_geometry(w, P.pos[i], ri);
+      if (g.overlap <= 0.0) {
+        ws.separated(k);
+        continue;
+      }
+      const int mo = wall_motion(w);
+      const Vec3 v_wall = mo >= 0 ? motions[static_cast<std::size_t>(mo)].velocity_at(g.point, tf) : Vec3{};
+      const Vec3 vrel = v_wall - (P.vel[i] + cross(P.omega[i], ri * g.normal));
+      const Vec3 vt = tangential_part(vrel, g.normal);
+      const Vec3 xi_t = ws.load(k, g.normal, vt);
+      const ContactForce c =
+          evaluate_contact<Law>(wall_params(i, wall_slot_[w]), g.overlap, g.normal, vrel, xi_t, clamp);
+      ws.store(k, c.spring, vt);
+      P.force[i] += c.force;
+      P.torque[i] += cross(ri * g.normal, c.tangential);
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Prescribed motion of particles and walls
+
+void Simulation::move_prescribed(double t, double h, const std::vector<Vec3>* from) {
+  Particles& P = particles;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    if (P.is_free(i)) continue;
+    const Motion& m = motions[static_cast<std::size_t>(P.motion[i])];
+    const Vec3 start = from ? (*from)[i] : P.pos[i];
+    P.pos[i] = m.advance_point(start, t, h);
+    P.vel[i] = m.velocity_at(P.pos[i], t + h);
+    P.omega[i] = m.angular_velocity(t + h);
+  }
+}
+
+void Simulation::move_walls(double t, double h) {
+  // Walls move from the state saved at the start of the step (plane_point0_ …) by h.
+  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
+    PlaneWall& pl = walls.planes[w];
+    if (pl.motion < 0) continue;
+    const Motion& m = motions[static_cast<std::size_t>(pl.motion)];
+    pl.point = m.advance_point(plane_point0_[w], t, h);
+    pl.normal = m.advance_direction(plane_normal0_[w], t, h);
+  }
+  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
+    CylinderWall& c = walls.cylinders[w];
+    if (c.motion < 0) continue;
+    const Motion& m = motions[static_cast<std::size_t>(c.motion)];
+    c.axis_point = m.advance_point(cyl_point0_[w], t, h);
+    c.axis_dir = m.advance_direction(cyl_dir0_[w], t, h);
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Time stepping
+
+void Simulation::run(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+void Simulation::step() {
+  if (!ready_) setup();
+  plane_point0_.resize(walls.planes.size());
+  plane_normal0_.resize(walls.planes.size());
+  cyl_point0_.resize(walls.cylinders.size());
+  cyl_dir0_.resize(walls.cylinders.size());
+  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
+    plane_point0_[w] = walls.planes[w].point;
+    plane_normal0_[w] = walls.planes[w].normal;
+  }
+  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
+    cyl_point0_[w] = walls.cylinders[w].axis_point;
+    cyl_dir0_[w] = walls.cylinders[w].axis_dir;
+  }
+  if (integrator == Integrator::velocity_verlet) {
+    step_velocity_verlet();
+  } else {
+    step_rk4();
+  }
+}
+
+void Simulation::step_velocity_verlet() {
+  Particles& P = particles;
+  const std::size_t n = P.n_owned;
+  const double half = 0.5 * dt;
+  // Half kick and drift of the free particles [3.3].
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!P.is_free(i)) continue;
+    P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
+    P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
+    P.pos[i] += dt * P.vel[i];
+  }
+  move_prescribed(time_, dt, nullptr);
+  move_walls(time_, dt);
+  time_ += dt;
+  ++step_;
+  if (needs_rebuild()) {
+    rebuild();
+  } else {
+    refresh_ghosts(P, ghosts_);
+  }
+  force_time_ = time_;
+  compute_forces(VerletSprings{spring_.data(), dt}, VerletSprings{wall_spring_.data(), dt});
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!P.is_free(i)) continue;
+    P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
+    P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
+  }
+}
+
+void Simulation::step_rk4() {
+  // Classical RK4 on (x, v, ω, δ_t), the dissertation's scheme.
+  Particles& P = particles;
+  const std::size_t n = P.n_owned;
+  const double t0 = time_;
+  x0_.assign(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
+  v0_.assign(P.vel.begin(), P.vel.begin() + static_cast<long>(n));
+  w0_.assign(P.omega.begin(), P.omega.begin() + static_cast<long>(n));
+  sum_x_.assign(n, {});
+  sum_v_.assign(n, {});
+  sum_w_.assign(n, {});
+  for (StageArrays* s : {&pair_stage_, &wall_stage_}) {
+    const std::size_t m = s == &pair_stage_ ? spring_.size() : wall_spring_.size();
+    s->slope.assign(m, {});
+    s->rate.assign(m, {});
+    s->sum.assign(m, {});
+  }
+  static constexpr double c[4] = {0.0, 0.5, 0.5, 1.0};
+  static constexpr double weight[4] = {1.0, 2.0, 2.0, 1.0};
+  for (int stage = 0; stage < 4; ++stage) {
+    const double h = c[stage] * dt;
+    if (stage > 0) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!P.is_free(i)) continue;
+        // The previous stage's derivatives: dx = v, dv = F/m, dω = M/J.
+        const Vec3 kx = P.vel[i], kv = P.inv_mass[i] * P.force[i], kw = P.inv_inertia[i] * P.torque[i];
+        P.pos[i] = x0_[i] + h * kx;
+        P.vel[i] = v0_[i] + h * kv;
+        P.omega[i] = w0_[i] + h * kw;
+      }
+      move_prescribed(t0, h, &x0_);
+      move_walls(t0, h);
+      refresh_ghosts(P, ghosts_);
+      pair_stage_.slope.swap(pair_stage_.rate);
+      wall_stage_.slope.swap(wall_stage_.rate);
+    }
+    force_time_ = t0 + h;
+    compute_forces(
+        StageSprings{spring_.data(), pair_stage_.slope.data(), pair_stage_.rate.data(), h, stage == 0},
+        StageSprings{wall_spring_.data(), wall_stage_.slope.data(), wall_stage_.rate.data(), h, stage == 0});
+    const double wgt = weight[stage];
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!P.is_free(i)) continue;
+      sum_x_[i] += wgt * P.vel[i];
+      sum_v_[i] += (wgt * P.inv_mass[i]) * P.force[i];
+      sum_w_[i] += (wgt * P.inv_inertia[i]) * P.torque[i];
+    }
+    for (StageArrays* s : {&pair_stage_, &wall_stage_}) {
+      for (std::size_t k = 0; k < s->rate.size(); ++k) s->sum[k] += wgt * s->rate[k];
+    }
+  }
+  const double sixth = dt / 6.0;
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!P.is_free(i)) continue;
+    P.pos[i] = x0_[i] + sixth * sum_x_[i];
+    P.vel[i] = v0_[i] + sixth * sum_v_[i];
+    P.omega[i] = w0_[i] + sixth * sum_w_[i];
+  }
+  for (std::size_t k = 0; k < spring_.size(); ++k) spring_[k] += sixth * pair_stage_.sum[k];
+  for (std::size_t k = 0; k < wall_spring_.size(); ++k) wall_spring_[k] += sixth * wall_stage_.sum[k];
+  move_prescribed(t0, dt, &x0_);
+  move_walls(t0, dt);
+  time_ = t0 + dt;
+  ++step_;
+  if (needs_rebuild()) {
+    rebuild();
+  } else {
+    refresh_ghosts(P, ghosts_);
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Neighbour list and contact-history maintenance
+
+bool Simulation::needs_rebuild() const {
+  const Particles& P = particles;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    if (norm2(P.pos[i] - x_at_build_[i]) > limit2) return true;
+  }
+  return false;
+}
+
+void Simulation::rebuild() {
+  Particles& P = particles;
+  const std::size_t n = P.n_owned;
+  const std::size_t nw = walls.size();
+  const bool have_list = list_.first.size() == n + 1;
+
+  // 1. Wrap owned particles into the primary cell. A rotated particle (sector) carries its own
+  //    springs along: they are stored in its frame.
+  if (domain.has_periodicity()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const ImageTransform t = domain.wrap(P.pos[i]);
+      if (t.c == 1.0 && t.s == 0.0 && t.shift == Vec3{}) continue;
+      P.pos[i] = t.point(P.pos[i]);
+      if (t.c != 1.0 || t.s != 0.0) {
+        P.vel[i] = t.vector(P.vel[i]);
+        P.omega[i] = t.vector(P.omega[i]);
+        if (have_list) {
+          for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) spring_[k] = t.vector(spring_[k]);
+        }
+        for (std::size_t w = 0; w < nw; ++w) wall_spring_[i * nw + w] = t.vector(wall_spring_[i * nw + w]);
+      }
+    }
+  }
+
+  // 2. Remember the active springs by the pair's global ids (directed: from i's view).
+  old_springs_.clear();
+  if (have_list) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+        if (spring_[k] == Vec3{}) continue;
+        old_springs_.emplace_back(pair_key(P.id[i], P.id[list_.other[k]]), spring_[k]);
+      }
+    }
+    std::sort(old_springs_.begin(), old_springs_.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+
+  // 3. Ghosts and the new list.
+  P.drop_ghosts();
+  make_ghosts(P, domain, cutoff_, ghosts_);
+  build_neighbor_list(P, skin_, list_);
+
+  // 4. Springs of pairs that persist: same direction, or the reverse pair negated.
+  spring_.assign(list_.size(), {});
+  if (!old_springs_.empty()) {
+    auto find = [&](std::uint64_t key) -> const Vec3* {
+      auto it = std::lower_bound(old_springs_.begin(), old_springs_.end(), key,
+                                 [](const auto& e, std::uint64_t k) { return e.first < k; });
+      return it != old_springs_.end() && it->first == key ? &it->second : nullptr;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+        const std::int64_t a = P.id[i], b = P.id[list_.other[k]];
+        if (const Vec3* s = find(pair_key(a, b))) {
+          spring_[k] = *s;
+        } else if (const Vec3* r = find(pair_key(b, a))) {
+          spring_[k] = -*r;
+        }
+      }
+    }
+  }
+  x_at_build_.assign(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
+  ++rebuilds_;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Diagnostics
+
+double Simulation::kinetic_energy() const {
+  const Particles& P = particles;
+  double e = 0.0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    if (P.is_free(i)) e += 0.5 * P.mass[i] * norm2(P.vel[i]);
+  }
+  return e;
+}
+
+double Simulation::rotational_energy() const {
+  const Particles& P = particles;
+  double e = 0.0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    if (P.is_free(i)) e += 0.5 * norm2(P.omega[i]) / P.inv_inertia[i];
+  }
+  return e;
+}
+
+double Simulation::gravitational_energy() const {
+  const Particles& P = particles;
+  double e = 0.0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    if (P.is_free(i)) e -= P.mass[i] * dot(gravity, P.pos[i]);
+  }
+  return e;
+}
+
+Vec3 Simulation::momentum() const {
+  const Particles& P = particles;
+  Vec3 m;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    if (P.is_free(i)) m += P.mass[i] * P.vel[i];
+  }
+  return m;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  const Particles& P = particles;
+  std::vector<ContactRecord> out;
+  const std::size_t n = P.n_owned;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+      const std::size_t j = list_.other[k];
+      const Vec3 d = P.pos[j] - P.pos[i];
+      const double rsum = P.radius[i] + P.radius[j];
+      if (norm2(d) >= rsum * rsum) continue;
+      const double dist = norm(d);
+      const Vec3 nrm = d / dist;
+      const double delta = rsum - dist;
+      const Vec3 vrel = (P.vel[j] + cross(P.omega[j], -P.radius[j] * nrm)) -
+                        (P.vel[i] + cross(P.omega[i], P.radius[i] * nrm));
+      // Force with the stored spring (already advanced this step).
+      const ContactForce c = model.law == ContactLaw::hertz_mindlin_tsuji
+                                 ? evaluate_contact<HertzMindlinTsuji>(params(i, j), delta, nrm, vrel, spring_[k], model.clamp_normal)
+                                 : evaluate_contact<LinearSpringDashpot>(params(i, j), delta, nrm, vrel, spring_[k], model.clamp_normal);
+      out.push_back({P.id[i], P.id[j], i, j, delta, nrm, c.force,
+                     P.pos[i] + (P.radius[i] - 0.5 * delta) * nrm, d, spring_[k]});
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const WallContact g = wall_geometry(w, P.pos[i], P.radius[i]);
+      if (g.overlap <= 0.0 || !P.is_free(i)) continue;
+      const int mo = wall_motion(w);
+      const Vec3 v_wall = mo >= 0 ? motions[static_cast<std::size_t>(mo)].velocity_at(g.point, time_) : Vec3{};
+      const Vec3 vrel = v_wall - (P.vel[i] + cross(P.omega[i], P.radius[i] * g.normal));
+      const Vec3 s = wall_spring_[i * walls.size() + w];
+      const PairParams pp = wall_params(i, wall_slot_[w]);
+      const ContactForce c = model.law == ContactLaw::hertz_mindlin_tsuji
+                                 ? evaluate_contact<HertzMindlinTsuji>(pp, g.overlap, g.normal, vrel, s, model.clamp_normal)
+                                 : evaluate_contact<LinearSpringDashpot>(pp, g.overlap, g.normal, vrel, s, model.clamp_normal);
+      out.push_back({P.id[i], -1 - static_cast<std::int64_t>(w), i, i, g.overlap, g.normal, c.force,
+                     g.point, g.point - P.pos[i], s});
+    }
+  }
+  return out;
+}
+
+std::size_t Simulation::contact_count() const { return contacts().size(); }
+
+double Simulation::max_overlap() const {
+  double m = 0.0;
+  for (const ContactRecord& c : contacts()) m = std::max(m, c.overlap);
+  return m;
+}
+
+double Simulation::elastic_energy() const {
+  const Particles& P = particles;
+  double e = 0.0;
+  for (const ContactRecord& c : contacts()) {
+    const bool wall = c.id_j < 0;
+    const PairParams pp = wall ? wall_params(c.i, wall_slot_[static_cast<std::size_t>(-1 - c.id_j)])
+                               : params(c.i, c.j);
+    const double d = c.overlap;
+    double en, et;
+    if (model.law == ContactLaw::hertz_mindlin_tsuji) {
+      en = 0.4 * pp.kn * d * d * std::sqrt(d);  // ∫ k δ^{3/2} dδ
+      et = 0.5 * pp.kt * std::sqrt(d) * norm2(c.spring);
+    } else {
+      en = 0.5 * pp.kn * d * d;
+      et = 0.5 * pp.kt * norm2(c.spring);
+    }
+    // A pair with a ghost is listed by both owners: count each half.
+    const double share = (!wall && c.j >= P.n_owned) ? 0.5 : 1.0;
+    e += share * (en + et);
+  }
+  return e;
+}
+
+Vec3 Simulation::spring_between(std::int64_t id_a, std::int64_t id_b) const {
+  const Particles& P = particles;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+      const std::int64_t a = P.id[i], b = P.id[list_.other[k]];
+      if (a == id_a && b == id_b) return spring_[k];
+      if (a == id_b && b == id_a) return -spring_[k];
+    }
+  }
+  return {};
+}
+
+long Simulation::local_index(std::int64_t id) const {
+  for (std::size_t i = 0; i < particles.n_owned; ++i) {
+    if (particles.id[i] == id) return static_cast<long>(i);
+  }
+  return -1;
+}
+
+}  // namespace demix

@@ -1,0 +1,126 @@
+#pragma once
+// The time-step loop: ghosts → neighbour list → contact forces (pairs and walls) → integration.
+//
+// A Simulation owns the system (particles, contact model, walls, prescribed motions, periodic
+// domain, gravity) and the working state that makes the step fast (neighbour list, ghost links,
+// tangential springs aligned with the list, per-thread force buffers). Set the public members,
+// call setup(), then step()/run().
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "demix/boundary/motion.hpp"
+#include "demix/boundary/periodic.hpp"
+#include "demix/boundary/walls.hpp"
+#include "demix/contact/contact_model.hpp"
+#include "demix/core/particles.hpp"
+#include "demix/neighbor/verlet_list.hpp"
+
+namespace demix {
+
+enum class Integrator { velocity_verlet, rk4 };
+
+/// One contact as seen from particle i (for diagnostics, analysis and tests).
+struct ContactRecord {
+  std::int64_t id_i, id_j;  ///< j = -1 - wall index for wall contacts
+  std::size_t i, j;         ///< local indices (j may be a ghost; for walls j = i)
+  double overlap;
+  Vec3 normal;              ///< from i to j
+  Vec3 force;               ///< on i from j
+  Vec3 point;               ///< contact point (midway through the overlap)
+  Vec3 branch;              ///< x_j − x_i (for walls: from the centre to the contact point)
+  Vec3 spring;              ///< tangential spring δ_t
+};
+
+class Simulation {
+ public:
+  // ---- the system: set these, then call setup() ----
+  Particles particles;
+  ContactModel model;  ///< must be built (ContactModel::build)
+  Walls walls;
+  std::vector<Motion> motions;
+  Domain domain;
+  Vec3 gravity;
+  double dt = 1e-5;                ///< s
+  Integrator integrator = Integrator::velocity_verlet;
+  double skin = 0.0;               ///< m; 0 = 0.1 × the largest diameter
+  int threads = 0;                 ///< 0 = OpenMP's default
+  double expected_impact_speed = 0.5;  ///< m/s, for the time-step check
+  double warn_steps_per_contact = 20;  ///< fewer steps per shortest contact: warning
+  double min_steps_per_contact = 8;    ///< fewer: refused (InputError), unless 0
+  std::function<void(const std::string&)> warn;  ///< receives warnings (default: stderr)
+
+  /// Validates the system, builds ghosts and the neighbour list and computes the initial forces.
+  void setup();
+  void step();
+  void run(std::int64_t steps);
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  std::int64_t rebuild_count() const { return rebuilds_; }
+  double interaction_skin() const { return skin_; }
+  int thread_count() const { return threads_; }
+  const NeighborList& neighbor_list() const { return list_; }
+
+  // ---- diagnostics (owned particles) ----
+  double kinetic_energy() const;      ///< translational, free particles, J
+  double rotational_energy() const;   ///< J
+  double gravitational_energy() const;  ///< −Σ m g·x over free particles, J
+  double elastic_energy() const;      ///< stored in normal and tangential springs, J
+  Vec3 momentum() const;
+  std::size_t contact_count() const;  ///< particle–particle + particle–wall contacts
+  double max_overlap() const;         ///< largest overlap over all contacts, m
+  std::vector<ContactRecord> contacts() const;
+  /// Tangential spring stored for the directed pair (id_a, id_b) from a's view; 0 if none.
+  Vec3 spring_between(std::int64_t id_a, std::int64_t id_b) const;
+  /// Local index of the owned particle with global id `id`, or -1.
+  long local_index(std::int64_t id) const;
+  /// Largest shortest-contact resolution: steps per contact of the stiffest pair at speed v.
+  double steps_per_shortest_contact(double v) const;
+
+ private:
+  template <class Law, class Springs>
+  void pair_forces(Springs pair_springs, Springs wall_springs);
+  template <class Springs>
+  void compute_forces(Springs pair_springs, Springs wall_springs);
+  void step_velocity_verlet();
+  void step_rk4();
+  void move_prescribed(double t, double h, const std::vector<Vec3>* from);
+  void move_walls(double t, double h);
+  bool needs_rebuild() const;
+  void rebuild();
+  void check_time_step();
+  PairParams params(std::size_t i, std::size_t j) const;
+  PairParams wall_params(std::size_t i, int slot) const;
+  WallContact wall_geometry(std::size_t w, const Vec3& x, double r) const;
+  int wall_material(std::size_t w) const;
+  int wall_motion(std::size_t w) const;
+
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  std::int64_t rebuilds_ = 0;
+  double skin_ = 0.0;
+  double cutoff_ = 0.0;
+  int threads_ = 1;
+  bool ready_ = false;
+
+  NeighborList list_;
+  std::vector<GhostLink> ghosts_;
+  std::vector<Vec3> spring_;        ///< aligned with list_.other
+  std::vector<Vec3> wall_spring_;   ///< n_owned × walls.size()
+  std::vector<int> wall_slot_;      ///< material slot of each wall
+  std::vector<Vec3> x_at_build_;
+  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  std::vector<std::pair<std::uint64_t, Vec3>> old_springs_;
+  // RK4 work arrays
+  struct StageArrays {
+    std::vector<Vec3> slope, rate, sum;  ///< previous stage's rate, this stage's rate, weighted sum
+  };
+  std::vector<Vec3> x0_, v0_, w0_, sum_x_, sum_v_, sum_w_;
+  StageArrays pair_stage_, wall_stage_;
+  std::vector<Vec3> plane_point0_, plane_normal0_, cyl_point0_, cyl_dir0_;
+  double force_time_ = 0.0;
+};
+
+}  // namespace demix

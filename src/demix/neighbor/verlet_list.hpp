@@ -1,0 +1,37 @@
+#pragma once
+// Verlet neighbour list built on a cell grid.
+//
+// Pairs (i, j) whose surface gap |x_i − x_j| − R_i − R_j is below the skin are listed once per
+// owned particle i: for owned j only when j > i (a half list; the pair's force is applied to both),
+// and for every ghost j (one-sided: the ghost's owner lists its own copy of the pair). Pairs of
+// two prescribed-motion particles are never listed. The list stays valid while no particle has
+// moved more than half the skin since it was built.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "demix/core/particles.hpp"
+
+namespace demix {
+
+struct NeighborList {
+  std::vector<std::uint32_t> first;  ///< entries of owned particle i: [first[i], first[i+1])
+  std::vector<std::uint32_t> other;  ///< local index of the partner j
+  std::size_t size() const { return other.size(); }
+
+  /// Scratch arrays of the cell grid, kept so that rebuilds do not allocate in steady state.
+  struct Scratch {
+    std::vector<std::uint32_t> cell_of, cell_start, sorted, fill;
+  } scratch;
+};
+
+/// Builds the list with a cell grid whose cell edge is at least 2 R_max + skin.
+void build_neighbor_list(const Particles& p, double skin, NeighborList& out);
+
+/// O(N²) reference: the same pairs, found by testing every pair. Used by tests.
+void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& out);
+
+/// Largest radius over owned and ghost particles.
+double max_radius(const Particles& p);
+
+}  // namespace demix

@@ -1,0 +1,11 @@
+# Unit tests (fast, always on) and physics validations. Labels: unit, validation; slow
+# validations carry the label "slow" and are excluded from the default test command.
+function(demix_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LABELS;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE demix_dem ${T_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(validation)
