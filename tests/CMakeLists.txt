@@ -9,3 +9,4 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(validation)
+add_subdirectory(continuum)

@@ -15,3 +15,4 @@ add_library(demix_dem
 )
 target_include_directories(demix_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(demix_dem PUBLIC demix_options fmt::fmt OpenMP::OpenMP_CXX)
+add_subdirectory(continuum)

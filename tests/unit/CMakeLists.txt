@@ -1,1 +1,2 @@
 demix_test(test_contact_params SOURCES test_contact_params.cpp LABELS unit)
+demix_test(test_neighbors SOURCES test_neighbors.cpp LABELS unit)

@@ -1,0 +1,39 @@
+#pragma once
+// Small CSV reader/writer for the continuum module: header row of column names, comma-separated
+// numbers, '#' comment lines and blank lines ignored. Errors name the file, the line and the column.
+#include <map>
+#include <string>
+#include <vector>
+
+namespace demix::continuum {
+
+/// A numeric table read from CSV: columns by name, all of equal length.
+class CsvTable {
+ public:
+  /// Reads `path`; throws InputError naming the file and line on any malformed row.
+  static CsvTable read(const std::string& path);
+
+  [[nodiscard]] bool has(const std::string& column) const;
+  /// The column `name`; throws InputError (naming the file and the columns present) if absent.
+  [[nodiscard]] const std::vector<double>& column(const std::string& name) const;
+  [[nodiscard]] std::size_t rows() const { return rows_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  /// 1-based line number in the file of data row `row` (for error messages).
+  [[nodiscard]] int line_of(std::size_t row) const { return lines_.at(row); }
+
+ private:
+  std::string path_;
+  std::vector<std::string> names_;
+  std::map<std::string, std::vector<double>> columns_;
+  std::vector<int> lines_;
+  std::size_t rows_ = 0;
+};
+
+/// Formats a number with 17 significant digits (round-trips a double exactly).
+std::string format17(double value);
+
+/// Writes `contents` to `path` atomically: first `path.tmp`, then rename over `path`.
+/// Throws InputError if the file cannot be written.
+void write_file_atomically(const std::string& path, const std::string& contents);
+
+}  // namespace demix::continuum
