@@ -81,7 +81,9 @@ TEST(Collisions, ProductionTimeStepErrors) {
         steps = r.contact_time / dt;
       }
       // Where the engine accepts the step (>= 8 steps per contact) both schemes agree.
-      if (steps >= 8.0) EXPECT_NEAR(e_by[0], e_by[1], 0.01) << name << " v=" << v;
+      if (steps >= 8.0) {
+        EXPECT_NEAR(e_by[0], e_by[1], 0.01) << name << " v=" << v;
+      }
     }
   }
 }
