@@ -1,7 +1,6 @@
 #include "demix/continuum/fv.hpp"
 
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
+#include "demix/continuum/eigen.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>

@@ -1,7 +1,6 @@
 #include "demix/continuum/model1d.hpp"
 
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
+#include "demix/continuum/eigen.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -20,6 +19,13 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& v, d
   const auto i = static_cast<std::size_t>(it - x.begin());
   const double w = (at - x[i - 1]) / (x[i] - x[i - 1]);
   return v[i - 1] + w * (v[i] - v[i - 1]);
+}
+
+// max |v_i| (written out: Eigen's vectorised lpNorm<Infinity> trips a GCC 12 false warning).
+double max_abs(const Eigen::VectorXd& v) {
+  double m = 0.0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) m = std::max(m, std::abs(v(i)));
+  return m;
 }
 
 }  // namespace
@@ -160,7 +166,7 @@ std::vector<double> Model1D::steady_state(double mass) const {
     for (std::size_t f = 0; f + 1 < n; ++f)
       out(static_cast<Eigen::Index>(f)) = face_flux(sys_.faces[f], v[f], v[f + 1]);
     out(ni - 1) = (total_mass(sys_, v) - mass) / total;
-    return out.lpNorm<Eigen::Infinity>();
+    return max_abs(out);
   };
   double norm = residual(phi, r);
   for (int it = 0; it < 100; ++it) {
@@ -200,7 +206,7 @@ std::vector<double> Model1D::steady_state(double mass) const {
         break;
       }
     }
-    const double change = step * d.lpNorm<Eigen::Infinity>();
+    const double change = step * max_abs(d);
     if (!improved || change < 1e-15) break;
   }
   const double scale = p_.diffusivity / h_;
