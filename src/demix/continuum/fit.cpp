@@ -1,0 +1,262 @@
+#include "demix/continuum/fit.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "demix/continuum/csv.hpp"
+#include "demix/continuum/eigen.hpp"
+#include "demix/core/error.hpp"
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#include <unsupported/Eigen/NonLinearOptimization>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace demix::continuum {
+
+namespace {
+
+/// Distinct sorted values of v (exact comparison: the map's columns come from one writer).
+std::vector<double> distinct(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+std::size_t index_of(const std::vector<double>& sorted, double x) {
+  return static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), x) - sorted.begin());
+}
+
+/// Width of the uniform grid whose cell centres are `y` (symmetric about 0); checks the grid.
+double grid_width(const std::vector<double>& y, double width, const std::string& what) {
+  const std::size_t n = y.size();
+  if (n < 2) throw InputError(fmt::format("{}: need at least 2 distinct y values, got {}", what, n));
+  const double h = (y.back() - y.front()) / static_cast<double>(n - 1);
+  for (std::size_t j = 1; j < n; ++j)
+    if (std::abs(y[j] - y[j - 1] - h) > 1e-6 * h)
+      throw InputError(fmt::format("{}: y values are not uniformly spaced (y = {} after {}, spacing {})", what,
+                                   y[j], y[j - 1], h));
+  if (std::abs(y.front() + y.back()) > 1e-6 * h)
+    throw InputError(fmt::format("{}: cell centres from {} to {} are not symmetric about y = 0", what, y.front(),
+                                 y.back()));
+  const double w = h * static_cast<double>(n);
+  if (width > 0.0 && std::abs(width - w) > 1e-6 * w)
+    throw InputError(fmt::format("--width {}: the map's {} cell centres imply W = {}", width, n, w));
+  return w;
+}
+
+struct Residuals {
+  using Scalar = double;
+  const ConcentrationMap* map;
+  const FitSetup* setup;
+  double width, phi0;
+  mutable int evaluations = 0;
+
+  int inputs() const { return setup->fit_b ? 3 : 2; }
+  int values() const { return static_cast<int>(map->times.size() * map->y.size()); }
+
+  /// x = (q/q_s, ln D[, B/B_s]) with scales from the starting values.
+  void unpack(const Eigen::VectorXd& x, double& q, double& d, double& b) const {
+    q = x[0] * q_scale();
+    d = std::exp(x[1]);
+    b = setup->fit_b ? x[2] * b_scale() : setup->profile.b();
+  }
+  double q_scale() const { return setup->q0 != 0.0 ? std::abs(setup->q0) : 1.0; }
+  double b_scale() const { return setup->profile.b() != 0.0 ? std::abs(setup->profile.b()) : 1.0; }
+
+  StressProfile profile_for(double b) const {
+    if (!setup->fit_b) return setup->profile;
+    return StressProfile::exponential(setup->profile.a(), b, setup->profile.rho_constant());
+  }
+
+  void residual(double q, double d, double b, Eigen::VectorXd& f) const {
+    ++evaluations;
+    const ConcentrationMap m = model_map(*map, profile_for(b), width, phi0, q, d, setup->integrator);
+    Eigen::Index i = 0;
+    for (std::size_t k = 0; k < map->times.size(); ++k)
+      for (std::size_t j = 0; j < map->y.size(); ++j) f[i++] = m.phi[k][j] - map->phi[k][j];
+  }
+
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    double q = 0, d = 0, b = 0;
+    unpack(x, q, d, b);
+    if (!(d > 0.0) || !std::isfinite(d) || !std::isfinite(q)) return -1;
+    try {
+      residual(q, d, b, f);
+    } catch (const SimulationError&) {
+      return -1;
+    }
+    return 0;
+  }
+
+  /// Central-difference Jacobian in the internal variables.
+  int df(const Eigen::VectorXd& x, Eigen::MatrixXd& jac) const {
+    const Eigen::Index m = values();
+    Eigen::VectorXd fp(m), fm(m);
+    for (Eigen::Index p = 0; p < x.size(); ++p) {
+      const double step = 1e-6 * std::max(1.0, std::abs(x[p]));
+      Eigen::VectorXd xp = x, xm = x;
+      xp[p] += step;
+      xm[p] -= step;
+      if ((*this)(xp, fp) != 0 || (*this)(xm, fm) != 0) return -1;
+      jac.col(p) = (fp - fm) / (2.0 * step);
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+ConcentrationMap read_map(const std::string& path) {
+  const CsvTable t = CsvTable::read(path);
+  const std::vector<double>& tc = t.column("t");
+  const std::vector<double>& yc = t.column("y");
+  const std::vector<double>& pc = t.column("phi_l");
+  ConcentrationMap m;
+  m.times = distinct(tc);
+  m.y = distinct(yc);
+  if (t.rows() != m.times.size() * m.y.size())
+    throw InputError(fmt::format("map '{}': {} rows, but {} distinct times × {} distinct y need {}", path, t.rows(),
+                                 m.times.size(), m.y.size(), m.times.size() * m.y.size()));
+  m.phi.assign(m.times.size(), std::vector<double>(m.y.size(), std::numeric_limits<double>::quiet_NaN()));
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (!(pc[r] >= 0.0 && pc[r] <= 1.0))
+      throw InputError(fmt::format("{}:{}: phi_l = {}; allowed: 0 <= phi_l <= 1", path, t.line_of(r), pc[r]));
+    double& cell = m.phi[index_of(m.times, tc[r])][index_of(m.y, yc[r])];
+    if (!std::isnan(cell))
+      throw InputError(fmt::format("{}:{}: (t = {}, y = {}) appears twice", path, t.line_of(r), tc[r], yc[r]));
+    cell = pc[r];
+  }
+  if (m.times.front() < 0.0) throw InputError(fmt::format("map '{}': time {} < 0", path, m.times.front()));
+  return m;
+}
+
+std::string map_csv(const ConcentrationMap& map) {
+  std::ostringstream out;
+  out << "t,y,phi_l,phi_s\n";
+  for (std::size_t k = 0; k < map.times.size(); ++k)
+    for (std::size_t j = 0; j < map.y.size(); ++j)
+      out << format17(map.times[k]) << ',' << format17(map.y[j]) << ',' << format17(map.phi[k][j]) << ','
+          << format17(1.0 - map.phi[k][j]) << '\n';
+  return out.str();
+}
+
+std::string residual_csv(const ConcentrationMap& data, const ConcentrationMap& model) {
+  std::ostringstream out;
+  out << "t,y,phi_l_data,phi_l_model,residual\n";
+  for (std::size_t k = 0; k < data.times.size(); ++k)
+    for (std::size_t j = 0; j < data.y.size(); ++j)
+      out << format17(data.times[k]) << ',' << format17(data.y[j]) << ',' << format17(data.phi[k][j]) << ','
+          << format17(model.phi[k][j]) << ',' << format17(data.phi[k][j] - model.phi[k][j]) << '\n';
+  return out.str();
+}
+
+ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width, double phi0,
+                           double q, double d, const IntegratorOptions& opt) {
+  Model1DParams p;
+  p.width = width;
+  p.cells = static_cast<int>(grid.y.size());
+  p.q = q;
+  p.diffusivity = d;
+  const Model1D model(p, profile);
+  const Solution1D s = solve(model, std::vector<double>(grid.y.size(), phi0), grid.times, opt);
+  ConcentrationMap out;
+  out.times = grid.times;
+  out.y = model.centres();
+  out.phi = s.phi;
+  return out;
+}
+
+FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
+  if (!(setup.d0 > 0.0)) throw InputError(fmt::format("--D0 {}: the starting D must be > 0 (m^2/s)", setup.d0));
+  if (setup.fit_b && !setup.profile.analytic())
+    throw InputError("--fit-B needs the analytic profile --sigma-k-exp A B, not a profile table");
+  FitResult r;
+  r.width = grid_width(map.y, setup.width, "fit map");
+  if (setup.phi0 >= 0.0) {
+    if (!(setup.phi0 <= 1.0)) throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", setup.phi0));
+    r.phi0 = setup.phi0;
+  } else {
+    double s = 0;
+    for (const auto& row : map.phi)
+      for (const double v : row) s += v;
+    r.phi0 = s / static_cast<double>(map.times.size() * map.y.size());
+  }
+  IntegratorOptions opt = setup.integrator;
+  if (!(opt.dt_max > 0.0)) {
+    // Default step: 1/20 of the smallest frame interval (BDF2, second order in time).
+    double gap = map.times.front() > 0.0 ? map.times.front() : std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < map.times.size(); ++k) gap = std::min(gap, map.times[k] - map.times[k - 1]);
+    opt.dt_max = std::isfinite(gap) ? gap / 20.0 : 1.0;
+  }
+  FitSetup s = setup;
+  s.integrator = opt;
+  Residuals f{&map, &s, r.width, r.phi0};
+  const int p = f.inputs();
+  const int m = f.values();
+  if (m <= p) throw InputError(fmt::format("fit map: {} points cannot determine {} parameters", m, p));
+  Eigen::VectorXd x(p);
+  x[0] = setup.q0 / f.q_scale();
+  x[1] = std::log(setup.d0);
+  if (setup.fit_b) x[2] = setup.profile.b() / f.b_scale();
+  Eigen::LevenbergMarquardt<Residuals> lm(f);
+  lm.parameters.xtol = 1e-10;
+  lm.parameters.ftol = 1e-12;
+  lm.parameters.maxfev = 400;
+  const int status = lm.minimize(x);
+  r.converged = status >= 1 && status <= 4;
+  double q = 0, d = 0, b = 0;
+  f.unpack(x, q, d, b);
+  r.names = {"q", "D"};
+  r.values = {q, d};
+  if (setup.fit_b) {
+    r.names.emplace_back("B");
+    r.values.push_back(b);
+  }
+  // Jacobian in the physical parameters (q, D[, B]) at the optimum, by central differences.
+  Eigen::VectorXd f0(m), fp(m), fm(m);
+  f.residual(q, d, b, f0);
+  Eigen::MatrixXd jac(m, p);
+  for (int k = 0; k < p; ++k) {
+    std::vector<double> hi = r.values, lo = r.values;
+    const double step = 1e-5 * std::max(std::abs(r.values[static_cast<std::size_t>(k)]), 1e-300);
+    hi[static_cast<std::size_t>(k)] += step;
+    lo[static_cast<std::size_t>(k)] -= step;
+    f.residual(hi[0], hi[1], setup.fit_b ? hi[2] : b, fp);
+    f.residual(lo[0], lo[1], setup.fit_b ? lo[2] : b, fm);
+    jac.col(k) = (fp - fm) / (2.0 * step);
+  }
+  r.points = m;
+  r.dof = m - p;
+  r.rss = f0.squaredNorm();
+  r.residual_std = std::sqrt(r.rss / r.dof);
+  const Eigen::MatrixXd jtj = jac.transpose() * jac;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
+  r.covariance.assign(static_cast<std::size_t>(p), std::vector<double>(static_cast<std::size_t>(p),
+                                                                        std::numeric_limits<double>::quiet_NaN()));
+  r.std_errors.assign(static_cast<std::size_t>(p), std::numeric_limits<double>::quiet_NaN());
+  if (lu.isInvertible()) {
+    const Eigen::MatrixXd cov = lu.inverse() * (r.rss / r.dof);
+    for (int i = 0; i < p; ++i) {
+      for (int j = 0; j < p; ++j) r.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = cov(i, j);
+      r.std_errors[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, cov(i, i)));
+    }
+  }
+  r.evaluations = f.evaluations;
+  r.model = model_map(map, f.profile_for(b), r.width, r.phi0, q, d, opt);
+  r.residual = map;
+  for (std::size_t k = 0; k < map.times.size(); ++k)
+    for (std::size_t j = 0; j < map.y.size(); ++j) r.residual.phi[k][j] = map.phi[k][j] - r.model.phi[k][j];
+  return r;
+}
+
+}  // namespace demix::continuum

@@ -1,0 +1,54 @@
+#pragma once
+// Least-squares fit of the [7.1] parameters q and D (and optionally the exponent B of
+// σ^k_yy = A exp(B|y|)) to a space–time concentration map φ^l(t, y), with standard errors from
+// the Jacobian, cov = s² (JᵀJ)⁻¹ with s² = RSS/(m − p), and the residual map.
+#include <string>
+#include <vector>
+
+#include "demix/continuum/model1d.hpp"
+
+namespace demix::continuum {
+
+/// φ^l on a (time × cell centre) grid: phi[k][j] at times[k], y[j].
+struct ConcentrationMap {
+  std::vector<double> times, y;
+  std::vector<std::vector<double>> phi;
+};
+
+/// Reads the CSV the solver writes (columns t, y, phi_l[, phi_s]; rows in any order, every
+/// (t, y) pair exactly once). Throws InputError naming the file and line otherwise.
+ConcentrationMap read_map(const std::string& path);
+
+/// CSV text of a map: columns t, y, phi_l, phi_s, 17 significant digits.
+std::string map_csv(const ConcentrationMap& map);
+
+/// CSV text of the residual map: columns t, y, phi_l_data, phi_l_model, residual (data − model).
+std::string residual_csv(const ConcentrationMap& data, const ConcentrationMap& model);
+
+struct FitSetup {
+  StressProfile profile = StressProfile::exponential(1.0, 0.0, 1.0);
+  double width = 0.0;       ///< W; 0: inferred from the map's cell centres
+  double phi0 = -1.0;       ///< uniform initial φ^l; < 0: the mean of the map over all frames
+  double q0 = 0.0, d0 = 0;  ///< starting values (D0 > 0)
+  bool fit_b = false;       ///< also fit B (needs an analytic profile)
+  IntegratorOptions integrator;
+};
+
+struct FitResult {
+  std::vector<std::string> names;  ///< "q", "D"[, "B"]
+  std::vector<double> values, std_errors;
+  std::vector<std::vector<double>> covariance;
+  double rss = 0, residual_std = 0;
+  int points = 0, dof = 0, evaluations = 0;
+  bool converged = false;
+  double phi0 = 0, width = 0;
+  ConcentrationMap model, residual;  ///< best-fit model and data − model on the map's grid
+};
+
+FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup);
+
+/// The model map for given parameters on the map's grid (the forward problem of the fit).
+ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
+                           double phi0, double q, double d, const IntegratorOptions& opt);
+
+}  // namespace demix::continuum
