@@ -2,7 +2,9 @@ add_executable(demix
   main.cpp
   cmd_params.cpp
   cmd_collide.cpp
+  cmd_image.cpp
+  cmd_bench.cpp
 )
-target_link_libraries(demix PRIVATE demix_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(demix PRIVATE demix_dem demix_imaging CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The command lives at build/demix, as the README promises.
 set_target_properties(demix PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -12,7 +12,11 @@ add_library(demix_dem
   neighbor/verlet_list.cpp
   engine/simulation.cpp
   tools/collision.cpp
+  scenario/packing.cpp
+  scenario/chute.cpp
+  tools/reference_chute.cpp
 )
 target_include_directories(demix_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(demix_dem PUBLIC demix_options fmt::fmt OpenMP::OpenMP_CXX)
 add_subdirectory(continuum)
+add_subdirectory(imaging)

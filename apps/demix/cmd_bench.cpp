@@ -1,0 +1,102 @@
+// `demix bench chute`: the reference workload of shared/bench/WORKLOAD.md, timed.
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "demix/core/error.hpp"
+#include "demix/tools/reference_chute.hpp"
+
+namespace demix::app {
+
+namespace {
+
+struct BenchOptions {
+  long particles = 8080;
+  long steps = 2000;
+  int threads = 1;
+  double warmup_time = 0.4;
+  double skin = 3e-4;
+  std::uint64_t seed = 1;
+  bool json = false;
+  std::string lammps_dir;
+};
+
+double mean_fall_velocity(const Simulation& sim) {
+  double v = 0.0;
+  long n = 0;
+  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
+    if (!sim.particles.is_free(i)) continue;
+    v += sim.particles.vel[i].z;
+    ++n;
+  }
+  return n ? v / static_cast<double>(n) : 0.0;
+}
+
+int run_bench(const BenchOptions& o) {
+  if (o.particles < 100) throw InputError("--particles must be at least 100");
+  if (o.steps < 1) throw InputError("--steps must be at least 1");
+  if (o.threads < 1) throw InputError("--threads must be at least 1");
+  Simulation sim;
+  const ReferenceChute ref = build_reference_chute(sim, o.particles, o.seed);
+  sim.threads = o.threads;
+  sim.skin = o.skin;
+  sim.warn = [](const std::string&) {};  // dt = 1e-5 s is the workload's definition
+  sim.setup();
+  const auto w0 = std::chrono::steady_clock::now();
+  const long warm_steps = std::lround(o.warmup_time / sim.dt);
+  sim.run(warm_steps);
+  const double warm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  if (!o.lammps_dir.empty()) write_lammps_workload(sim, ref.info.rough_species, o.lammps_dir, o.steps, o.skin);
+
+  const std::int64_t rebuilds0 = sim.rebuild_count();
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(o.steps);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double flowing = static_cast<double>(ref.info.flowing);
+  const double rate = flowing * static_cast<double>(o.steps) / seconds;
+  const nlohmann::json out = {
+      {"particles", ref.info.flowing},
+      {"fixed_particles", ref.info.rough},
+      {"steps", o.steps},
+      {"threads", o.threads},
+      {"seconds", seconds},
+      {"particle_steps_per_second", rate},
+      {"peak_rss_bytes", peak_rss_bytes()},
+      {"rebuilds", sim.rebuild_count() - rebuilds0},
+      {"mean_fall_velocity", mean_fall_velocity(sim)},
+      {"solids_fraction", ref.info.solids_fraction},
+      {"warmup_simulated_seconds", static_cast<double>(warm_steps) * sim.dt},
+      {"warmup_wall_seconds", warm_seconds},
+      {"skin", sim.interaction_skin()},
+      {"projected_thesis_chute_hours", 8080.0 * 1e8 / rate / 3600.0}};
+  if (o.json) {
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::cout << "chute workload: " << ref.info.flowing << " flowing (+" << ref.info.rough << " fixed), "
+              << o.threads << " thread(s): " << rate << " particle-steps/s, " << sim.rebuild_count() - rebuilds0
+              << " rebuilds in " << o.steps << " steps, mean fall velocity " << mean_fall_velocity(sim)
+              << " m/s\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
+  bench->require_subcommand(1);
+  CLI::App* cmd = bench->add_subcommand("chute", "The reference chute workload (shared/bench/WORKLOAD.md)");
+  cmd->add_option("--particles", o->particles, "Flowing particles (8080 = the thesis box; more replicate along x)");
+  cmd->add_option("--steps", o->steps, "Timed steps");
+  cmd->add_option("--threads", o->threads, "OpenMP threads");
+  cmd->add_option("--warmup-time", o->warmup_time, "Simulated seconds of flow before timing (default 0.4)");
+  cmd->add_option("--skin", o->skin, "Neighbour skin, m (default 3e-4)");
+  cmd->add_option("--seed", o->seed, "Random seed of the placement");
+  cmd->add_option("--write-lammps", o->lammps_dir, "Also write the warmed-up state and a LAMMPS input here");
+  cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->callback([o, &action] { action = [o] { return run_bench(*o); }; });
+}
+
+}  // namespace demix::app

@@ -1,0 +1,83 @@
+#include "demix/tools/reference_chute.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/os.h>
+#include <fstream>
+#include <string>
+
+#include "demix/contact/presets.hpp"
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed) {
+  Preset preset = make_preset("glass-soft");
+  sim.model = preset.model;
+  sim.dt = 1e-5;
+  ChuteSpec spec;
+  spec.seed = seed;
+  const double standard = 8080.0;
+  spec.depth_x = 0.040 * std::max(1.0, static_cast<double>(flowing) / standard);
+  spec.solids_fraction = 0.60;
+  if (flowing != 8080) spec.particle_count = flowing;
+  ReferenceChute r;
+  r.info = build_chute(spec, sim, preset.wall_material);
+  return r;
+}
+
+void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps,
+                           double skin) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  const Particles& p = sim.particles;
+  const Domain& d = sim.domain;
+  const Material& glass_m = sim.model.materials.at(0);
+  {
+    auto out = fmt::output_file((fs::path(dir) / "chute.data").string());
+    out.print("demix reference chute: {} particles\n\n{} atoms\n3 atom types\n\n", p.n_owned, p.n_owned);
+    out.print("{:.17g} {:.17g} xlo xhi\n{:.17g} {:.17g} ylo yhi\n{:.17g} {:.17g} zlo zhi\n\n", d.lo.x, d.hi.x,
+              d.lo.y, d.hi.y, d.lo.z, d.hi.z);
+    out.print("Atoms # sphere\n\n");
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      const int type = p.species[i] == rough_species ? 3 : p.species[i] + 1;
+      const double vol = 4.0 / 3.0 * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
+      out.print("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, type, 2 * p.radius[i],
+                p.mass[i] / vol, p.pos[i].x, p.pos[i].y, p.pos[i].z);
+    }
+    out.print("\nVelocities\n\n");
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      out.print("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, p.vel[i].x, p.vel[i].y,
+                p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z);
+    }
+  }
+  const double E = glass_m.youngs_modulus, nu = glass_m.poisson_ratio, e = glass_m.restitution, mu = glass_m.friction;
+  const std::string model = fmt::format("hertz/material {:.6g} {:.6g} {:.6g} tangential mindlin NULL 1.0 {:.6g} damping tsuji", E, e, nu, mu);
+  auto in = fmt::output_file((fs::path(dir) / "in.chute").string());
+  in.print(
+      "# Reference chute workload (shared/bench/WORKLOAD.md), written by demix.\n"
+      "units si\natom_style sphere\natom_modify map array\nboundary p f p\ncomm_modify vel yes\n"
+      "newton off\nread_data chute.data\n"
+      "group flowing type 1 2\ngroup rough type 3\n"
+      "pair_style granular\npair_coeff * * {}\n"
+      "neighbor {:.6g} bin\nneigh_modify delay 0 every 1 check yes exclude type 3 3\n"
+      "fix frz rough freeze\n"
+      "fix walls flowing wall/gran granular {} yplane {:.17g} {:.17g}\n"
+      "fix grav flowing gravity 9.81 vector 0 0 -1\n"
+      "fix integ flowing nve/sphere\n"
+      "compute vz flowing reduce ave vz\n"
+      "timestep {:.6g}\nthermo_style custom step atoms ke c_vz\nthermo {}\nrun {}\n",
+      model, skin, model, d.lo.y, d.hi.y, sim.dt, std::max(1L, steps / 4), steps);
+}
+
+long peak_rss_bytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+
+}  // namespace demix

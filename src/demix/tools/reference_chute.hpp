@@ -1,0 +1,29 @@
+#pragma once
+// The reference benchmark workload (shared/bench/WORKLOAD.md): the dissertation's chute at
+// ⟨f⟩ = 0.60, 2 mm + 3 mm glass (soft preset, E = 76 GPa/751), dt = 1e-5 s, rough walls.
+// For more particles the box is replicated along x (the depth grows with N).
+#include <string>
+
+#include "demix/engine/simulation.hpp"
+#include "demix/scenario/chute.hpp"
+
+namespace demix {
+
+struct ReferenceChute {
+  ChuteInfo info;
+  int flowing_species_count = 2;
+};
+
+/// Builds the workload with about `flowing` flowing particles (8080 for the standard box).
+ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed = 1);
+
+/// Writes the current state as a LAMMPS data file plus an input script that runs `steps` steps
+/// of the same model (pair_style granular: hertz/material, damping tsuji, tangential mindlin;
+/// fix wall/gran for the flat walls; rough spheres frozen). Files: DIR/chute.data, DIR/in.chute.
+void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps,
+                           double skin);
+
+/// Peak resident set size of this process, bytes (Linux VmHWM), or 0 if unknown.
+long peak_rss_bytes();
+
+}  // namespace demix
