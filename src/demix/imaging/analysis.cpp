@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -72,8 +73,12 @@ cv::Mat masked_background(const cv::Mat& img, const cv::Mat& mask, double sigma_
   return out;
 }
 
+constexpr int kSectors = 16;  // angular sectors for the bad-frame test
+
 struct Bins {
   std::vector<int> index;  // per pixel: bin or -1
+  std::vector<int> sector;  // per pixel: angular sector (annulus pixels only)
+  std::vector<int> sector_count;
   std::vector<double> radius_mm;
   std::vector<int> count;
 };
@@ -172,13 +177,15 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
   }
 
   // Radial bins over the annulus, by pixel-centre radius.
-  const double bin_px = opt.bin_mm > 0 ? opt.bin_mm * s : 1.0;
+  const double bin_px = opt.bin_mm > 0 ? opt.bin_mm * s : 0.5;
   const int nb = std::max(1, static_cast<int>(std::ceil((rout_px - rin_px) / bin_px - 1e-9)));
   if (nb < 3) throw InputError("the annulus spans fewer than 3 radial bins; widen --r-in/--r-out or use smaller bins");
   Bins bins;
   bins.index.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), -1);
   bins.radius_mm.assign(static_cast<std::size_t>(nb), 0.0);
   bins.count.assign(static_cast<std::size_t>(nb), 0);
+  bins.sector.assign(bins.index.size(), 0);
+  bins.sector_count.assign(kSectors, 0);
   cv::Mat mask(h, w, CV_32F, cv::Scalar(0));
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -186,7 +193,12 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
       if (r < ro_px - 1.0) mask.at<float>(y, x) = 1.0f;
       if (r < rin_px || r >= rout_px) continue;
       const int b = std::min(nb - 1, static_cast<int>((r - rin_px) / bin_px));
-      bins.index[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = b;
+      const std::size_t pix = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      bins.index[pix] = b;
+      const double th = std::atan2(y - cal.cy, x - cal.cx) + std::numbers::pi;
+      const int sec = std::min(kSectors - 1, static_cast<int>(th / (2 * std::numbers::pi) * kSectors));
+      bins.sector[pix] = sec;
+      ++bins.sector_count[static_cast<std::size_t>(sec)];
       bins.radius_mm[static_cast<std::size_t>(b)] += r / s;
       ++bins.count[static_cast<std::size_t>(b)];
     }
@@ -205,6 +217,7 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
 
   // Profiles: θ-averaged normalised grey level per bin, every frame.
   res.profiles.assign(nf, std::vector<double>(static_cast<std::size_t>(nb), 0.0));
+  std::vector<std::vector<double>> sector_mean(nf, std::vector<double>(kSectors, 0.0));
   for (std::size_t i = 0; i < nf; ++i) {
     cv::Mat img = i < ref_imgs.size() ? ref_imgs[i] : read_checked(frames[i], w, h, frames[0]);
     cv::Mat norm;
@@ -216,42 +229,55 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
       norm = img;
     }
     std::vector<double>& p = res.profiles[i];
+    std::vector<double>& sm = sector_mean[i];
     for (int y = 0; y < h; ++y) {
       const float* row = norm.ptr<float>(y);
-      const int* idx = &bins.index[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+      const std::size_t off = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
       for (int x = 0; x < w; ++x) {
-        if (idx[x] >= 0) p[static_cast<std::size_t>(idx[x])] += row[x];
+        const int b = bins.index[off + static_cast<std::size_t>(x)];
+        if (b < 0) continue;
+        p[static_cast<std::size_t>(b)] += row[x];
+        sm[static_cast<std::size_t>(bins.sector[off + static_cast<std::size_t>(x)])] += row[x];
       }
     }
     for (int b = 0; b < nb; ++b) p[static_cast<std::size_t>(b)] /= bins.count[static_cast<std::size_t>(b)];
+    for (int k = 0; k < kSectors; ++k) sm[static_cast<std::size_t>(k)] /= std::max(1, bins.sector_count[static_cast<std::size_t>(k)]);
   }
 
-  // Bad frames: RMS departure of a profile from the bin-wise median of its neighbours (two each
-  // side), against the typical departure.
+  // Bad frames (glare, exposure jumps, an object over the cell): compared with the median of its
+  // four nearest frames, a frame's radial profile (RMS over bins) or one of its 16 angular sectors
+  // (mean over the annulus) departs by more than max(factor × the typical departure, floor).
   res.used.assign(nf, true);
-  if (nf >= 3) {
-    std::vector<double> dev(nf, 0.0);
+  if (nf >= 5) {
+    std::vector<double> dev_profile(nf, 0.0), dev_sector(nf, 0.0);
     for (std::size_t i = 0; i < nf; ++i) {
-      std::vector<std::size_t> nb_frames;
-      for (std::size_t j = (i >= 2 ? i - 2 : 0); j <= std::min(nf - 1, i + 2); ++j) {
-        if (j != i) nb_frames.push_back(j);
+      std::vector<std::size_t> near;
+      for (std::size_t d = 1; near.size() < 4 && d < nf; ++d) {
+        if (i >= d) near.push_back(i - d);
+        if (i + d < nf && near.size() < 4) near.push_back(i + d);
       }
+      std::vector<double> v(near.size());
       double ss = 0;
-      std::vector<double> v(nb_frames.size());
       for (int b = 0; b < nb; ++b) {
-        for (std::size_t k = 0; k < nb_frames.size(); ++k) v[k] = res.profiles[nb_frames[k]][static_cast<std::size_t>(b)];
+        for (std::size_t k = 0; k < near.size(); ++k) v[k] = res.profiles[near[k]][static_cast<std::size_t>(b)];
         const double d = res.profiles[i][static_cast<std::size_t>(b)] - median_of(v);
         ss += d * d;
       }
-      dev[i] = std::sqrt(ss / nb);
+      dev_profile[i] = std::sqrt(ss / nb);
+      for (int q = 0; q < kSectors; ++q) {
+        for (std::size_t k = 0; k < near.size(); ++k) v[k] = sector_mean[near[k]][static_cast<std::size_t>(q)];
+        dev_sector[i] = std::max(dev_sector[i], std::abs(sector_mean[i][static_cast<std::size_t>(q)] - median_of(v)));
+      }
     }
-    const double typical = median_of(dev);
-    const double limit = std::max(opt.bad_frame_factor * typical, opt.bad_frame_floor);
+    const double lim_p = std::max(opt.bad_frame_factor * median_of(dev_profile), opt.bad_frame_floor);
+    const double lim_s = std::max(opt.bad_frame_factor * median_of(dev_sector), opt.bad_frame_floor);
     for (std::size_t i = 0; i < nf; ++i) {
-      if (dev[i] > limit) {
+      if (dev_profile[i] > lim_p || dev_sector[i] > lim_s) {
         res.used[i] = false;
-        res.skipped.push_back(frames[i].path.filename().string() + ": profile departs from its neighbours by " +
-                              num(dev[i]) + " (RMS, normalised grey), limit " + num(limit));
+        res.skipped.push_back(frames[i].path.filename().string() + ": departs from its neighbours by " +
+                              num(dev_profile[i]) + " (profile RMS, limit " + num(lim_p) + ") and " +
+                              num(dev_sector[i]) + " (worst angular sector, limit " + num(lim_s) +
+                              "), in normalised grey levels");
       }
     }
   }
@@ -275,7 +301,9 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
   std::vector<double> late_s(late.size());
   for (std::size_t b = 0; b < late.size(); ++b) {
     const std::size_t lo = b > 0 ? b - 1 : b, hi = std::min(late.size() - 1, b + 1);
-    late_s[b] = (late[lo] + late[b] + late[hi]) / static_cast<double>(hi - lo + 1);
+    double sum = 0;
+    for (std::size_t k = lo; k <= hi; ++k) sum += late[k];
+    late_s[b] = sum / static_cast<double>(hi - lo + 1);
   }
   const auto [mn, mx] = std::minmax_element(late_s.begin(), late_s.end());
   res.purged_sign = opt.purged_sign != 0 ? (opt.purged_sign > 0 ? 1 : -1)

@@ -26,7 +26,7 @@ struct AnalysisOptions {
   /// Cell axis in the image, px, and scale; when absent they come from the detected rim
   /// (centre = rim centre, px/mm = rim radius / R_o).
   std::optional<double> center_x, center_y, px_per_mm;
-  double bin_mm = 0.0;  ///< radial bin width, mm (<= 0: one pixel)
+  double bin_mm = 0.0;  ///< radial bin width, mm (<= 0: half a pixel)
   Background background = Background::reference;
   double background_sigma_mm = 10.0;  ///< blur of the background estimate, mm
   int reference_frames = 5;           ///< frames whose median is the reference background
@@ -35,8 +35,10 @@ struct AnalysisOptions {
   std::optional<double> cutoff_level;
   double cutoff_fraction = 0.5;
   int purged_sign = 0;              ///< +1: purged zone brighter, -1: darker, 0: detect
-  double bad_frame_factor = 6.0;    ///< a frame is bad if its profile departs from its
-  double bad_frame_floor = 0.02;    ///< neighbours' by more than max(factor × median, floor)
+  /// A frame is bad if its profile or one angular sector departs from its neighbours' by more
+  /// than max(factor × the median departure, floor) (normalised grey levels).
+  double bad_frame_factor = 6.0;
+  double bad_frame_floor = 0.02;
 };
 
 struct CalibrationResult {

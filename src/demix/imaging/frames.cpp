@@ -111,7 +111,11 @@ cv::Mat read_grey(const fs::path& p) {
 }
 
 void write_image_atomic(const fs::path& p, const cv::Mat& img) {
-  const fs::path tmp = p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string());
+  std::string tmp_name(".");
+  tmp_name += p.stem().string();
+  tmp_name += ".partial";
+  tmp_name += p.extension().string();
+  const fs::path tmp = p.parent_path() / tmp_name;
   bool ok = false;
   try {
     ok = cv::imwrite(tmp.string(), img);

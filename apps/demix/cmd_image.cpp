@@ -1,0 +1,290 @@
+// `demix image analyze`: shear-band purging from a top-view image sequence [SPEC §5].
+// `demix image render`: top views of a run's snapshots, drawn as a chosen camera would see them.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "commands.hpp"
+#include "demix/core/error.hpp"
+#include "demix/imaging/analysis.hpp"
+#include "demix/imaging/frames.hpp"
+#include "demix/imaging/render.hpp"
+
+namespace demix::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace demix::imaging;
+
+struct AnalyzeOptions {
+  std::string frames_dir, list_file, out_dir, background = "reference", purged = "auto";
+  double fps = 0.0;
+  std::vector<double> center;
+  double px_per_mm = 0.0, r_in = 0.0, r_out = 0.0, r_outer = 0.0, bin = 0.0, background_sigma = 10.0;
+  double cutoff = std::nan(""), cutoff_fraction = 0.5;
+  bool json = false;
+};
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void write_text_atomic(const fs::path& p, const std::string& text) {
+  std::string tmp_name(".");
+  tmp_name += p.filename().string();
+  tmp_name += ".partial";
+  const fs::path tmp = p.parent_path() / tmp_name;
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw InputError("cannot write '" + p.string() + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) throw InputError("cannot write '" + p.string() + "': " + ec.message());
+}
+
+// Space–time map, widths and the result, for figures (python/demix_figures/imaging_compare.py).
+void write_outputs(const fs::path& dir, const AnalysisResult& r, const AnalysisOptions& ao, const nlohmann::json& out) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec)) throw InputError("cannot create output folder '" + dir.string() + "'");
+  std::ostringstream map;
+  map.precision(8);
+  map << "time_s";
+  for (double rr : r.radius_mm) map << ',' << rr;
+  map << '\n';
+  std::ostringstream widths;
+  widths.precision(10);
+  widths << "frame,time_s,used,width_mm,zone_center_mm,fit_width_mm\n";
+  for (std::size_t i = 0; i < r.frames.size(); ++i) {
+    if (r.used[i]) {
+      map << r.frames[i].time;
+      for (double v : r.profiles[i]) map << ',' << v;
+      map << '\n';
+    }
+    widths << r.frames[i].path.filename().string() << ',' << r.frames[i].time << ',' << (r.used[i] ? 1 : 0) << ','
+           << r.width_mm[i] << ',' << r.zone_center_mm[i] << ','
+           << purging_law(r.frames[i].time, r.fit.A0, r.fit.t0, r.fit.td) * ao.r_outer_mm << '\n';
+  }
+  write_text_atomic(dir / "spacetime.csv", map.str());
+  write_text_atomic(dir / "widths.csv", widths.str());
+  write_text_atomic(dir / "result.json", out.dump(2) + "\n");
+  // The space–time map as an image: time down, radius to the right, grey stretched over the
+  // baseline..purged range.
+  cv::Mat img(r.frames_used(), static_cast<int>(r.radius_mm.size()), CV_8UC1);
+  int row = 0;
+  const double lo = std::min(r.baseline, r.purged_level), hi = std::max(r.baseline, r.purged_level);
+  for (std::size_t i = 0; i < r.frames.size(); ++i) {
+    if (!r.used[i]) continue;
+    for (std::size_t b = 0; b < r.radius_mm.size(); ++b) {
+      const double v = hi > lo ? (r.profiles[i][b] - lo) / (hi - lo) : 0.5;
+      img.at<unsigned char>(row, static_cast<int>(b)) = static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+    }
+    ++row;
+  }
+  if (img.rows > 0) {
+    cv::Mat big;
+    cv::resize(img, big, cv::Size(img.cols * 4, img.rows * 4), 0, 0, cv::INTER_NEAREST);
+    write_image_atomic(dir / "spacetime.png", big);
+  }
+  Camera cam{r.calibration.cx, r.calibration.cy, r.calibration.px_per_mm, r.width_px, r.height_px};
+  save_camera(dir / "camera.json", cam);
+}
+
+int run_analyze(const AnalyzeOptions& o) {
+  std::vector<FrameRef> frames;
+  if (!o.list_file.empty()) {
+    frames = read_frame_list(o.list_file);
+  } else if (!o.frames_dir.empty()) {
+    if (!(o.fps > 0)) throw InputError("--fps F (frames per second, > 0) is required with --frames, unless --list is given");
+    frames = list_frames(o.frames_dir, o.fps);
+  } else {
+    throw InputError("give the frames: --frames DIR with --fps F, or --list FILE");
+  }
+  AnalysisOptions ao;
+  ao.r_in_mm = o.r_in;
+  ao.r_out_mm = o.r_out;
+  ao.r_outer_mm = o.r_outer;
+  if (!o.center.empty()) {
+    ao.center_x = o.center[0];
+    ao.center_y = o.center[1];
+  }
+  if (o.px_per_mm != 0.0) ao.px_per_mm = o.px_per_mm;
+  ao.bin_mm = o.bin;
+  if (o.background == "reference") {
+    ao.background = Background::reference;
+  } else if (o.background == "self") {
+    ao.background = Background::self;
+  } else if (o.background == "none") {
+    ao.background = Background::none;
+  } else {
+    throw InputError("--background '" + o.background + "' is unknown; allowed: reference, self, none");
+  }
+  ao.background_sigma_mm = o.background_sigma;
+  if (std::isfinite(o.cutoff)) ao.cutoff_level = o.cutoff;
+  ao.cutoff_fraction = o.cutoff_fraction;
+  if (o.purged == "bright") {
+    ao.purged_sign = 1;
+  } else if (o.purged == "dark") {
+    ao.purged_sign = -1;
+  } else if (o.purged != "auto") {
+    throw InputError("--purged '" + o.purged + "' is unknown; allowed: auto, bright, dark");
+  }
+  const AnalysisResult r = analyze_sequence(frames, ao);
+  const PurgingFit& f = r.fit;
+  nlohmann::json cal = {{"center_px", {r.calibration.cx, r.calibration.cy}},
+                        {"px_per_mm", r.calibration.px_per_mm},
+                        {"from_rim", r.calibration.from_rim}};
+  if (r.calibration.rim) {
+    const RimDetection& d = *r.calibration.rim;
+    cal["rim_px"] = {{"cx", d.circle.cx}, {"cy", d.circle.cy}, {"r", d.circle.r},
+                     {"edge_points", d.edge_points}, {"rms_px", d.rms_px}};
+  }
+  nlohmann::json out = {{"A0", f.A0},
+                        {"t0", f.t0},
+                        {"td", f.td},
+                        {"A0_err", number_or_null(f.A0_err)},
+                        {"t0_err", number_or_null(f.t0_err)},
+                        {"td_err", number_or_null(f.td_err)},
+                        {"frames_used", r.frames_used()},
+                        {"band_center_mm", r.band_center_mm},
+                        {"frames_total", static_cast<int>(r.frames.size())},
+                        {"frames_skipped", r.skipped},
+                        {"fit_rms", f.rms},
+                        {"baseline", r.baseline},
+                        {"purged_level", r.purged_level},
+                        {"cutoff", r.cutoff},
+                        {"calibration", cal}};
+  if (!o.out_dir.empty()) write_outputs(o.out_dir, r, ao, out);
+  if (o.json) {
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::cout << "calibration: centre (" << r.calibration.cx << ", " << r.calibration.cy << ") px, "
+              << r.calibration.px_per_mm << " px/mm" << (r.calibration.from_rim ? " (from the detected rim)" : "")
+              << '\n';
+    if (r.calibration.rim) {
+      std::cout << "rim: radius " << r.calibration.rim->circle.r << " px from " << r.calibration.rim->edge_points
+                << " edge points, rms " << r.calibration.rim->rms_px << " px\n";
+    }
+    std::cout << "frames: " << r.frames_used() << " used of " << r.frames.size() << '\n';
+    for (const std::string& s : r.skipped) std::cout << "  skipped " << s << '\n';
+    std::cout << "band centre " << r.band_center_mm << " mm; cutoff " << r.cutoff << " (baseline " << r.baseline
+              << ", purged " << r.purged_level << ")\n"
+              << "A0 = " << f.A0 << " ± " << f.A0_err << ", t0 = " << f.t0 << " ± " << f.t0_err
+              << " s, td = " << f.td << " ± " << f.td_err << " s (rms " << f.rms << ")\n";
+  }
+  return 0;
+}
+
+struct RenderCmdOptions {
+  std::string run_dir, out_dir, camera_file;
+  std::vector<double> center, grey, axis;
+  std::vector<int> size;
+  std::vector<std::string> colours;
+  double px_per_mm = 0.0, background = 0.0, ambient = 0.35, sector = 0.0;
+  bool shading = false, hide_prescribed = false, json = false;
+  int every = 1;
+};
+
+std::array<int, 3> parse_colour(const std::string& s) {
+  const std::string hex = !s.empty() && s[0] == '#' ? s.substr(1) : s;
+  if (hex.size() != 6 || hex.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos) {
+    throw InputError("--colours entry '" + s + "' is not a colour; allowed: RRGGBB hex, e.g. ff8000");
+  }
+  const int v = std::stoi(hex, nullptr, 16);
+  return {v & 0xff, (v >> 8) & 0xff, (v >> 16) & 0xff};  // BGR
+}
+
+int run_render(const RenderCmdOptions& o) {
+  RenderOptions ro;
+  if (!o.camera_file.empty()) {
+    ro.camera = load_camera(o.camera_file);
+  } else {
+    if (o.center.empty() || o.size.empty() || !(o.px_per_mm > 0)) {
+      throw InputError("give the camera: --camera FILE (e.g. camera.json written by `image analyze --out`), or "
+                       "--center CX CY --px-per-mm S --size W H");
+    }
+    ro.camera = Camera{o.center[0], o.center[1], o.px_per_mm, o.size[0], o.size[1]};
+  }
+  check_camera(ro.camera);
+  for (double g : o.grey) {
+    if (!(g >= 0 && g <= 1)) throw InputError("--grey levels must lie in [0, 1], got " + std::to_string(g));
+  }
+  ro.grey = o.grey;
+  for (const std::string& c : o.colours) ro.colours.push_back(parse_colour(c));
+  ro.shading = o.shading;
+  if (!(o.ambient >= 0 && o.ambient <= 1)) throw InputError("--ambient must lie in [0, 1]");
+  ro.ambient = o.ambient;
+  if (!(o.background >= 0 && o.background <= 1)) throw InputError("--background must lie in [0, 1]");
+  ro.background = o.background;
+  if (!o.axis.empty()) {
+    ro.axis_x_mm = o.axis[0];
+    ro.axis_y_mm = o.axis[1];
+  }
+  if (o.sector < 0 || o.sector > 360) throw InputError("--sector must lie in (0, 360] degrees");
+  ro.sector_deg = o.sector;
+  ro.hide_prescribed = o.hide_prescribed;
+  const int n = render_run(o.run_dir, o.out_dir, ro, o.every);
+  if (o.json) {
+    std::cout << nlohmann::json{{"frames_written", n}, {"out", o.out_dir}, {"list", (fs::path(o.out_dir) / "frames.txt").string()}}.dump(2)
+              << '\n';
+  } else {
+    std::cout << "wrote " << n << " frames to " << o.out_dir << " (times in " << (fs::path(o.out_dir) / "frames.txt").string()
+              << ")\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_image_command(CLI::App& app, Action& action) {
+  CLI::App* img = app.add_subcommand("image", "Experiment image analysis and top-view rendering of runs");
+  img->require_subcommand(1);
+
+  auto a = std::make_shared<AnalyzeOptions>();
+  CLI::App* an = img->add_subcommand("analyze", "Shear-band purging from a top-view image sequence (SPEC §5)");
+  an->add_option("--frames", a->frames_dir, "Folder of frames (.png .jpg .jpeg .tif .tiff), time order = sorted names");
+  an->add_option("--fps", a->fps, "Frame rate, frames per second (frame i at t = i / fps)");
+  an->add_option("--list", a->list_file, "List file of 'PATH TIME' lines instead of --frames/--fps");
+  an->add_option("--center", a->center, "Cell axis in the image, px (default: centre of the detected rim)")->expected(2);
+  an->add_option("--px-per-mm", a->px_per_mm, "Scale, px/mm (default: rim radius / --r-outer)");
+  an->add_option("--r-in", a->r_in, "Inner radius of the analysed annulus, mm")->required();
+  an->add_option("--r-out", a->r_out, "Outer radius of the analysed annulus, mm")->required();
+  an->add_option("--r-outer", a->r_outer, "Container radius R_o, mm (Δr is fitted as Δr/R_o)")->required();
+  an->add_option("--bin", a->bin, "Radial bin width, mm (default: half a pixel)");
+  an->add_option("--background", a->background, "Lighting normalisation: reference (default), self, none");
+  an->add_option("--background-sigma", a->background_sigma, "Blur of the background estimate, mm (default 10)");
+  an->add_option("--cutoff", a->cutoff, "Cutoff as a normalised grey level (default: from --cutoff-fraction)");
+  an->add_option("--cutoff-fraction", a->cutoff_fraction,
+                 "Cutoff as the fraction of the way from the mixed baseline to the purged level (default 0.5)");
+  an->add_option("--purged", a->purged, "Purged zone is bright, dark or auto (default)");
+  an->add_option("--out", a->out_dir, "Write spacetime.csv/.png, widths.csv, result.json, camera.json here");
+  an->add_flag("--json", a->json, "Print JSON");
+  an->callback([a, &action] { action = [a] { return run_analyze(*a); }; });
+
+  auto r = std::make_shared<RenderCmdOptions>();
+  CLI::App* re = img->add_subcommand("render", "Top views of RUN_DIR/snapshots.h5 as PNG frames");
+  re->add_option("run_dir", r->run_dir, "Run folder holding snapshots.h5")->required();
+  re->add_option("--out", r->out_dir, "Output folder for frame_NNNNNN.png, frames.txt, camera.json")->required();
+  re->add_option("--camera", r->camera_file, "Camera JSON (as written by `image analyze --out`)");
+  re->add_option("--center", r->center, "Pixel of the cell axis")->expected(2);
+  re->add_option("--px-per-mm", r->px_per_mm, "Scale, px/mm");
+  re->add_option("--size", r->size, "Image width and height, px")->expected(2);
+  re->add_option("--grey", r->grey, "Grey level 0–1 per species index (default 0.25 ... 0.85)")->delimiter(',');
+  re->add_option("--colours", r->colours, "RRGGBB colour per species index: a colour image")->delimiter(',');
+  re->add_flag("--shading", r->shading, "Lambert shading with light from +z");
+  re->add_option("--ambient", r->ambient, "Ambient fraction of the shading, 0–1 (default 0.35)");
+  re->add_option("--background", r->background, "Grey level where no particle is seen (default 0)");
+  re->add_option("--axis", r->axis, "Cell axis in simulation coordinates, mm (default 0 0)")->expected(2);
+  re->add_option("--sector", r->sector, "The run is a periodic sector of this angle, degrees: fill the circle");
+  re->add_flag("--hide-prescribed", r->hide_prescribed, "Leave out glued and wall particles");
+  re->add_option("--every", r->every, "Render every N-th snapshot (default 1)");
+  re->add_flag("--json", r->json, "Print JSON");
+  re->callback([r, &action] { action = [r] { return run_render(*r); }; });
+}
+
+}  // namespace demix::app

@@ -1,0 +1,323 @@
+#include "demix/imaging/render.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <system_error>
+
+#include "demix/core/error.hpp"
+#include "demix/imaging/frames.hpp"
+
+namespace demix::imaging {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// Camera
+
+void check_camera(const Camera& c) {
+  if (!(c.px_per_mm > 0) || !std::isfinite(c.px_per_mm)) {
+    throw InputError("camera scale px_per_mm must be > 0, got " + std::to_string(c.px_per_mm));
+  }
+  if (c.width < 1 || c.height < 1 || c.width > 20000 || c.height > 20000) {
+    throw InputError("camera image size must be 1–20000 px each way, got " + std::to_string(c.width) + "x" +
+                     std::to_string(c.height));
+  }
+  if (!std::isfinite(c.cx) || !std::isfinite(c.cy)) throw InputError("camera centre must be finite");
+}
+
+Camera load_camera(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw InputError("cannot open camera file '" + p.string() + "'");
+  Camera c;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    c.cx = j.at("center").at(0).get<double>();
+    c.cy = j.at("center").at(1).get<double>();
+    c.px_per_mm = j.at("px_per_mm").get<double>();
+    c.width = j.at("width").get<int>();
+    c.height = j.at("height").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("camera file '" + p.string() +
+                     "' must hold {\"center\": [cx, cy], \"px_per_mm\": s, \"width\": w, \"height\": h}: " + e.what());
+  }
+  check_camera(c);
+  return c;
+}
+
+void save_camera(const fs::path& p, const Camera& c) {
+  const nlohmann::json j = {{"center", {c.cx, c.cy}}, {"px_per_mm", c.px_per_mm}, {"width", c.width}, {"height", c.height}};
+  std::string tmp_name(".");
+  tmp_name += p.filename().string();
+  tmp_name += ".partial";
+  const fs::path tmp = p.parent_path() / tmp_name;
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << '\n';
+    if (!out) throw InputError("cannot write camera file '" + p.string() + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) throw InputError("cannot write camera file '" + p.string() + "': " + ec.message());
+}
+
+// ---------------------------------------------------------------------------------------------
+// snapshots.h5
+
+namespace {
+
+hid_t as_hid(long long v) { return static_cast<hid_t>(v); }
+
+// Closes an HDF5 handle at scope exit.
+struct Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  ~Handle() {
+    if (id >= 0) close(id);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+};
+
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+  return 0;
+}
+
+std::string read_string_attr(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return {};
+  Handle a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  Handle t(H5Aget_type(a.id), H5Tclose);
+  if (a.id < 0 || t.id < 0 || H5Tget_class(t.id) != H5T_STRING) return {};
+  if (H5Tis_variable_str(t.id) > 0) {
+    Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mt.id, H5T_VARIABLE);
+    char* s = nullptr;
+    if (H5Aread(a.id, mt.id, &s) < 0 || s == nullptr) return {};
+    std::string out(s);
+    H5free_memory(s);
+    return out;
+  }
+  const std::size_t n = H5Tget_size(t.id);
+  std::string buf(n, '\0');
+  Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mt.id, n);
+  if (H5Aread(a.id, mt.id, buf.data()) < 0) return {};
+  buf.resize(std::strlen(buf.c_str()));
+  return buf;
+}
+
+std::vector<std::string> read_string_dataset(hid_t file, const char* name) {
+  std::vector<std::string> out;
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return out;
+  Handle d(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+  Handle t(H5Dget_type(d.id), H5Tclose);
+  Handle sp(H5Dget_space(d.id), H5Sclose);
+  if (d.id < 0 || t.id < 0 || H5Tget_class(t.id) != H5T_STRING || H5Sget_simple_extent_ndims(sp.id) != 1) return out;
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(sp.id, &n, nullptr);
+  if (H5Tis_variable_str(t.id) > 0) {
+    std::vector<char*> s(static_cast<std::size_t>(n), nullptr);
+    Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mt.id, H5T_VARIABLE);
+    if (H5Dread(d.id, mt.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) return out;
+    for (char* c : s) out.emplace_back(c ? c : "");
+    H5Dvlen_reclaim(mt.id, sp.id, H5P_DEFAULT, s.data());
+  } else {
+    const std::size_t len = H5Tget_size(t.id);
+    std::vector<char> buf(static_cast<std::size_t>(n) * len, '\0');
+    Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mt.id, len);
+    if (H5Dread(d.id, mt.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) return out;
+    for (hsize_t i = 0; i < n; ++i) {
+      const char* p = buf.data() + i * len;
+      out.emplace_back(p, strnlen(p, len));
+    }
+  }
+  return out;
+}
+
+// Reads a numeric dataset of shape (n) or (n, cols) into `out`, converted to T.
+template <class T>
+void read_numeric(hid_t group, const std::string& where, const char* name, hid_t mem_type, std::size_t cols,
+                  std::vector<T>& out, std::size_t& n) {
+  if (H5Lexists(group, name, H5P_DEFAULT) <= 0) throw InputError(where + ": dataset '" + name + "' is missing");
+  Handle d(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+  Handle sp(H5Dget_space(d.id), H5Sclose);
+  const int nd = H5Sget_simple_extent_ndims(sp.id);
+  hsize_t dims[2] = {0, 0};
+  if (nd < 1 || nd > 2) throw InputError(where + ": dataset '" + name + "' has rank " + std::to_string(nd));
+  H5Sget_simple_extent_dims(sp.id, dims, nullptr);
+  const std::size_t c = nd == 2 ? static_cast<std::size_t>(dims[1]) : 1;
+  if (c != cols) {
+    throw InputError(where + ": dataset '" + name + "' has " + std::to_string(c) + " columns, expected " +
+                     std::to_string(cols));
+  }
+  n = static_cast<std::size_t>(dims[0]);
+  out.resize(n * cols);
+  if (n > 0 && H5Dread(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+    throw InputError(where + ": cannot read dataset '" + name + "'");
+  }
+}
+
+}  // namespace
+
+SnapshotFile::SnapshotFile(const fs::path& p) : path_(p) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) throw InputError("snapshot file '" + p.string() + "' does not exist");
+  if (H5Fis_hdf5(p.string().c_str()) <= 0) throw InputError("'" + p.string() + "' is not an HDF5 file");
+  const hid_t f = H5Fopen(p.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw InputError("cannot open snapshot file '" + p.string() + "'");
+  file_ = static_cast<long long>(f);
+  const std::string format = read_string_attr(f, "format");
+  if (format != "demix-snapshots") {
+    H5Fclose(f);
+    throw InputError("'" + p.string() + "' is not a demix snapshot file (root attribute format = '" + format +
+                     "', expected 'demix-snapshots')");
+  }
+  species_ = read_string_dataset(f, "species_names");
+  if (H5Lexists(f, "frames", H5P_DEFAULT) > 0) {
+    Handle g(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose);
+    hsize_t idx = 0;
+    H5Literate(g.id, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_name, &frames_);
+  }
+  std::sort(frames_.begin(), frames_.end());
+  if (frames_.empty()) {
+    H5Fclose(f);
+    throw InputError("snapshot file '" + p.string() + "' holds no frame (group /frames is empty or missing)");
+  }
+}
+
+SnapshotFile::~SnapshotFile() {
+  if (file_ >= 0) H5Fclose(as_hid(file_));
+}
+
+Snapshot SnapshotFile::read(std::size_t i) const {
+  const std::string where = path_.string() + " frame " + frames_.at(i);
+  Handle g(H5Gopen2(as_hid(file_), ("frames/" + frames_[i]).c_str(), H5P_DEFAULT), H5Gclose);
+  if (g.id < 0) throw InputError(where + ": cannot open the frame group");
+  Snapshot s;
+  if (H5Aexists(g.id, "time") <= 0) throw InputError(where + ": attribute 'time' is missing");
+  {
+    Handle a(H5Aopen(g.id, "time", H5P_DEFAULT), H5Aclose);
+    if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &s.time) < 0) throw InputError(where + ": cannot read attribute 'time'");
+  }
+  std::size_t n_sp = 0, n_r = 0, n_x = 0, n_m = 0;
+  read_numeric(g.id, where, "species", H5T_NATIVE_INT, 1, s.species, n_sp);
+  read_numeric(g.id, where, "radius", H5T_NATIVE_DOUBLE, 1, s.radius, n_r);
+  std::vector<double> pos;
+  read_numeric(g.id, where, "position", H5T_NATIVE_DOUBLE, 3, pos, n_x);
+  if (H5Lexists(g.id, "motion", H5P_DEFAULT) > 0) read_numeric(g.id, where, "motion", H5T_NATIVE_INT, 1, s.motion, n_m);
+  if (n_r != n_sp || n_x != n_sp || (!s.motion.empty() && n_m != n_sp)) {
+    throw InputError(where + ": datasets species, radius, position (and motion) differ in length");
+  }
+  s.position.resize(n_sp);
+  for (std::size_t k = 0; k < n_sp; ++k) s.position[k] = {pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]};
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rendering
+
+double species_grey(const RenderOptions& o, int s, int n_species) {
+  if (s >= 0 && static_cast<std::size_t>(s) < o.grey.size()) return o.grey[static_cast<std::size_t>(s)];
+  if (n_species <= 1) return 0.85;
+  return 0.25 + 0.6 * s / (n_species - 1);
+}
+
+cv::Mat render_top_view(const Snapshot& snap, const RenderOptions& o, int n_species) {
+  const Camera& cam = o.camera;
+  check_camera(cam);
+  const bool colour = !o.colours.empty();
+  const int w = cam.width, h = cam.height;
+  cv::Mat height(h, w, CV_64F, cv::Scalar(-std::numeric_limits<double>::infinity()));
+  cv::Mat out = colour ? cv::Mat(h, w, CV_8UC3, cv::Scalar::all(std::clamp(o.background, 0.0, 1.0) * 255.0))
+                       : cv::Mat(h, w, CV_8UC1, cv::Scalar(std::clamp(o.background, 0.0, 1.0) * 255.0));
+  const int copies = o.sector_deg > 0 ? std::max(1, static_cast<int>(std::lround(360.0 / o.sector_deg))) : 1;
+  const double s = cam.px_per_mm;
+  for (std::size_t k = 0; k < snap.species.size(); ++k) {
+    if (o.hide_prescribed && !snap.motion.empty() && snap.motion[k] >= 0) continue;
+    const int sp = snap.species[k];
+    const double r_mm = snap.radius[k] * 1e3, r_px = r_mm * s;
+    const double z_mm = snap.position[k][2] * 1e3;
+    const double x0 = snap.position[k][0] * 1e3 - o.axis_x_mm, y0 = snap.position[k][1] * 1e3 - o.axis_y_mm;
+    const double level = species_grey(o, sp, n_species);
+    std::array<int, 3> bgr{0, 0, 0};
+    if (colour) {
+      bgr = sp >= 0 && static_cast<std::size_t>(sp) < o.colours.size() ? o.colours[static_cast<std::size_t>(sp)]
+                                                                         : std::array<int, 3>{255, 255, 255};
+    }
+    for (int c = 0; c < copies; ++c) {
+      const double a = c * o.sector_deg * std::numbers::pi / 180.0;
+      const double xm = std::cos(a) * x0 - std::sin(a) * y0, ym = std::sin(a) * x0 + std::cos(a) * y0;
+      const double px = cam.cx + xm * s, py = cam.cy - ym * s;  // image y points down
+      const int xa = std::max(0, static_cast<int>(std::ceil(px - r_px))), xb = std::min(w - 1, static_cast<int>(std::floor(px + r_px)));
+      const int ya = std::max(0, static_cast<int>(std::ceil(py - r_px))), yb = std::min(h - 1, static_cast<int>(std::floor(py + r_px)));
+      for (int y = ya; y <= yb; ++y) {
+        double* hrow = height.ptr<double>(y);
+        for (int x = xa; x <= xb; ++x) {
+          const double d2 = ((x - px) * (x - px) + (y - py) * (y - py)) / (r_px * r_px);
+          if (d2 > 1.0) continue;
+          const double nz = std::sqrt(1.0 - d2);
+          const double top = z_mm + r_mm * nz;
+          if (top <= hrow[x]) continue;
+          hrow[x] = top;
+          const double shade = o.shading ? o.ambient + (1.0 - o.ambient) * nz : 1.0;
+          if (colour) {
+            cv::Vec3b& v = out.at<cv::Vec3b>(y, x);
+            for (int ch = 0; ch < 3; ++ch) {
+              v[ch] = static_cast<unsigned char>(std::clamp(std::lround(bgr[static_cast<std::size_t>(ch)] * shade), 0L, 255L));
+            }
+          } else {
+            out.at<unsigned char>(y, x) = static_cast<unsigned char>(std::clamp(std::lround(level * shade * 255.0), 0L, 255L));
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOptions& o, int every) {
+  if (every < 1) throw InputError("--every must be >= 1, got " + std::to_string(every));
+  check_camera(o.camera);
+  const SnapshotFile file(run_dir / "snapshots.h5");
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (!fs::is_directory(out_dir, ec)) throw InputError("cannot create output folder '" + out_dir.string() + "'");
+  int n_species = static_cast<int>(file.species_names().size());
+  std::ofstream list_tmp;
+  const fs::path list = out_dir / "frames.txt", tmp = out_dir / ".frames.txt.partial";
+  list_tmp.open(tmp);
+  if (!list_tmp) throw InputError("cannot write '" + list.string() + "'");
+  list_tmp.precision(17);
+  list_tmp << "# demix image render: frame time_s\n";
+  int written = 0;
+  for (std::size_t i = 0; i < file.frame_names().size(); i += static_cast<std::size_t>(every)) {
+    const Snapshot s = file.read(i);
+    int ns = n_species;
+    for (int sp : s.species) ns = std::max(ns, sp + 1);
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", written);
+    write_image_atomic(out_dir / name, render_top_view(s, o, ns));
+    list_tmp << name << ' ' << s.time << '\n';
+    ++written;
+  }
+  list_tmp.close();
+  if (!list_tmp) throw InputError("cannot write '" + list.string() + "'");
+  fs::rename(tmp, list, ec);
+  if (ec) throw InputError("cannot write '" + list.string() + "': " + ec.message());
+  save_camera(out_dir / "camera.json", o.camera);
+  return written;
+}
+
+}  // namespace demix::imaging
