@@ -2,3 +2,14 @@
 demix_test(test_continuum_1d SOURCES test_model1d.cpp LABELS unit LIBS demix_continuum)
 demix_test(test_continuum_fit SOURCES test_fit.cpp LABELS unit LIBS demix_continuum)
 demix_test(test_continuum_2d SOURCES test_model2d.cpp LABELS unit LIBS demix_continuum)
+# The command reports bad input with the option, the value and what is allowed (exit code 2).
+add_test(NAME continuum_cli_bad_width
+  COMMAND demix continuum solve --width -1 --cells 10 --rho 1500 --sigma-k-exp 5 60 --q 0.01 --D 1e-5
+          --steady --out ${CMAKE_CURRENT_BINARY_DIR}/bad.csv)
+set_tests_properties(continuum_cli_bad_width PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "demix: error: --width -1: must be > 0")
+add_test(NAME continuum_cli_missing_t_end
+  COMMAND demix continuum solve --width 0.06 --cells 10 --rho 1500 --sigma-k-exp 5 60 --q 0.01 --D 1e-5
+          --out ${CMAKE_CURRENT_BINARY_DIR}/bad.csv)
+set_tests_properties(continuum_cli_missing_t_end PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "--t-end is required")
