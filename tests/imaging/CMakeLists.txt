@@ -4,3 +4,9 @@ target_include_directories(demix_imaging_test_support SYSTEM PRIVATE ${HDF5_INCL
 target_link_libraries(demix_imaging_test_support PUBLIC demix_imaging PRIVATE demix_options ${HDF5_C_LIBRARIES})
 
 demix_test(test_imaging_analysis SOURCES test_imaging_analysis.cpp LABELS unit LIBS demix_imaging_test_support)
+demix_test(test_imaging_render SOURCES test_imaging_render.cpp LABELS unit LIBS demix_imaging_test_support)
+# Runs the `demix` binary too (exit codes, JSON).
+demix_test(test_imaging_errors SOURCES test_imaging_errors.cpp LABELS unit
+  LIBS demix_imaging_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(test_imaging_errors PRIVATE DEMIX_BINARY="${PROJECT_BINARY_DIR}/demix")
+add_dependencies(test_imaging_errors demix)
