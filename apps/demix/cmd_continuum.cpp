@@ -2,6 +2,7 @@
 // model [7.1]-[7.3]), `fit` (least-squares q, D to a concentration map) and `solve2d` (the combined
 // 2-D model with [6.22] gravity segregation, configured by TOML).
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <iostream>
@@ -9,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "commands.hpp"
 #include "demix/continuum/csv.hpp"
@@ -34,16 +34,21 @@ struct ProfileOptions {
       throw InputError("give either --sigma-k-exp A B or --profile FILE, not both");
     if (!profile.empty()) return dc::StressProfile::read_csv(profile, rho_material);
     if (sigma_exp.size() != 2)
-      throw InputError("the kinetic stress is required: --sigma-k-exp A B (Pa, 1/m) or --profile FILE");
-    if (!(rho > 0.0)) throw InputError(fmt::format("--rho {}: the density must be > 0 (kg/m^3)", rho));
+      throw InputError(
+          "the kinetic stress is required: --sigma-k-exp A B (Pa, 1/m) or --profile FILE");
+    if (!(rho > 0.0))
+      throw InputError(fmt::format("--rho {}: the density must be > 0 (kg/m^3)", rho));
     return dc::StressProfile::exponential(sigma_exp[0], sigma_exp[1], rho);
   }
   void add(CLI::App* cmd) {
-    cmd->add_option("--sigma-k-exp", sigma_exp, "Analytic kinetic stress sigma^k_yy = A exp(B|y|): A (Pa) B (1/m)")
+    cmd->add_option("--sigma-k-exp", sigma_exp,
+                    "Analytic kinetic stress sigma^k_yy = A exp(B|y|): A (Pa) B (1/m)")
         ->expected(2);
     cmd->add_option("--rho", rho, "Constant bulk density for --sigma-k-exp, kg/m^3");
-    cmd->add_option("--profile", profile, "Profile CSV (columns bin_center, sigma_k_yy, rho or f_mix)");
-    cmd->add_option("--rho-material", rho_material, "Material density for f_mix, kg/m^3 (default 2520)");
+    cmd->add_option("--profile", profile,
+                    "Profile CSV (columns bin_center, sigma_k_yy, rho or f_mix)");
+    cmd->add_option("--rho-material", rho_material,
+                    "Material density for f_mix, kg/m^3 (default 2520)");
   }
 };
 
@@ -63,7 +68,8 @@ struct SolveOptions {
 
 int run_solve(const SolveOptions& o) {
   if (o.out.empty()) throw InputError("--out FILE is required");
-  if (!(o.phi0 >= 0.0 && o.phi0 <= 1.0)) throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", o.phi0));
+  if (!(o.phi0 >= 0.0 && o.phi0 <= 1.0))
+    throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", o.phi0));
   dc::Model1DParams p;
   p.width = o.width;
   p.cells = o.cells;
@@ -76,28 +82,33 @@ int run_solve(const SolveOptions& o) {
     const std::vector<double> phi = model.steady_state(o.phi0 * o.width);
     csv << "y,phi_l,phi_s\n";
     for (std::size_t j = 0; j < phi.size(); ++j)
-      csv << dc::format17(model.centres()[j]) << ',' << dc::format17(phi[j]) << ',' << dc::format17(1.0 - phi[j])
-          << '\n';
+      csv << dc::format17(model.centres()[j]) << ',' << dc::format17(phi[j]) << ','
+          << dc::format17(1.0 - phi[j]) << '\n';
     dc::write_file_atomically(o.out, csv.str());
     std::cout << fmt::format("steady state: {} cells, segregation index {:.6g}\n", phi.size(),
                              dc::segregation_index(phi));
     return 0;
   }
-  if (o.t_end == -1.0) throw InputError("--t-end is required (end time > 0, s) unless --steady is given");
+  if (o.t_end == -1.0)
+    throw InputError("--t-end is required (end time > 0, s) unless --steady is given");
   if (!(o.t_end > 0.0) || !std::isfinite(o.t_end))
     throw InputError(fmt::format("--t-end {}: the end time must be > 0 (s)", o.t_end));
   const double t_out = o.t_out > 0.0 ? o.t_out : o.t_end / 100.0;
   if (o.t_out < 0.0) throw InputError(fmt::format("--t-out {}: must be > 0 (s)", o.t_out));
   std::vector<double> times{0.0};
   const auto frames = static_cast<long>(std::floor(o.t_end / t_out * (1.0 + 1e-12)));
-  if (frames > 1000000) throw InputError(fmt::format("--t-out {}: gives {} frames; at most 1e6 allowed", t_out, frames));
-  for (long k = 1; k <= frames; ++k) times.push_back(std::min(o.t_end, static_cast<double>(k) * t_out));
+  if (frames > 1000000)
+    throw InputError(
+        fmt::format("--t-out {}: gives {} frames; at most 1e6 allowed", t_out, frames));
+  for (long k = 1; k <= frames; ++k)
+    times.push_back(std::min(o.t_end, static_cast<double>(k) * t_out));
   if (times.back() < o.t_end * (1.0 - 1e-12)) times.push_back(o.t_end);
   dc::IntegratorOptions opt;
   opt.scheme = parse_scheme(o.scheme);
   opt.dt_max = o.dt > 0.0 ? o.dt : t_out / 10.0;
   if (o.dt < 0.0) throw InputError(fmt::format("--dt {}: must be > 0 (s)", o.dt));
-  const dc::Solution1D s = dc::solve(model, std::vector<double>(model.centres().size(), o.phi0), times, opt);
+  const dc::Solution1D s =
+      dc::solve(model, std::vector<double>(model.centres().size(), o.phi0), times, opt);
   dc::ConcentrationMap m;
   m.times = s.times;
   m.y = model.centres();
@@ -111,10 +122,12 @@ int run_solve(const SolveOptions& o) {
           << dc::format17(dc::total_mass(model.system(), s.phi[k])) << '\n';
     dc::write_file_atomically(o.index, idx.str());
   }
-  const double m0 = dc::total_mass(model.system(), s.phi.front()), m1 = dc::total_mass(model.system(), s.phi.back());
-  std::cout << fmt::format("{} frames to t = {} s; segregation index {:.6g} -> {:.6g}; relative mass change {:.3g}\n",
-                           s.times.size(), o.t_end, dc::segregation_index(s.phi.front()),
-                           dc::segregation_index(s.phi.back()), (m1 - m0) / m0);
+  const double m0 = dc::total_mass(model.system(), s.phi.front()),
+               m1 = dc::total_mass(model.system(), s.phi.back());
+  std::cout << fmt::format(
+      "{} frames to t = {} s; segregation index {:.6g} -> {:.6g}; relative mass change {:.3g}\n",
+      s.times.size(), o.t_end, dc::segregation_index(s.phi.front()),
+      dc::segregation_index(s.phi.back()), (m1 - m0) / m0);
   return 0;
 }
 
@@ -125,7 +138,9 @@ struct FitOptions {
   bool fit_b = false;
 };
 
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 int run_fit(const FitOptions& o) {
   const dc::ConcentrationMap map = dc::read_map(o.map);
@@ -183,7 +198,9 @@ T need(const toml::table& t, const std::string& file, const std::string& key) {
   } else {
     if (const auto v = node.value<std::string>()) return *v;
   }
-  const char* want = std::is_same_v<T, double> ? "a number" : std::is_same_v<T, int> ? "an integer" : "a string";
+  const char* want = std::is_same_v<T, double> ? "a number"
+                     : std::is_same_v<T, int>  ? "an integer"
+                                               : "a string";
   throw InputError(fmt::format("{}: key '{}' must be {}", file, key, want));
 }
 
@@ -192,10 +209,12 @@ T get(const toml::table& t, const std::string& file, const std::string& key, T f
   return t.at_path(key) ? need<T>(t, file, key) : fallback;
 }
 
-std::pair<double, double> need_range(const toml::table& t, const std::string& file, const std::string& key) {
+std::pair<double, double> need_range(const toml::table& t, const std::string& file,
+                                     const std::string& key) {
   const toml::array* a = t.at_path(key).as_array();
   if (a == nullptr || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>())
-    throw InputError(fmt::format("{}: key '{}' must be an array of two numbers [min, max]", file, key));
+    throw InputError(
+        fmt::format("{}: key '{}' must be an array of two numbers [min, max]", file, key));
   return {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
 }
 
@@ -220,7 +239,8 @@ int run_solve2d(const Solve2dOptions& o) {
   } else if (geom == "axisymmetric") {
     g.geometry = dc::Geometry::axisymmetric;
   } else {
-    throw InputError(fmt::format("{}: grid.geometry = '{}'; allowed: planar (y-z), axisymmetric (r-z)", f, geom));
+    throw InputError(fmt::format(
+        "{}: grid.geometry = '{}'; allowed: planar (y-z), axisymmetric (r-z)", f, geom));
   }
   std::tie(g.x_min, g.x_max) = need_range(t, f, "grid.x");
   std::tie(g.z_min, g.z_max) = need_range(t, f, "grid.z");
@@ -231,8 +251,9 @@ int run_solve2d(const Solve2dOptions& o) {
   p.diffusivity = need<double>(t, f, "model.D");
   if (t.at_path("gravity")) {
     const double deg = get<double>(t, f, "gravity.incline_deg", 0.0);
-    p.gravity_speed = dc::gray_thornton_speed(get<double>(t, f, "gravity.g", 9.81), deg * std::numbers::pi / 180.0,
-                                              need<double>(t, f, "gravity.c_D"));
+    p.gravity_speed =
+        dc::gray_thornton_speed(get<double>(t, f, "gravity.g", 9.81),
+                                deg * std::numbers::pi / 180.0, need<double>(t, f, "gravity.c_D"));
   }
   dc::Fields2D fields;
   const double rho_material = get<double>(t, f, "fields.rho_material", 2520.0);
@@ -254,9 +275,11 @@ int run_solve2d(const Solve2dOptions& o) {
   }
   const dc::Model2D model(g, fields, p);
   const double t_end = need<double>(t, f, "time.t_end");
-  if (!(t_end > 0.0)) throw InputError(fmt::format("{}: time.t_end = {}; must be > 0 (s)", f, t_end));
+  if (!(t_end > 0.0))
+    throw InputError(fmt::format("{}: time.t_end = {}; must be > 0 (s)", f, t_end));
   const double t_out = get<double>(t, f, "time.t_out", t_end / 100.0);
-  if (!(t_out > 0.0)) throw InputError(fmt::format("{}: time.t_out = {}; must be > 0 (s)", f, t_out));
+  if (!(t_out > 0.0))
+    throw InputError(fmt::format("{}: time.t_out = {}; must be > 0 (s)", f, t_out));
   dc::IntegratorOptions opt;
   opt.scheme = parse_scheme(get<std::string>(t, f, "time.scheme", "bdf2"));
   opt.dt_max = get<double>(t, f, "time.dt", t_out / 10.0);
@@ -270,9 +293,10 @@ int run_solve2d(const Solve2dOptions& o) {
     for (int k = 0; k < g.nz; ++k)
       for (int i = 0; i < g.nx; ++i) {
         const double v = integ.phi()[model.index(i, k)];
-        csv << dc::format17(integ.time()) << ',' << dc::format17(model.x_centres()[static_cast<std::size_t>(i)]) << ','
-            << dc::format17(model.z_centres()[static_cast<std::size_t>(k)]) << ',' << dc::format17(v) << ','
-            << dc::format17(1.0 - v) << '\n';
+        csv << dc::format17(integ.time()) << ','
+            << dc::format17(model.x_centres()[static_cast<std::size_t>(i)]) << ','
+            << dc::format17(model.z_centres()[static_cast<std::size_t>(k)]) << ','
+            << dc::format17(v) << ',' << dc::format17(1.0 - v) << '\n';
       }
   };
   const double m0 = dc::total_mass(model.system(), integ.phi());
@@ -287,8 +311,8 @@ int run_solve2d(const Solve2dOptions& o) {
     frame();
   }
   dc::write_file_atomically(out, csv.str());
-  std::cout << fmt::format("2-D {} x {} to t = {} s; relative mass change {:.3g}\n", g.nx, g.nz, t_end,
-                           (dc::total_mass(model.system(), integ.phi()) - m0) / m0);
+  std::cout << fmt::format("2-D {} x {} to t = {} s; relative mass change {:.3g}\n", g.nx, g.nz,
+                           t_end, (dc::total_mass(model.system(), integ.phi()) - m0) / m0);
   return 0;
 }
 
@@ -305,15 +329,18 @@ void add_continuum_command(CLI::App& app, Action& action) {
   so->prof.add(solve);
   solve->add_option("--q", so->q, "Segregation coefficient q = B/c_D, s")->required();
   solve->add_option("--D", so->d, "Diffusivity D = d/c_D, m^2/s")->required();
-  solve->add_option("--drift", so->drift, "Extra constant segregation speed toward +y, m/s (Gray-Thornton [6.22])");
+  solve->add_option("--drift", so->drift,
+                    "Extra constant segregation speed toward +y, m/s (Gray-Thornton [6.22])");
   solve->add_option("--phi0", so->phi0, "Uniform initial phi_l (default 0.5 [7.2])");
   solve->add_option("--t-end", so->t_end, "End time, s");
   solve->add_option("--t-out", so->t_out, "Output interval, s (default t_end/100)");
   solve->add_option("--dt", so->dt, "Largest time step, s (default t_out/10)");
   solve->add_option("--scheme", so->scheme, "bdf2 (default) or euler");
   solve->add_flag("--steady", so->steady, "Compute the steady no-flux profile directly");
-  solve->add_option("--out", so->out, "Output CSV (t, y, phi_l, phi_s; with --steady: y, phi_l, phi_s)");
-  solve->add_option("--index", so->index, "Also write the segregation index CSV (t, sigma_bar, mass)");
+  solve->add_option("--out", so->out,
+                    "Output CSV (t, y, phi_l, phi_s; with --steady: y, phi_l, phi_s)");
+  solve->add_option("--index", so->index,
+                    "Also write the segregation index CSV (t, sigma_bar, mass)");
   solve->callback([so, &action] { action = [so] { return run_solve(*so); }; });
 
   auto fo = std::make_shared<FitOptions>();
@@ -330,8 +357,11 @@ void add_continuum_command(CLI::App& app, Action& action) {
   fit->callback([fo, &action] { action = [fo] { return run_fit(*fo); }; });
 
   auto o2 = std::make_shared<Solve2dOptions>();
-  CLI::App* s2 = top->add_subcommand("solve2d", "Solve the combined 2-D model (TOML configuration)");
-  s2->add_option("--config", o2->config, "TOML file: [grid] [model] [gravity] [fields] [time] [output]")->required();
+  CLI::App* s2 =
+      top->add_subcommand("solve2d", "Solve the combined 2-D model (TOML configuration)");
+  s2->add_option("--config", o2->config,
+                 "TOML file: [grid] [model] [gravity] [fields] [time] [output]")
+      ->required();
   s2->add_option("--out", o2->out, "Output CSV (t, x, z, phi_l, phi_s); overrides output.file");
   s2->callback([o2, &action] { action = [o2] { return run_solve2d(*o2); }; });
 }

@@ -30,8 +30,8 @@ struct Normal {
   }
 };
 
-dc::ConcentrationMap synthetic(double q, double d, double noise, std::uint64_t seed, int cells, int frames,
-                               double t_end) {
+dc::ConcentrationMap synthetic(double q, double d, double noise, std::uint64_t seed, int cells,
+                               int frames, double t_end) {
   dc::ConcentrationMap grid;
   for (int k = 0; k < frames; ++k) grid.times.push_back(t_end * k / (frames - 1));
   const double h = kWidth / cells;
@@ -55,7 +55,8 @@ TEST(ContinuumFit, RecoversQAndDWithinReportedUncertainty) {
   int inside_2se = 0;
   const int seeds = 4;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const dc::ConcentrationMap data = synthetic(q_true, d_true, noise, static_cast<std::uint64_t>(seed), 30, 16, 6.0);
+    const dc::ConcentrationMap data =
+        synthetic(q_true, d_true, noise, static_cast<std::uint64_t>(seed), 30, 16, 6.0);
     dc::FitSetup setup;
     setup.profile = dc::StressProfile::exponential(kA, kB, kRho);
     setup.q0 = 0.5 * q_true;  // start a factor 2 away in both
@@ -64,8 +65,9 @@ TEST(ContinuumFit, RecoversQAndDWithinReportedUncertainty) {
     ASSERT_TRUE(r.converged);
     ASSERT_EQ(r.names[0], "q");
     const double q = r.values[0], d = r.values[1], sq = r.std_errors[0], sd = r.std_errors[1];
-    std::printf("seed %d: q = %.5e ± %.2e (truth %.3e), D = %.5e ± %.2e (truth %.1e), s = %.4f, %d evals\n", seed,
-                q, sq, q_true, d, sd, d_true, r.residual_std, r.evaluations);
+    std::printf(
+        "seed %d: q = %.5e ± %.2e (truth %.3e), D = %.5e ± %.2e (truth %.1e), s = %.4f, %d evals\n",
+        seed, q, sq, q_true, d, sd, d_true, r.residual_std, r.evaluations);
     // Within 3 standard errors (a 99.7 % interval) each time, and the errors are informative.
     EXPECT_LT(std::abs(q - q_true), 3.0 * sq);
     EXPECT_LT(std::abs(d - d_true), 3.0 * sd);
@@ -82,7 +84,8 @@ TEST(ContinuumFit, RecoversQAndDWithinReportedUncertainty) {
 
 TEST(ContinuumFit, ReadsTheSolverMapFormatBack) {
   const dc::ConcentrationMap m = synthetic(4.5e-3, 1e-5, 0.0, 1, 8, 3, 2.0);
-  const std::string path = (std::filesystem::temp_directory_path() / "demix_continuum_map_test.csv").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "demix_continuum_map_test.csv").string();
   dc::write_file_atomically(path, dc::map_csv(m));
   const dc::ConcentrationMap back = dc::read_map(path);
   std::filesystem::remove(path);

@@ -1,6 +1,7 @@
 #pragma once
 // Small CSV reader/writer for the continuum module: header row of column names, comma-separated
-// numbers, '#' comment lines and blank lines ignored. Errors name the file, the line and the column.
+// numbers, '#' comment lines and blank lines ignored. Errors name the file, the line and the
+// column.
 #include <map>
 #include <string>
 #include <vector>

@@ -33,24 +33,28 @@ std::vector<double> distinct(std::vector<double> v) {
 }
 
 std::size_t index_of(const std::vector<double>& sorted, double x) {
-  return static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), x) - sorted.begin());
+  return static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), x) -
+                                  sorted.begin());
 }
 
 /// Width of the uniform grid whose cell centres are `y` (symmetric about 0); checks the grid.
 double grid_width(const std::vector<double>& y, double width, const std::string& what) {
   const std::size_t n = y.size();
-  if (n < 2) throw InputError(fmt::format("{}: need at least 2 distinct y values, got {}", what, n));
+  if (n < 2)
+    throw InputError(fmt::format("{}: need at least 2 distinct y values, got {}", what, n));
   const double h = (y.back() - y.front()) / static_cast<double>(n - 1);
   for (std::size_t j = 1; j < n; ++j)
     if (std::abs(y[j] - y[j - 1] - h) > 1e-6 * h)
-      throw InputError(fmt::format("{}: y values are not uniformly spaced (y = {} after {}, spacing {})", what,
-                                   y[j], y[j - 1], h));
+      throw InputError(
+          fmt::format("{}: y values are not uniformly spaced (y = {} after {}, spacing {})", what,
+                      y[j], y[j - 1], h));
   if (std::abs(y.front() + y.back()) > 1e-6 * h)
-    throw InputError(fmt::format("{}: cell centres from {} to {} are not symmetric about y = 0", what, y.front(),
-                                 y.back()));
+    throw InputError(fmt::format("{}: cell centres from {} to {} are not symmetric about y = 0",
+                                 what, y.front(), y.back()));
   const double w = h * static_cast<double>(n);
   if (width > 0.0 && std::abs(width - w) > 1e-6 * w)
-    throw InputError(fmt::format("--width {}: the map's {} cell centres imply W = {}", width, n, w));
+    throw InputError(
+        fmt::format("--width {}: the map's {} cell centres imply W = {}", width, n, w));
   return w;
 }
 
@@ -80,7 +84,8 @@ struct Residuals {
 
   void residual(double q, double d, double b, Eigen::VectorXd& f) const {
     ++evaluations;
-    const ConcentrationMap m = model_map(*map, profile_for(b), width, phi0, q, d, setup->integrator);
+    const ConcentrationMap m =
+        model_map(*map, profile_for(b), width, phi0, q, d, setup->integrator);
     Eigen::Index i = 0;
     for (std::size_t k = 0; k < map->times.size(); ++k)
       for (std::size_t j = 0; j < map->y.size(); ++j) f[i++] = m.phi[k][j] - map->phi[k][j];
@@ -125,18 +130,23 @@ ConcentrationMap read_map(const std::string& path) {
   m.times = distinct(tc);
   m.y = distinct(yc);
   if (t.rows() != m.times.size() * m.y.size())
-    throw InputError(fmt::format("map '{}': {} rows, but {} distinct times × {} distinct y need {}", path, t.rows(),
-                                 m.times.size(), m.y.size(), m.times.size() * m.y.size()));
-  m.phi.assign(m.times.size(), std::vector<double>(m.y.size(), std::numeric_limits<double>::quiet_NaN()));
+    throw InputError(fmt::format("map '{}': {} rows, but {} distinct times × {} distinct y need {}",
+                                 path, t.rows(), m.times.size(), m.y.size(),
+                                 m.times.size() * m.y.size()));
+  m.phi.assign(m.times.size(),
+               std::vector<double>(m.y.size(), std::numeric_limits<double>::quiet_NaN()));
   for (std::size_t r = 0; r < t.rows(); ++r) {
     if (!(pc[r] >= 0.0 && pc[r] <= 1.0))
-      throw InputError(fmt::format("{}:{}: phi_l = {}; allowed: 0 <= phi_l <= 1", path, t.line_of(r), pc[r]));
+      throw InputError(
+          fmt::format("{}:{}: phi_l = {}; allowed: 0 <= phi_l <= 1", path, t.line_of(r), pc[r]));
     double& cell = m.phi[index_of(m.times, tc[r])][index_of(m.y, yc[r])];
     if (!std::isnan(cell))
-      throw InputError(fmt::format("{}:{}: (t = {}, y = {}) appears twice", path, t.line_of(r), tc[r], yc[r]));
+      throw InputError(
+          fmt::format("{}:{}: (t = {}, y = {}) appears twice", path, t.line_of(r), tc[r], yc[r]));
     cell = pc[r];
   }
-  if (m.times.front() < 0.0) throw InputError(fmt::format("map '{}': time {} < 0", path, m.times.front()));
+  if (m.times.front() < 0.0)
+    throw InputError(fmt::format("map '{}': time {} < 0", path, m.times.front()));
   return m;
 }
 
@@ -145,8 +155,8 @@ std::string map_csv(const ConcentrationMap& map) {
   out << "t,y,phi_l,phi_s\n";
   for (std::size_t k = 0; k < map.times.size(); ++k)
     for (std::size_t j = 0; j < map.y.size(); ++j)
-      out << format17(map.times[k]) << ',' << format17(map.y[j]) << ',' << format17(map.phi[k][j]) << ','
-          << format17(1.0 - map.phi[k][j]) << '\n';
+      out << format17(map.times[k]) << ',' << format17(map.y[j]) << ',' << format17(map.phi[k][j])
+          << ',' << format17(1.0 - map.phi[k][j]) << '\n';
   return out.str();
 }
 
@@ -155,13 +165,14 @@ std::string residual_csv(const ConcentrationMap& data, const ConcentrationMap& m
   out << "t,y,phi_l_data,phi_l_model,residual\n";
   for (std::size_t k = 0; k < data.times.size(); ++k)
     for (std::size_t j = 0; j < data.y.size(); ++j)
-      out << format17(data.times[k]) << ',' << format17(data.y[j]) << ',' << format17(data.phi[k][j]) << ','
-          << format17(model.phi[k][j]) << ',' << format17(data.phi[k][j] - model.phi[k][j]) << '\n';
+      out << format17(data.times[k]) << ',' << format17(data.y[j]) << ','
+          << format17(data.phi[k][j]) << ',' << format17(model.phi[k][j]) << ','
+          << format17(data.phi[k][j] - model.phi[k][j]) << '\n';
   return out.str();
 }
 
-ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width, double phi0,
-                           double q, double d, const IntegratorOptions& opt) {
+ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
+                           double phi0, double q, double d, const IntegratorOptions& opt) {
   Model1DParams p;
   p.width = width;
   p.cells = static_cast<int>(grid.y.size());
@@ -177,13 +188,15 @@ ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& pr
 }
 
 FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
-  if (!(setup.d0 > 0.0)) throw InputError(fmt::format("--D0 {}: the starting D must be > 0 (m^2/s)", setup.d0));
+  if (!(setup.d0 > 0.0))
+    throw InputError(fmt::format("--D0 {}: the starting D must be > 0 (m^2/s)", setup.d0));
   if (setup.fit_b && !setup.profile.analytic())
     throw InputError("--fit-B needs the analytic profile --sigma-k-exp A B, not a profile table");
   FitResult r;
   r.width = grid_width(map.y, setup.width, "fit map");
   if (setup.phi0 >= 0.0) {
-    if (!(setup.phi0 <= 1.0)) throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", setup.phi0));
+    if (!(setup.phi0 <= 1.0))
+      throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", setup.phi0));
     r.phi0 = setup.phi0;
   } else {
     double s = 0;
@@ -194,8 +207,10 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   IntegratorOptions opt = setup.integrator;
   if (!(opt.dt_max > 0.0)) {
     // Default step: 1/20 of the smallest frame interval (BDF2, second order in time).
-    double gap = map.times.front() > 0.0 ? map.times.front() : std::numeric_limits<double>::infinity();
-    for (std::size_t k = 1; k < map.times.size(); ++k) gap = std::min(gap, map.times[k] - map.times[k - 1]);
+    double gap =
+        map.times.front() > 0.0 ? map.times.front() : std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < map.times.size(); ++k)
+      gap = std::min(gap, map.times[k] - map.times[k - 1]);
     opt.dt_max = std::isfinite(gap) ? gap / 20.0 : 1.0;
   }
   FitSetup s = setup;
@@ -203,7 +218,8 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   Residuals f{&map, &s, r.width, r.phi0};
   const int p = f.inputs();
   const int m = f.values();
-  if (m <= p) throw InputError(fmt::format("fit map: {} points cannot determine {} parameters", m, p));
+  if (m <= p)
+    throw InputError(fmt::format("fit map: {} points cannot determine {} parameters", m, p));
   Eigen::VectorXd x(p);
   x[0] = setup.q0 / f.q_scale();
   x[1] = std::log(setup.d0);
@@ -241,13 +257,15 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   r.residual_std = std::sqrt(r.rss / r.dof);
   const Eigen::MatrixXd jtj = jac.transpose() * jac;
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
-  r.covariance.assign(static_cast<std::size_t>(p), std::vector<double>(static_cast<std::size_t>(p),
-                                                                        std::numeric_limits<double>::quiet_NaN()));
+  r.covariance.assign(
+      static_cast<std::size_t>(p),
+      std::vector<double>(static_cast<std::size_t>(p), std::numeric_limits<double>::quiet_NaN()));
   r.std_errors.assign(static_cast<std::size_t>(p), std::numeric_limits<double>::quiet_NaN());
   if (lu.isInvertible()) {
     const Eigen::MatrixXd cov = lu.inverse() * (r.rss / r.dof);
     for (int i = 0; i < p; ++i) {
-      for (int j = 0; j < p; ++j) r.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = cov(i, j);
+      for (int j = 0; j < p; ++j)
+        r.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = cov(i, j);
       r.std_errors[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, cov(i, i)));
     }
   }
@@ -255,7 +273,8 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   r.model = model_map(map, f.profile_for(b), r.width, r.phi0, q, d, opt);
   r.residual = map;
   for (std::size_t k = 0; k < map.times.size(); ++k)
-    for (std::size_t j = 0; j < map.y.size(); ++j) r.residual.phi[k][j] = map.phi[k][j] - r.model.phi[k][j];
+    for (std::size_t j = 0; j < map.y.size(); ++j)
+      r.residual.phi[k][j] = map.phi[k][j] - r.model.phi[k][j];
   return r;
 }
 

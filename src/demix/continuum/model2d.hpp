@@ -29,9 +29,9 @@ struct Grid2D {
 /// makes the discrete flow exactly divergence-free: u_x = ∂ψ/∂z, u_z = −∂ψ/∂x (planar) and the
 /// Stokes form r u_r = ∂ψ/∂z, r u_z = −∂ψ/∂r (axisymmetric).
 struct Fields2D {
-  std::vector<double> sigma_k;  ///< kinetic stress σ^k (Pa)
-  std::vector<double> rho;      ///< bulk density ρ = ρ_m f (kg/m³)
-  std::vector<double> ux, uz;   ///< mean velocity (m/s); empty: no cell velocity
+  std::vector<double> sigma_k;         ///< kinetic stress σ^k (Pa)
+  std::vector<double> rho;             ///< bulk density ρ = ρ_m f (kg/m³)
+  std::vector<double> ux, uz;          ///< mean velocity (m/s); empty: no cell velocity
   std::vector<double> streamfunction;  ///< corner values, index k·(nx+1) + i; takes precedence
 };
 
@@ -51,7 +51,9 @@ class Model2D {
   [[nodiscard]] const Grid2D& grid() const { return grid_; }
   [[nodiscard]] const std::vector<double>& x_centres() const { return xc_; }
   [[nodiscard]] const std::vector<double>& z_centres() const { return zc_; }
-  [[nodiscard]] std::size_t index(int i, int k) const { return static_cast<std::size_t>(k * grid_.nx + i); }
+  [[nodiscard]] std::size_t index(int i, int k) const {
+    return static_cast<std::size_t>(k * grid_.nx + i);
+  }
 
  private:
   Grid2D grid_;
