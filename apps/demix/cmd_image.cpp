@@ -13,6 +13,7 @@
 #include "demix/imaging/analysis.hpp"
 #include "demix/imaging/frames.hpp"
 #include "demix/imaging/render.hpp"
+#include "demix/imaging/synthetic.hpp"
 
 namespace demix::app {
 
@@ -239,6 +240,24 @@ int run_render(const RenderCmdOptions& o) {
   return 0;
 }
 
+struct SynthOptions {
+  std::string out_dir;
+  SyntheticCell cell;
+  int frames = 45;
+  double fps = 1.0;
+  unsigned seed = 1;
+  std::vector<int> overexposed, occluded;
+};
+
+int run_synth(const SynthOptions& o) {
+  const std::vector<double> w = write_sequence(o.cell, o.out_dir, o.frames, o.fps, o.seed, o.overexposed, o.occluded);
+  std::cout << "wrote " << w.size() << " frames to " << o.out_dir << ": rim centre (" << o.cell.cx << ", " << o.cell.cy
+            << ") px, radius " << o.cell.rim_px << " px = R_o " << o.cell.r_outer_mm << " mm ("
+            << o.cell.px_per_mm() << " px/mm); law A0 " << o.cell.A0 << ", t0 " << o.cell.t0 << " s, td "
+            << o.cell.td << " s; band centre " << o.cell.band_center_mm << " mm\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_image_command(CLI::App& app, Action& action) {
@@ -265,6 +284,22 @@ void add_image_command(CLI::App& app, Action& action) {
   an->add_option("--out", a->out_dir, "Write spacetime.csv/.png, widths.csv, result.json, camera.json here");
   an->add_flag("--json", a->json, "Print JSON");
   an->callback([a, &action] { action = [a] { return run_analyze(*a); }; });
+
+  auto sy = std::make_shared<SynthOptions>();
+  CLI::App* sn = img->add_subcommand("synth", "Write a synthetic top-view sequence with a known purging law");
+  sn->add_option("--out", sy->out_dir, "Output folder for frame_NNN.png")->required();
+  sn->add_option("--frames", sy->frames, "Number of frames (default 45)");
+  sn->add_option("--fps", sy->fps, "Frame rate (default 1)");
+  sn->add_option("--seed", sy->seed, "Random seed (default 1)");
+  sn->add_option("--A0", sy->cell.A0, "Plateau width over R_o (default 0.12)");
+  sn->add_option("--t0", sy->cell.t0, "Growth time, s (default 9)");
+  sn->add_option("--td", sy->cell.td, "Delay, s (default 6)");
+  sn->add_option("--band-center", sy->cell.band_center_mm, "Band centre, mm (default 115.6)");
+  sn->add_option("--noise", sy->cell.noise, "Pixel noise, grey levels (default 0.03)");
+  sn->add_option("--wobble", sy->cell.wobble_mm, "Random per-frame change of the width, mm (default 0.3)");
+  sn->add_option("--overexposed", sy->overexposed, "Indices of frames to overexpose")->delimiter(',');
+  sn->add_option("--occluded", sy->occluded, "Indices of frames with an object over the band")->delimiter(',');
+  sn->callback([sy, &action] { action = [sy] { return run_synth(*sy); }; });
 
   auto r = std::make_shared<RenderCmdOptions>();
   CLI::App* re = img->add_subcommand("render", "Top views of RUN_DIR/snapshots.h5 as PNG frames");

@@ -14,7 +14,7 @@
 #include "support.hpp"
 
 using namespace demix::imaging;
-using demix::imaging::imgtest::SyntheticCell;
+using demix::imaging::SyntheticCell;
 using demix::imaging::imgtest::TempDir;
 
 namespace {
@@ -127,7 +127,7 @@ TEST(RimDetection, BlankImageIsAnInputError) {
 TEST(PurgingAnalysis, RecoversLawUnderUnevenLightingAndNoise) {
   TempDir dir("law");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir.path(), 45, 1.0, 11);
+  write_sequence(c, dir.path(), 45, 1.0, 11);
   const AnalysisResult r = analyze_sequence(list_frames(dir.path(), 1.0), options_for(c, true));
   const PurgingFit& f = r.fit;
   std::cout << "fit: A0 " << f.A0 << " ± " << f.A0_err << " (true " << c.A0 << "), t0 " << f.t0 << " ± " << f.t0_err
@@ -160,7 +160,7 @@ TEST(PurgingAnalysis, RecoversLawUnderUnevenLightingAndNoise) {
 TEST(PurgingAnalysis, SkipsAndReportsBadFrames) {
   TempDir dir("bad");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir.path(), 45, 1.0, 12, {2, 30}, {17});
+  write_sequence(c, dir.path(), 45, 1.0, 12, {2, 30}, {17});
   const AnalysisResult r = analyze_sequence(list_frames(dir.path(), 1.0), options_for(c, true));
   for (const std::string& s : r.skipped) std::cout << "skipped " << s << "\n";
   ASSERT_EQ(r.skipped.size(), 3u);
@@ -175,7 +175,7 @@ TEST(PurgingAnalysis, SkipsAndReportsBadFrames) {
 TEST(PurgingAnalysis, CalibrationFromTheRimGivesTheSameFit) {
   TempDir dir("rim");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir.path(), 45, 1.0, 13);
+  write_sequence(c, dir.path(), 45, 1.0, 13);
   const AnalysisResult r = analyze_sequence(list_frames(dir.path(), 1.0), options_for(c, false));
   ASSERT_TRUE(r.calibration.from_rim);
   std::cout << "rim calibration: centre (" << r.calibration.cx << ", " << r.calibration.cy << ") px, "
@@ -192,7 +192,7 @@ TEST(PurgingAnalysis, FrameTimesFromAListFile) {
   // Irregular times from a list: frames taken every 1.5 s, the law in seconds.
   TempDir dir("list");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir.path(), 36, 1.0 / 1.5, 14);
+  write_sequence(c, dir.path(), 36, 1.0 / 1.5, 14);
   {
     std::ofstream list(dir / "frames.txt");
     list << "# name time\n";

@@ -19,7 +19,7 @@
 #include "support.hpp"
 
 using namespace demix::imaging;
-using demix::imaging::imgtest::SyntheticCell;
+using demix::imaging::SyntheticCell;
 using demix::imaging::imgtest::TempDir;
 namespace fs = std::filesystem;
 
@@ -86,7 +86,7 @@ TEST(ImagingInput, EmptyFolder) {
 TEST(ImagingInput, UnreadableFrame) {
   TempDir dir("corrupt");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir.path(), 6, 1.0, 1);
+  write_sequence(c, dir.path(), 6, 1.0, 1);
   std::ofstream(dir / "frame_003.png", std::ios::trunc) << "\x89PNG truncated";
   const std::string m = input_error_message([&] { analyze_sequence(list_frames(dir.path(), 1.0), calibrated(c)); });
   EXPECT_NE(m.find("frame_003.png"), std::string::npos) << m;
@@ -96,7 +96,7 @@ TEST(ImagingInput, UnreadableFrame) {
 TEST(ImagingInput, MixedSizeFrames) {
   TempDir dir("mixed");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir.path(), 8, 1.0, 2);
+  write_sequence(c, dir.path(), 8, 1.0, 2);
   write_png(dir / "frame_006.png", 320, 400);
   const std::string m = input_error_message([&] { analyze_sequence(list_frames(dir.path(), 1.0), calibrated(c)); });
   EXPECT_NE(m.find("frame_006.png"), std::string::npos) << m;
@@ -108,7 +108,7 @@ TEST(ImagingInput, MixedSizeFrames) {
 TEST(ImagingInput, AnnulusOutsideTheImageOrEmpty) {
   TempDir dir("annulus");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir.path(), 5, 1.0, 3);
+  write_sequence(c, dir.path(), 5, 1.0, 3);
   const auto frames = list_frames(dir.path(), 1.0);
   AnalysisOptions o = calibrated(c);
   o.center_x = 100.0;  // r_out = 135 mm = 168 px reaches x = −68
@@ -139,11 +139,11 @@ TEST(ImagingCommand, BadInputExitsWithCode2) {
   TempDir dir("cli-bad");
   const SyntheticCell c;
   fs::create_directories(dir / "empty");
-  imgtest::write_sequence(c, dir / "corrupt", 5, 1.0, 4);
+  write_sequence(c, dir / "corrupt", 5, 1.0, 4);
   std::ofstream(dir / "corrupt" / "frame_002.png", std::ios::trunc) << "garbage";
-  imgtest::write_sequence(c, dir / "mixed", 5, 1.0, 5);
+  write_sequence(c, dir / "mixed", 5, 1.0, 5);
   write_png(dir / "mixed" / "frame_004.png", 400, 300);
-  imgtest::write_sequence(c, dir / "good", 5, 1.0, 6);
+  write_sequence(c, dir / "good", 5, 1.0, 6);
   const std::string cal = " --fps 1 --center 203.4 196.7 --px-per-mm " + std::to_string(c.px_per_mm()) +
                           " --r-in 95 --r-out 135 --r-outer 145 --json";
   struct Case {
@@ -171,7 +171,7 @@ TEST(ImagingCommand, BadInputExitsWithCode2) {
 TEST(ImagingCommand, AnalyzeJsonRecoversTheLaw) {
   TempDir dir("cli-ok");
   const SyntheticCell c;
-  imgtest::write_sequence(c, dir / "frames", 45, 1.0, 31, {20});
+  write_sequence(c, dir / "frames", 45, 1.0, 31, {20});
   // Calibration from the rim: no --center / --px-per-mm.
   const CommandRun r = run_demix("image analyze --frames '" + (dir / "frames").string() +
                               "' --fps 1 --r-in 95 --r-out 135 --r-outer 145 --json --out '" + (dir / "out").string() + "'",

@@ -7,6 +7,7 @@ add_library(demix_imaging
   purging_fit.cpp
   analysis.cpp
   render.cpp
+  synthetic.cpp
 )
 target_include_directories(demix_imaging PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # OpenCV and HDF5 headers are not written for our warning flags: include them as system headers.
