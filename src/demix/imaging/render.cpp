@@ -100,6 +100,7 @@ std::string read_string_attr(hid_t obj, const char* name) {
   if (H5Tis_variable_str(t.id) > 0) {
     Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mt.id, H5T_VARIABLE);
+    H5Tset_cset(mt.id, H5Tget_cset(t.id));  // ASCII or UTF-8, as stored (h5py writes UTF-8)
     char* s = nullptr;
     if (H5Aread(a.id, mt.id, &s) < 0 || s == nullptr) return {};
     std::string out(s);
@@ -110,6 +111,7 @@ std::string read_string_attr(hid_t obj, const char* name) {
   std::string buf(n, '\0');
   Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mt.id, n);
+  H5Tset_cset(mt.id, H5Tget_cset(t.id));
   if (H5Aread(a.id, mt.id, buf.data()) < 0) return {};
   buf.resize(std::strlen(buf.c_str()));
   return buf;
@@ -128,6 +130,7 @@ std::vector<std::string> read_string_dataset(hid_t file, const char* name) {
     std::vector<char*> s(static_cast<std::size_t>(n), nullptr);
     Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mt.id, H5T_VARIABLE);
+    H5Tset_cset(mt.id, H5Tget_cset(t.id));  // ASCII or UTF-8, as stored (h5py writes UTF-8)
     if (H5Dread(d.id, mt.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) return out;
     for (char* c : s) out.emplace_back(c ? c : "");
     H5Dvlen_reclaim(mt.id, sp.id, H5P_DEFAULT, s.data());
@@ -136,6 +139,7 @@ std::vector<std::string> read_string_dataset(hid_t file, const char* name) {
     std::vector<char> buf(static_cast<std::size_t>(n) * len, '\0');
     Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mt.id, len);
+    H5Tset_cset(mt.id, H5Tget_cset(t.id));
     if (H5Dread(d.id, mt.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) return out;
     for (hsize_t i = 0; i < n; ++i) {
       const char* p = buf.data() + i * len;
