@@ -1,5 +1,6 @@
 // `demix bench chute`: the reference workload of shared/bench/WORKLOAD.md, timed.
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@ struct BenchOptions {
   std::uint64_t seed = 1;
   bool json = false;
   std::string lammps_dir;
+  std::string state;
 };
 
 double mean_fall_velocity(const Simulation& sim) {
@@ -38,15 +40,30 @@ int run_bench(const BenchOptions& o) {
   if (o.steps < 1) throw InputError("--steps must be at least 1");
   if (o.threads < 1) throw InputError("--threads must be at least 1");
   Simulation sim;
-  const ReferenceChute ref = build_reference_chute(sim, o.particles, o.seed);
+  const bool cached = !o.state.empty() && std::filesystem::exists(o.state);
+  ReferenceChute ref = build_reference_chute(sim, o.particles, o.seed, !cached);
+  double warm_seconds = 0.0, start_time = 0.0;
+  long warm_steps = 0;
+  if (cached) {
+    // A state saved by an earlier run of the same workload: flowed already.
+    start_time = load_particle_state(sim.particles, o.state);
+    ref.info.rough = ref.info.flowing = 0;
+    for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
+      ++(sim.particles.is_free(i) ? ref.info.flowing : ref.info.rough);
+    }
+  }
   sim.threads = o.threads;
   sim.skin = o.skin;
   sim.warn = [](const std::string&) {};  // dt = 1e-5 s is the workload's definition
   sim.setup();
-  const auto w0 = std::chrono::steady_clock::now();
-  const long warm_steps = std::lround(o.warmup_time / sim.dt);
-  sim.run(warm_steps);
-  const double warm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  if (!cached) {
+    const auto w0 = std::chrono::steady_clock::now();
+    warm_steps = std::lround(o.warmup_time / sim.dt);
+    sim.run(warm_steps);
+    warm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    start_time = sim.time();
+    if (!o.state.empty()) save_particle_state(sim.particles, start_time, o.state);
+  }
   if (!o.lammps_dir.empty()) write_lammps_workload(sim, ref.info.rough_species, o.lammps_dir, o.steps, o.skin);
 
   const std::int64_t rebuilds0 = sim.rebuild_count();
@@ -67,6 +84,7 @@ int run_bench(const BenchOptions& o) {
       {"mean_fall_velocity", mean_fall_velocity(sim)},
       {"solids_fraction", ref.info.solids_fraction},
       {"warmup_simulated_seconds", static_cast<double>(warm_steps) * sim.dt},
+      {"flowed_time_at_start", start_time},
       {"warmup_wall_seconds", warm_seconds},
       {"skin", sim.interaction_skin()},
       {"projected_thesis_chute_hours", 8080.0 * 1e8 / rate / 3600.0}};
@@ -95,6 +113,8 @@ void add_bench_command(CLI::App& app, Action& action) {
   cmd->add_option("--skin", o->skin, "Neighbour skin, m (default 3e-4)");
   cmd->add_option("--seed", o->seed, "Random seed of the placement");
   cmd->add_option("--write-lammps", o->lammps_dir, "Also write the warmed-up state and a LAMMPS input here");
+  cmd->add_option("--state", o->state,
+                  "Cache of the warmed-up state: loaded if the file exists (no warm-up), else written");
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->callback([o, &action] { action = [o] { return run_bench(*o); }; });
 }

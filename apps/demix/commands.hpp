@@ -13,6 +13,7 @@ void add_params_command(CLI::App& app, Action& action);
 void add_collide_command(CLI::App& app, Action& action);
 void add_image_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
+void add_run_command(CLI::App& app, Action& action);
 void add_continuum_command(CLI::App& app, Action& action);
 
 }  // namespace demix::app

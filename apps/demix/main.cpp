@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   demix::app::add_params_command(app, action);
   demix::app::add_collide_command(app, action);
   demix::app::add_image_command(app, action);
+  demix::app::add_run_command(app, action);
   demix::app::add_bench_command(app, action);
   demix::app::add_continuum_command(app, action);
   try {

@@ -18,5 +18,16 @@ add_library(demix_dem
 )
 target_include_directories(demix_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(demix_dem PUBLIC demix_options fmt::fmt OpenMP::OpenMP_CXX)
+
+# demix_io: run files (TOML), run output (HDF5 snapshots, thermo), the run loop.
+add_library(demix_io
+  io/toml_reader.cpp
+  io/run_config.cpp
+  io/snapshot_writer.cpp
+  run/runner.cpp
+)
+target_include_directories(demix_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(demix_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(demix_io PUBLIC demix_dem tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES})
 add_subdirectory(continuum)
 add_subdirectory(imaging)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -42,6 +43,14 @@ PairSet pairs_of(const Particles& p, const NeighborList& l, bool count_ghosts_on
   return s;
 }
 
+/// The list with each particle's partners in ascending order (the cell list's order depends on
+/// the cell layout; the set of partners must not).
+std::vector<std::uint32_t> canonical(const NeighborList& l) {
+  std::vector<std::uint32_t> o = l.other;
+  for (std::size_t i = 0; i + 1 < l.first.size(); ++i) std::sort(o.begin() + l.first[i], o.begin() + l.first[i + 1]);
+  return o;
+}
+
 bool within(const Vec3& a, const Vec3& b, double reach) { return norm2(a - b) < reach * reach; }
 
 }  // namespace
@@ -53,7 +62,7 @@ TEST(NeighborList, EqualsBruteForceWithoutPeriodicity) {
     build_neighbor_list(p, 3e-4, fast);
     brute_force_neighbor_list(p, 3e-4, slow);
     EXPECT_EQ(fast.first, slow.first);
-    EXPECT_EQ(fast.other, slow.other);
+    EXPECT_EQ(canonical(fast), canonical(slow));
     EXPECT_GT(fast.size(), 600u);
   }
 }
@@ -71,7 +80,7 @@ TEST(NeighborList, FindsEveryPairThroughCartesianImages) {
   NeighborList fast, slow;
   build_neighbor_list(p, skin, fast);
   brute_force_neighbor_list(p, skin, slow);
-  EXPECT_EQ(fast.other, slow.other);
+  EXPECT_EQ(canonical(fast), canonical(slow));
 
   // Reference: minimum-image distances between owned particles.
   PairSet expected;
@@ -110,7 +119,7 @@ TEST(NeighborList, FindsEveryPairThroughSectorImages) {
   NeighborList fast, slow;
   build_neighbor_list(p, skin, fast);
   brute_force_neighbor_list(p, skin, slow);
-  EXPECT_EQ(fast.other, slow.other);
+  EXPECT_EQ(canonical(fast), canonical(slow));
 
   PairSet expected;
   for (std::size_t i = 0; i < p.n_owned; ++i) {

@@ -90,7 +90,7 @@ inline ContactForce evaluate_contact(const PairParams& p, double delta, const Ve
 /// restores its length (the contact rotated; the spring rotates with it).
 inline Vec3 rotate_spring_into_plane(const Vec3& xi, const Vec3& n) {
   const double len2 = norm2(xi);
-  if (len2 == 0.0) return xi;
+  if (len2 == 0.0) return xi;  // a new contact: nothing to rotate
   Vec3 t = xi - dot(xi, n) * n;
   const double t2 = norm2(t);
   if (t2 == 0.0) return {};

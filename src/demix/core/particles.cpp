@@ -71,27 +71,27 @@ void Particles::reserve(std::size_t n) {
 
 namespace {
 template <class T>
-void apply_order(std::vector<T>& a, const std::vector<std::size_t>& order) {
-  std::vector<T> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
-  a.swap(out);
+void apply_order(std::vector<T>& a, const std::vector<std::size_t>& order, std::vector<T>& tmp) {
+  tmp.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
+  a.swap(tmp);
 }
 }  // namespace
 
 void Particles::permute(const std::vector<std::size_t>& order) {
   assert(size() == n_owned && order.size() == n_owned);
-  apply_order(id, order);
-  apply_order(species, order);
-  apply_order(motion, order);
-  apply_order(radius, order);
-  apply_order(mass, order);
-  apply_order(inv_mass, order);
-  apply_order(inv_inertia, order);
-  apply_order(pos, order);
-  apply_order(vel, order);
-  apply_order(omega, order);
-  apply_order(force, order);
-  apply_order(torque, order);
+  apply_order(id, order, scratch.i64);
+  apply_order(species, order, scratch.i32);
+  apply_order(motion, order, scratch.i32);
+  apply_order(radius, order, scratch.f64);
+  apply_order(mass, order, scratch.f64);
+  apply_order(inv_mass, order, scratch.f64);
+  apply_order(inv_inertia, order, scratch.f64);
+  apply_order(pos, order, scratch.v3);
+  apply_order(vel, order, scratch.v3);
+  apply_order(omega, order, scratch.v3);
+  apply_order(force, order, scratch.v3);
+  apply_order(torque, order, scratch.v3);
 }
 
 }  // namespace demix

@@ -32,6 +32,14 @@ struct Particles {
 
   std::size_t n_owned = 0;
 
+  /// Scratch storage for permute(), kept so that reordering does not allocate in steady state.
+  struct Scratch {
+    std::vector<std::int64_t> i64;
+    std::vector<int> i32;
+    std::vector<double> f64;
+    std::vector<Vec3> v3;
+  } scratch;
+
   std::size_t size() const { return id.size(); }
   bool is_free(std::size_t i) const { return motion[i] == kFreeParticle; }
 

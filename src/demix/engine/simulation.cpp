@@ -197,6 +197,16 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
   const int T = threads_;
   const std::uint32_t* first = list_.first.data();
   const std::uint32_t* other = list_.other.data();
+  const bool table = !model.per_contact_radii;
+  const std::size_t ns = static_cast<std::size_t>(model.n_species());
+  const PairParams* free_table = &model.table_params(0, 0, false);
+  const PairParams* fixed_table = &model.table_params(0, 0, true);
+  const Vec3* pos = P.pos.data();
+  const Vec3* vel = P.vel.data();
+  const Vec3* omg = P.omega.data();
+  const double* rad = P.radius.data();
+  const int* spc = P.species.data();
+  const int* mot = P.motion.data();
 
   // Particle pairs: each thread accumulates into its own buffer (T = 1: straight into the
   // particles), so the sum for every particle has a fixed order for a given thread count.
@@ -209,25 +219,35 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
     std::fill(M, M + n, Vec3{});
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi = P.pos[i];
-      const double ri = P.radius[i];
+      const Vec3 xi = pos[i];
+      const double ri = rad[i];
+      const bool free_i = mot[i] == kFreeParticle;
+      const std::size_t row = static_cast<std::size_t>(spc[i]) * ns;
       for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
         const std::size_t j = other[k];
-        const Vec3 d = P.pos[j] - xi;
-        const double rsum = ri + P.radius[j];
+        const Vec3 d = pos[j] - xi;
+        const double rj = rad[j];
+        const double rsum = ri + rj;
         const double d2 = norm2(d);
         if (d2 >= rsum * rsum) {
           ps.separated(k);
           continue;
         }
         const double dist = std::sqrt(d2);
-        const Vec3 nrm = d / dist;
-        const double rj = P.radius[j];
+        const Vec3 nrm = d * (1.0 / dist);
         // [3.10]: velocity of j's contact point minus i's.
-        const Vec3 vrel = (P.vel[j] + cross(P.omega[j], -rj * nrm)) - (P.vel[i] + cross(P.omega[i], ri * nrm));
+        const Vec3 vrel = (vel[j] - cross(omg[j], rj * nrm)) - (vel[i] + cross(omg[i], ri * nrm));
         const Vec3 vt = tangential_part(vrel, nrm);
         const Vec3 xi_t = ps.load(k, nrm, vt);
-        const ContactForce c = evaluate_contact<Law>(params(i, j), rsum - dist, nrm, vrel, xi_t, clamp);
+        PairParams pp;
+        if (table) {
+          const bool free_j = mot[j] == kFreeParticle;
+          pp = free_i ? (free_j ? free_table : fixed_table)[row + static_cast<std::size_t>(spc[j])]
+                      : fixed_table[static_cast<std::size_t>(spc[j]) * ns + static_cast<std::size_t>(spc[i])];
+        } else {
+          pp = params(i, j);
+        }
+        const ContactForce c = evaluate_contact<Law>(pp, rsum - dist, nrm, vrel, xi_t, clamp);
         ps.store(k, c.spring, vt);
         F[i] += c.force;
         M[i] += cross(ri * nrm, c.tangential);
@@ -495,8 +515,19 @@ void Simulation::rebuild() {
               [](const auto& a, const auto& b) { return a.first < b.first; });
   }
 
-  // 3. Ghosts and the new list.
+  // 3. Reorder in space (locality of the force loop), then ghosts and the new list.
   P.drop_ghosts();
+  if (sort_every > 0 && rebuilds_ % sort_every == 0) {
+    spatial_order(P, cutoff_, order_, sort_cell_, sort_start_);
+    P.permute(order_);
+    if (nw > 0) {
+      scratch_springs_.resize(n * nw);
+      for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t w = 0; w < nw; ++w) scratch_springs_[k * nw + w] = wall_spring_[order_[k] * nw + w];
+      }
+      wall_spring_.swap(scratch_springs_);
+    }
+  }
   make_ghosts(P, domain, cutoff_, ghosts_);
   build_neighbor_list(P, skin_, list_);
 
@@ -510,7 +541,12 @@ void Simulation::rebuild() {
     };
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
-        const std::int64_t a = P.id[i], b = P.id[list_.other[k]];
+        const std::size_t j = list_.other[k];
+        // A pair that does not overlap now would have its spring reset by this step's force
+        // evaluation anyway: only overlapping pairs need their history.
+        const double rs = P.radius[i] + P.radius[j];
+        if (norm2(P.pos[j] - P.pos[i]) >= rs * rs) continue;
+        const std::int64_t a = P.id[i], b = P.id[j];
         if (const Vec3* s = find(pair_key(a, b))) {
           spring_[k] = *s;
         } else if (const Vec3* r = find(pair_key(b, a))) {

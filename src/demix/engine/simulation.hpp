@@ -46,6 +46,7 @@ class Simulation {
   Integrator integrator = Integrator::velocity_verlet;
   double skin = 0.0;               ///< m; 0 = 0.1 × the largest diameter
   int threads = 0;                 ///< 0 = OpenMP's default
+  int sort_every = 1;              ///< reorder particles in space every this many rebuilds (0: never)
   double expected_impact_speed = 0.5;  ///< m/s, for the time-step check
   double warn_steps_per_contact = 20;  ///< fewer steps per shortest contact: warning
   double min_steps_per_contact = 8;    ///< fewer: refused (InputError), unless 0
@@ -113,6 +114,8 @@ class Simulation {
   std::vector<Vec3> x_at_build_;
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
   std::vector<std::pair<std::uint64_t, Vec3>> old_springs_;
+  std::vector<std::size_t> order_, sort_cell_, sort_start_;
+  std::vector<Vec3> scratch_springs_;
   // RK4 work arrays
   struct StageArrays {
     std::vector<Vec3> slope, rate, sum;  ///< previous stage's rate, this stage's rate, weighted sum

@@ -38,6 +38,36 @@ void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& ou
   out.first[p.n_owned] = static_cast<std::uint32_t>(out.other.size());
 }
 
+void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order,
+                   std::vector<std::size_t>& cell, std::vector<std::size_t>& start) {
+  const std::size_t n = p.n_owned;
+  order.resize(n);
+  if (n == 0) return;
+  Vec3 lo = p.pos[0], hi = p.pos[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p.pos[i][k]);
+      hi[k] = std::max(hi[k], p.pos[i][k]);
+    }
+  }
+  std::size_t dim[3];
+  for (int k = 0; k < 3; ++k) dim[k] = static_cast<std::size_t>((hi[k] - lo[k]) / edge) + 1;
+  while (dim[0] * dim[1] * dim[2] > 4 * n + 64) {  // a stray particle must not blow up the grid
+    edge *= 1.25;
+    for (int k = 0; k < 3; ++k) dim[k] = static_cast<std::size_t>((hi[k] - lo[k]) / edge) + 1;
+  }
+  cell.resize(n);
+  start.assign(dim[0] * dim[1] * dim[2] + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t c[3];
+    for (int k = 0; k < 3; ++k) c[k] = std::min(dim[k] - 1, static_cast<std::size_t>((p.pos[i][k] - lo[k]) / edge));
+    cell[i] = (c[2] * dim[1] + c[1]) * dim[0] + c[0];
+    ++start[cell[i] + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  for (std::size_t i = 0; i < n; ++i) order[start[cell[i]]++] = i;  // counting sort: stable
+}
+
 void build_neighbor_list(const Particles& p, double skin, NeighborList& out) {
   const std::size_t n = p.size();
   out.first.assign(p.n_owned + 1, 0);
@@ -87,23 +117,30 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out) {
   fill.assign(cell_start.begin(), cell_start.end() - 1);
   for (std::size_t i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 
-  for (std::size_t i = 0; i < p.n_owned; ++i) {
+  // For each owned particle, scan the 3 × 3 rows of cells around it; along x the three cells of
+  // a row are contiguous in `sorted`, so each row is one range.
+  const std::size_t n_owned = p.n_owned;
+  for (std::size_t i = 0; i < n_owned; ++i) {
     out.first[i] = static_cast<std::uint32_t>(out.other.size());
-    const Vec3& x = p.pos[i];
+    const Vec3 x = p.pos[i];
+    const double ri = p.radius[i] + skin;
+    const bool free_i = p.is_free(i);
     const int cx = coord(x, 0), cy = coord(x, 1), cz = coord(x, 2);
+    const int x0 = std::max(0, cx - 1), x1 = std::min(dim[0] - 1, cx + 1);
     for (int z = std::max(0, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z) {
       for (int y = std::max(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y) {
-        for (int xx = std::max(0, cx - 1); xx <= std::min(dim[0] - 1, cx + 1); ++xx) {
-          const std::size_t c = (static_cast<std::size_t>(z) * dim[1] + y) * dim[0] + xx;
-          for (std::uint32_t s = cell_start[c]; s < cell_start[c + 1]; ++s) {
-            const std::size_t j = sorted[s];
-            if (listed(p, i, j, skin)) out.other.push_back(static_cast<std::uint32_t>(j));
-          }
+        const std::size_t row = (static_cast<std::size_t>(z) * dim[1] + y) * dim[0];
+        const std::uint32_t s_end = cell_start[row + x1 + 1];
+        for (std::uint32_t s = cell_start[row + x0]; s < s_end; ++s) {
+          const std::uint32_t j = sorted[s];
+          if (j < n_owned && j <= i) continue;  // owned pairs once (half list)
+          if (!free_i && !p.is_free(j)) continue;
+          const Vec3 d = p.pos[j] - x;
+          const double reach = ri + p.radius[j];
+          if (norm2(d) < reach * reach) out.other.push_back(j);
         }
       }
     }
-    // Ascending partner order makes the list independent of the cell layout.
-    std::sort(out.other.begin() + out.first[i], out.other.end());
   }
   out.first[p.n_owned] = static_cast<std::uint32_t>(out.other.size());
 }

@@ -31,6 +31,13 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out);
 /// O(N²) reference: the same pairs, found by testing every pair. Used by tests.
 void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& out);
 
+/// An order of the owned particles by the cell (edge `edge`) that holds them, x fastest, so that
+/// particles close in space are close in memory. Stable: equal cells keep their order, and an
+/// already sorted system maps to the identity.
+/// `cell` and `start` are scratch arrays (kept by the caller to avoid allocation).
+void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order,
+                   std::vector<std::size_t>& cell, std::vector<std::size_t>& start);
+
 /// Largest radius over owned and ghost particles.
 double max_radius(const Particles& p);
 

@@ -47,18 +47,27 @@ ChuteInfo build_chute(const ChuteSpec& spec, Simulation& sim, int wall_material)
   info.rough_species = model.n_species() - 1;
 
   Particles& p = sim.particles;
+  const double y_wall = 0.5 * spec.width_y;
+  Domain& d = sim.domain;
+  d.periodic = {true, false, true};
+  d.lo = {0.0, -y_wall, 0.0};
+  d.hi = {spec.depth_x, y_wall, spec.length_z};
+  sim.walls.planes.push_back({{0, -y_wall, 0}, {0, 1, 0}, wall_material, -1, "wall y-"});
+  sim.walls.planes.push_back({{0, y_wall, 0}, {0, -1, 0}, wall_material, -1, "wall y+"});
+  sim.gravity = {0, 0, -spec.gravity};
+  sim.motions.push_back(Motion::at_rest());
+  sim.motions.back().name = "rough walls";
+  const int fixed = static_cast<int>(sim.motions.size() - 1);
+  if (!spec.place_particles) return info;
+
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::int64_t next_id = static_cast<std::int64_t>(p.n_owned);
 
-  // Rough layers: prescribed particles of a "fixed" motion group.
-  sim.motions.push_back(Motion::at_rest());
-  sim.motions.back().name = "rough walls";
-  const int fixed = static_cast<int>(sim.motions.size() - 1);
+  // Rough layers: prescribed particles of the "fixed" motion group.
   const double rr = 0.5 * spec.rough_diameter;
   const double rho_wall = model.materials.at(static_cast<std::size_t>(wall_material)).density;
   const long per_wall = std::lround(spec.rough_areal_density * spec.depth_x * spec.length_z);
-  const double y_wall = 0.5 * spec.width_y;
   for (int side : {-1, 1}) {
     for (long k = 0; k < per_wall; ++k) {
       const double off = spec.rough_offset_min + (spec.rough_offset_max - spec.rough_offset_min) * u01(rng);
@@ -67,11 +76,6 @@ ChuteInfo build_chute(const ChuteSpec& spec, Simulation& sim, int wall_material)
     }
   }
   info.rough = p.n_owned;
-
-  Domain& d = sim.domain;
-  d.periodic = {true, false, true};
-  d.lo = {0.0, -y_wall, 0.0};
-  d.hi = {spec.depth_x, y_wall, spec.length_z};
 
   // Relax the rough layers among themselves: free for now, confined to their offset band.
   for (int side : {-1, 1}) {
@@ -133,10 +137,6 @@ ChuteInfo build_chute(const ChuteSpec& spec, Simulation& sim, int wall_material)
   // are fixed obstacles.
   const RelaxResult rel = relax_overlaps(p, d, {d.lo.x, -y_wall, d.lo.z}, {d.hi.x, y_wall, d.hi.z}, 1e-6, 50000);
   info.relax_iterations = rel.iterations;
-
-  sim.walls.planes.push_back({{0, -y_wall, 0}, {0, 1, 0}, wall_material, -1, "wall y-"});
-  sim.walls.planes.push_back({{0, y_wall, 0}, {0, -1, 0}, wall_material, -1, "wall y+"});
-  sim.gravity = {0, 0, -spec.gravity};
   return info;
 }
 

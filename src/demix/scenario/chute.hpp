@@ -25,6 +25,7 @@ struct ChuteSpec {
   double initial_speed = 0.01;  ///< scale of the random initial velocities, m/s
   std::uint64_t seed = 1;
   double gravity = 9.81;
+  bool place_particles = true;  ///< false: geometry, walls and species only (state loaded elsewhere)
 
   /// Half-width of the free slab for ⟨f⟩: W/2 − (largest rough offset + rough radius).
   double free_half_width() const { return 0.5 * width_y - rough_offset_max - 0.5 * rough_diameter; }

@@ -27,14 +27,24 @@ RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const 
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_free(i)) clamp_into_box(i);
   }
+  // The list is kept while no particle has moved more than half the skin.
+  const double skin = 0.2 * cutoff;
+  std::vector<Vec3> x_built;
+  bool stale = true;
   for (r.iterations = 0; r.iterations < max_iterations; ++r.iterations) {
-    p.drop_ghosts();
-    for (std::size_t i = 0; i < n; ++i) {
-      const ImageTransform t = d.wrap(p.pos[i]);
-      p.pos[i] = t.point(p.pos[i]);
+    if (stale) {
+      p.drop_ghosts();
+      for (std::size_t i = 0; i < n; ++i) {
+        const ImageTransform t = d.wrap(p.pos[i]);
+        p.pos[i] = t.point(p.pos[i]);
+      }
+      make_ghosts(p, d, cutoff + skin, links);
+      build_neighbor_list(p, skin, list);
+      x_built.assign(p.pos.begin(), p.pos.begin() + static_cast<long>(n));
+      stale = false;
+    } else {
+      refresh_ghosts(p, links);
     }
-    make_ghosts(p, d, cutoff, links);
-    build_neighbor_list(p, 0.0, list);
     std::fill(shift.begin(), shift.end(), Vec3{});
     double worst = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -61,6 +71,7 @@ RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const 
       if (!p.is_free(i)) continue;
       p.pos[i] += shift[i];
       clamp_into_box(i);
+      stale = stale || norm2(p.pos[i] - x_built[i]) > 0.25 * skin * skin;
     }
   }
   p.drop_ghosts();

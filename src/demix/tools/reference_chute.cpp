@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
+#include <algorithm>
 #include <fstream>
 #include <string>
 
@@ -12,7 +13,7 @@
 
 namespace demix {
 
-ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed) {
+ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed, bool place) {
   Preset preset = make_preset("glass-soft");
   sim.model = preset.model;
   sim.dt = 1e-5;
@@ -22,6 +23,7 @@ ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_
   spec.depth_x = 0.040 * std::max(1.0, static_cast<double>(flowing) / standard);
   spec.solids_fraction = 0.60;
   if (flowing != 8080) spec.particle_count = flowing;
+  spec.place_particles = place;
   ReferenceChute r;
   r.info = build_chute(spec, sim, preset.wall_material);
   return r;
@@ -78,6 +80,59 @@ long peak_rss_bytes() {
     if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6)) * 1024;
   }
   return 0;
+}
+
+}  // namespace demix
+
+namespace demix {
+
+namespace {
+constexpr char kStateMagic[8] = {'d', 'e', 'm', 'i', 'x', 's', 't', '1'};
+}
+
+void save_particle_state(const Particles& p, double time, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError(fmt::format("cannot write '{}'", tmp));
+    const std::uint64_t n = p.n_owned;
+    f.write(kStateMagic, sizeof kStateMagic);
+    f.write(reinterpret_cast<const char*>(&n), sizeof n);
+    f.write(reinterpret_cast<const char*>(&time), sizeof time);
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      const std::int64_t rec_i[3] = {p.id[i], p.species[i], p.motion[i]};
+      const double rec_d[11] = {p.radius[i], p.mass[i], p.pos[i].x, p.pos[i].y, p.pos[i].z, p.vel[i].x,
+                                p.vel[i].y, p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z};
+      f.write(reinterpret_cast<const char*>(rec_i), sizeof rec_i);
+      f.write(reinterpret_cast<const char*>(rec_d), sizeof rec_d);
+    }
+    if (!f) throw InputError(fmt::format("writing '{}' failed", tmp));
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+double load_particle_state(Particles& p, const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(fmt::format("cannot read state file '{}'", path));
+  char magic[8];
+  std::uint64_t n = 0;
+  double time = 0.0;
+  f.read(magic, sizeof magic);
+  f.read(reinterpret_cast<char*>(&n), sizeof n);
+  f.read(reinterpret_cast<char*>(&time), sizeof time);
+  if (!f || !std::equal(magic, magic + 8, kStateMagic)) {
+    throw InputError(fmt::format("'{}' is not a demix particle state file", path));
+  }
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::int64_t rec_i[3];
+    double d[11];
+    f.read(reinterpret_cast<char*>(rec_i), sizeof rec_i);
+    f.read(reinterpret_cast<char*>(d), sizeof d);
+    if (!f) throw InputError(fmt::format("state file '{}' is truncated at particle {} of {}", path, k, n));
+    p.add(rec_i[0], static_cast<int>(rec_i[1]), d[0], d[1], {d[2], d[3], d[4]}, {d[5], d[6], d[7]},
+          {d[8], d[9], d[10]}, static_cast<int>(rec_i[2]));
+  }
+  return time;
 }
 
 }  // namespace demix

@@ -15,7 +15,8 @@ struct ReferenceChute {
 };
 
 /// Builds the workload with about `flowing` flowing particles (8080 for the standard box).
-ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed = 1);
+/// place = false: model, walls and domain only (particles come from a saved state).
+ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed = 1, bool place = true);
 
 /// Writes the current state as a LAMMPS data file plus an input script that runs `steps` steps
 /// of the same model (pair_style granular: hertz/material, damping tsuji, tangential mindlin;
@@ -25,5 +26,17 @@ void write_lammps_workload(const Simulation& sim, int rough_species, const std::
 
 /// Peak resident set size of this process, bytes (Linux VmHWM), or 0 if unknown.
 long peak_rss_bytes();
+
+}  // namespace demix
+
+namespace demix {
+
+/// Saves the owned particles (ids, species, motion, radii, masses, positions, velocities, spins)
+/// to a binary file, atomically (temporary name, then rename). A cache for benchmarks; runs use
+/// HDF5 checkpoints.
+void save_particle_state(const Particles& p, double time, const std::string& path);
+/// Loads a file written by save_particle_state into an empty store; returns its time.
+/// Throws InputError if the file is missing, truncated or not such a file.
+double load_particle_state(Particles& p, const std::string& path);
 
 }  // namespace demix

@@ -1,0 +1,48 @@
+#pragma once
+// The declarative description of a run (one TOML file), parsed and validated into structs.
+// docs/input.md lists every key with its unit, default and range.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "demix/engine/simulation.hpp"
+#include "demix/scenario/chute.hpp"
+
+namespace demix {
+
+struct MixtureConfig {
+  std::vector<double> diameters;       ///< m; empty: the preset's species (2 mm, 3 mm)
+  std::vector<double> mass_fractions{0.5, 0.5};
+  double polydispersity = 0.1;         ///< radii uniform in R (1 ± p)
+};
+
+struct OutputConfig {
+  double thermo_interval = 0.01;    ///< s of simulated time between thermo.csv rows
+  double snapshot_interval = 0.1;   ///< s between snapshot frames (0: only the final state)
+};
+
+struct RunConfig {
+  std::string file;                 ///< where it was read from
+  std::string scenario = "chute";
+  double duration = 1.0;            ///< simulated time, s
+  double dt = 1e-5;                 ///< s
+  Integrator integrator = Integrator::velocity_verlet;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  double skin = 0.0;                ///< m (0: automatic)
+  double expected_impact_speed = 0.5;
+  double warn_steps = 20, min_steps = 8;
+  std::string preset = "glass-soft";
+  bool clamp_normal = false, per_contact = false;
+  MixtureConfig mixture;
+  ChuteSpec chute;
+  OutputConfig output;
+};
+
+/// Reads and validates a run file. Throws InputError "FILE:LINE: …; allowed: …".
+RunConfig load_run_config(const std::string& path);
+
+/// The fully resolved configuration (every default filled in) as TOML text.
+std::string resolved_toml(const RunConfig& c);
+
+}  // namespace demix
