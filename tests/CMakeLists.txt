@@ -9,5 +9,6 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(validation)
+add_subdirectory(run)
 add_subdirectory(continuum)
 add_subdirectory(imaging)

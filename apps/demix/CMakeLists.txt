@@ -4,8 +4,9 @@ add_executable(demix
   cmd_collide.cpp
   cmd_image.cpp
   cmd_bench.cpp
+  cmd_run.cpp
   cmd_continuum.cpp
 )
-target_link_libraries(demix PRIVATE demix_dem demix_imaging demix_continuum tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(demix PRIVATE demix_dem demix_io demix_imaging demix_continuum tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The command lives at build/demix, as the README promises.
 set_target_properties(demix PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

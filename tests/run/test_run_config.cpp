@@ -1,0 +1,118 @@
+// Strict run files: each bad configuration gives its message (file:line, what is allowed) and
+// exit code 2, and creates no run directory.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "demix/core/error.hpp"
+#include "demix/io/run_config.hpp"
+
+namespace fs = std::filesystem;
+using namespace demix;
+
+namespace {
+
+const char* kGood = R"([run]
+scenario = "chute"
+duration = 0.01
+dt = 1e-5
+[contact]
+preset = "glass-soft"
+[mixture]
+mass_fractions = [0.5, 0.5]
+[chute]
+depth = 0.010
+length = 0.010
+solids_fraction = 0.3
+)";
+
+fs::path write_config(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "demix-test-config";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+struct BadCase {
+  const char* name;
+  std::string text;
+  const char* expected;  // a fragment of the message
+};
+
+std::vector<BadCase> bad_cases() {
+  const std::string g = kGood;
+  return {
+      {"unknown_key", replace(g, "dt = 1e-5", "dt = 1e-5\ntimestep = 1e-5"), "unknown key 'run.timestep'"},
+      {"unknown_table", g + "[chutes]\nwidth = 0.05\n", "unknown key 'chutes'"},
+      {"unknown_scenario", replace(g, "\"chute\"", "\"hopper\""), "'hopper' is not known; allowed: chute"},
+      {"missing_duration", replace(g, "duration = 0.01\n", ""), "run.duration: missing required value"},
+      {"wrong_type", replace(g, "dt = 1e-5", "dt = \"small\""), "run.dt: expected a number"},
+      {"negative_dt", replace(g, "dt = 1e-5", "dt = -1e-5"), "run.dt: value -1e-05 is out of range"},
+      {"negative_duration", replace(g, "duration = 0.01", "duration = -1"), "run.duration: value -1 is out of range"},
+      {"unknown_preset", replace(g, "glass-soft", "glass-medium"), "'glass-medium' is not known"},
+      {"fraction_above_one", replace(g, "[0.5, 0.5]", "[1.5, -0.5]"), "mixture.mass_fractions: element 1.5 is out of range"},
+      {"fractions_not_summing", replace(g, "[0.5, 0.5]", "[0.5, 0.4]"), "add up to 0.9"},
+      {"fraction_count", replace(g, "[0.5, 0.5]", "[1.0]"), "1 values for 2 species"},
+      {"negative_diameter", replace(g, "[mixture]", "[mixture]\ndiameters = [-0.002, 0.003]"), "mixture.diameters: element -0.002"},
+      {"table_species", replace(replace(g, "glass-soft", "thesis-soft"), "[mixture]", "[mixture]\ndiameters = [0.002, 0.004]"), "not a species of the published table"},
+      {"polydispersity", replace(g, "[mixture]", "[mixture]\npolydispersity = 0.9"), "mixture.polydispersity: value 0.9"},
+      {"unpackable_fraction", replace(g, "solids_fraction = 0.3", "solids_fraction = 0.7"), "chute.solids_fraction: value 0.7 is out of range"},
+      {"negative_size", replace(g, "depth = 0.010", "depth = -0.01"), "chute.depth: value -0.01 is out of range"},
+      {"offsets_swapped", g + "rough_offset_min = 0.003\nrough_offset_max = 0.001\n", "must not exceed rough_offset_max"},
+      {"bad_integrator", replace(g, "dt = 1e-5", "dt = 1e-5\nintegrator = \"euler\""), "allowed: verlet, rk4"},
+      {"bad_threads", replace(g, "dt = 1e-5", "dt = 1e-5\nthreads = -2"), "run.threads: value -2 is out of range"},
+      {"boolean_type", replace(g, "preset = \"glass-soft\"", "preset = \"glass-soft\"\nclamp_normal = 1"), "expected true or false"},
+      {"syntax_error", replace(g, "dt = 1e-5", "dt = = 1e-5"), "demix-test-config/syntax_error.toml:4"},
+      {"output_negative", g + "[output]\nthermo_interval = -1\n", "output.thermo_interval: value -1"},
+      {"run_not_table", "run = 3\n", "run: expected a table"},
+  };
+}
+
+}  // namespace
+
+TEST(RunConfig, GoodFileParses) {
+  const RunConfig c = load_run_config(write_config("good.toml", kGood).string());
+  EXPECT_EQ(c.scenario, "chute");
+  EXPECT_DOUBLE_EQ(c.duration, 0.01);
+  EXPECT_DOUBLE_EQ(c.chute.solids_fraction, 0.3);
+  EXPECT_NE(resolved_toml(c).find("rough_areal_density"), std::string::npos);  // defaults filled in
+}
+
+TEST(RunConfig, BadFilesNameFileLineAndWhatIsAllowed) {
+  for (const BadCase& b : bad_cases()) {
+    const fs::path p = write_config(std::string(b.name) + ".toml", b.text);
+    try {
+      load_run_config(p.string());
+      ADD_FAILURE() << b.name << ": accepted";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(b.expected), std::string::npos) << b.name << ": " << msg;
+      EXPECT_EQ(msg.rfind(p.string(), 0), 0u) << b.name << " does not start with the file name: " << msg;
+    }
+  }
+}
+
+TEST(RunConfig, CommandExitsWithCode2AndCreatesNoRunDirectory) {
+  const std::vector<BadCase> cases = bad_cases();
+  ASSERT_GE(cases.size(), 20u);
+  for (const BadCase& b : cases) {
+    const fs::path p = write_config(std::string(b.name) + ".toml", b.text);
+    const fs::path out = fs::temp_directory_path() / "demix-test-config" / (std::string("run-") + b.name);
+    fs::remove_all(out);
+    const std::string cmd = std::string(DEMIX_BINARY) + " run " + p.string() + " --out " + out.string() + " --quiet 2>/dev/null";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << b.name;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << b.name;
+    EXPECT_FALSE(fs::exists(out)) << b.name;
+  }
+}
