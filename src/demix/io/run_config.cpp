@@ -87,6 +87,7 @@ RunConfig load_run_config(const std::string& path) {
   TomlTable out = root.table("output");
   c.output.thermo_interval = out.number("thermo_interval", c.output.thermo_interval, 0.0, 1e6, "s");
   c.output.snapshot_interval = out.number("snapshot_interval", c.output.snapshot_interval, 0.0, 1e6, "s");
+  c.output.contacts = out.boolean("contacts", false);
   out.reject_unknown();
   root.reject_unknown();
   return c;
@@ -127,7 +128,8 @@ std::string resolved_toml(const RunConfig& c) {
                                   {"gravity", s.gravity}});
   }
   t.insert("output", toml::table{{"thermo_interval", c.output.thermo_interval},
-                                 {"snapshot_interval", c.output.snapshot_interval}});
+                                 {"snapshot_interval", c.output.snapshot_interval},
+                                 {"contacts", c.output.contacts}});
   std::ostringstream os;
   os << "# Fully resolved configuration written by demix (every default filled in).\n" << t << '\n';
   return os.str();

@@ -19,6 +19,7 @@ struct MixtureConfig {
 struct OutputConfig {
   double thermo_interval = 0.01;    ///< s of simulated time between thermo.csv rows
   double snapshot_interval = 0.1;   ///< s between snapshot frames (0: only the final state)
+  bool contacts = false;            ///< also write every contact with each frame
 };
 
 struct RunConfig {

@@ -101,6 +101,33 @@ void SnapshotWriter::write(const Particles& p, double time, long long step) {
   ++frames_;
 }
 
+void SnapshotWriter::write(const Simulation& sim, bool with_contacts) {
+  write(sim.particles, sim.time(), sim.step_count());
+  if (!with_contacts) return;
+  // A pair through a periodic image is listed by both owners: keep the record with id_i < id_j.
+  std::vector<std::int64_t> id_i, id_j;
+  std::vector<Vec3> force, branch, point;
+  for (const ContactRecord& c : sim.contacts()) {
+    if (c.id_j >= 0 && c.j >= sim.particles.n_owned && c.id_i > c.id_j) continue;
+    id_i.push_back(c.id_i);
+    id_j.push_back(c.id_j);
+    force.push_back(c.force);
+    branch.push_back(c.branch);
+    point.push_back(c.point);
+  }
+  const hid_t f = static_cast<hid_t>(file_);
+  const std::string name = fmt::format("frames/{:06d}/contacts", frames_ - 1);
+  const hid_t g = H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hsize_t n = id_i.size();
+  write_dataset(g, "id_i", H5T_NATIVE_INT64, id_i.data(), n, 1);
+  write_dataset(g, "id_j", H5T_NATIVE_INT64, id_j.data(), n, 1);
+  write_dataset(g, "force", H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(force.data()), n, 3);
+  write_dataset(g, "branch", H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(branch.data()), n, 3);
+  write_dataset(g, "point", H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(point.data()), n, 3);
+  H5Gclose(g);
+  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
+}
+
 void SnapshotWriter::close() {
   if (file_ < 0) return;
   H5Fclose(static_cast<hid_t>(file_));

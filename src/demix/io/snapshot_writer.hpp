@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "demix/core/particles.hpp"
+#include "demix/engine/simulation.hpp"
 
 namespace demix {
 
@@ -19,6 +20,8 @@ class SnapshotWriter {
 
   /// Appends a frame of the owned particles.
   void write(const Particles& p, double time, long long step);
+  /// Appends a frame with the particles and every contact (each physical contact once).
+  void write(const Simulation& sim, bool with_contacts);
   /// Flushes, closes and renames the file into place, then writes the XDMF sidecar.
   void close();
   int frames() const { return frames_; }

@@ -174,11 +174,11 @@ int execute_run(const RunConfig& c, const RunOptions& o) {
   };
   try {
     check_health(sim, write_row(), o.max_overlap_fraction);
-    snaps.write(sim.particles, sim.time(), sim.step_count());
+    snaps.write(sim, c.output.contacts);
     for (long s = 1; s <= total; ++s) {
       sim.step();
       if (s % thermo_every == 0 || s == total) check_health(sim, write_row(), o.max_overlap_fraction);
-      if ((snap_every > 0 && s % snap_every == 0) || s == total) snaps.write(sim.particles, sim.time(), sim.step_count());
+      if ((snap_every > 0 && s % snap_every == 0) || s == total) snaps.write(sim, c.output.contacts);
       const auto now = std::chrono::steady_clock::now();
       const double since_print = std::chrono::duration<double>(now - last_print).count();
       if (!o.quiet && (since_print > (tty ? 0.5 : 10.0) || s == total)) {
@@ -192,7 +192,7 @@ int execute_run(const RunConfig& c, const RunOptions& o) {
       }
     }
   } catch (const SimulationError&) {
-    snaps.write(sim.particles, sim.time(), sim.step_count());  // the diagnostic frame
+    snaps.write(sim, c.output.contacts);  // the diagnostic frame
     snaps.close();
     std::fclose(thermo);
     fs::rename(thermo_tmp, dir / "thermo.csv");
