@@ -5,18 +5,42 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
+#include <vector>
 
 #include "../support/systems.hpp"
+#include "demix/scenario/packing.hpp"
 
 using namespace demix;
 
 TEST(EnergyConservation, DensePeriodicPolydisperseBoxNoDampingNoFriction) {
   Simulation sim;
   sim.model = test_support::glass_model(1.0, 0.0);
-  // 6^3 = 216 spheres of 2 and 3 mm in a 17.4 mm box (solids fraction 0.37), 0.1 m/s, no
-  // initial overlaps: every collision starts from contact.
-  test_support::fill_lattice(sim, 6, 17.4e-3, 0.1, 0.0, 42);
-  sim.dt = 2e-6;
+  // 400 spheres of 2 and 3 mm (±10 %), 50/50 by number, packed without overlap at solids
+  // fraction 0.62 in a periodic box by overlap relaxation, then compressed affinely by 0.5 % in
+  // length (f = 0.63, near jamming): a dense elastic packing whose contacts persist, with random
+  // velocities of 0.05 m/s on top.
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double volume = 0.0;
+  std::vector<double> radii;
+  for (int i = 0; i < 400; ++i) {
+    radii.push_back((i % 2 ? 1.5e-3 : 1e-3) * (0.9 + 0.2 * u(rng)));
+    volume += 4.0 / 3.0 * M_PI * std::pow(radii.back(), 3);
+  }
+  const double box = std::cbrt(volume / 0.62);
+  for (int i = 0; i < 400; ++i) {
+    sim.particles.add(i, i % 2, radii[static_cast<std::size_t>(i)], sphere_mass(2520.0, radii[static_cast<std::size_t>(i)]),
+                      {box * u(rng), box * u(rng), box * u(rng)},
+                      {0.05 * (2 * u(rng) - 1), 0.05 * (2 * u(rng) - 1), 0.05 * (2 * u(rng) - 1)});
+  }
+  sim.domain.periodic = {true, true, true};
+  sim.domain.hi = {box, box, box};
+  relax_overlaps(sim.particles, sim.domain, {}, sim.domain.hi, 1e-6, 100000);
+  const double squeeze = 0.995;
+  for (Vec3& x : sim.particles.pos) x *= squeeze;
+  sim.domain.hi = squeeze * sim.domain.hi;
+  sim.dt = 1e-6;  // ≈ 100 steps per contact at the speeds the released elastic energy gives
   sim.threads = 1;
   sim.setup();
   const double e0 = test_support::total_energy(sim);
@@ -33,7 +57,8 @@ TEST(EnergyConservation, DensePeriodicPolydisperseBoxNoDampingNoFriction) {
               e0, drift, worst, static_cast<long long>(sim.rebuild_count()), sim.contact_count());
   EXPECT_LT(std::fabs(drift), 1e-4);
   EXPECT_LT(worst, 1e-4);
-  EXPECT_GT(sim.rebuild_count(), 10);  // particles really moved through the box
+  EXPECT_GT(sim.rebuild_count(), 10);  // particles really moved
+  EXPECT_GT(sim.contact_count(), 200u);  // and the box is dense: most spheres touch
   // Momentum is conserved exactly up to round-off (pair forces are equal and opposite).
   EXPECT_LT(norm(sim.momentum() - p0), 1e-12 * norm(p0) + 1e-15);
 }
