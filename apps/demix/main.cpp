@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   demix::app::add_run_command(app, action);
   demix::app::add_bench_command(app, action);
   demix::app::add_continuum_command(app, action);
+  demix::app::add_analyze_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

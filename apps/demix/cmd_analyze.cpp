@@ -1,0 +1,202 @@
+// `demix analyze INPUT …`: bin profiles of a run (ours, LAMMPS or LIGGGHTS) — fields
+// [3.16]–[3.22], coordination number, contact and kinetic stresses [6.23]–[6.25] (docs/analysis.md).
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <limits>
+#include <map>
+
+#include "commands.hpp"
+#include "demix/analysis/profiles.hpp"
+#include "demix/analysis/readers.hpp"
+#include "demix/core/error.hpp"
+#include "demix/io/run_config.hpp"
+#include "demix/run/runner.hpp"
+
+namespace demix::app {
+
+namespace {
+
+struct AnalyzeOptions {
+  std::string input, format, axis = "y", out, contacts, contact_columns, stress = "branch", species, fixed_types,
+      periodic;
+  int bins = 0;
+  std::vector<double> range, box, center{0.0, 0.0};
+  double from = -std::numeric_limits<double>::infinity(), to = std::numeric_limits<double>::infinity();
+  double density = 2520.0, dt = 0.0;
+  bool include_fixed = false, quiet = false;
+};
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  while (b <= s.size() && !s.empty()) {
+    std::size_t e = s.find(',', b);
+    if (e == std::string::npos) e = s.size();
+    out.push_back(s.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
+int parse_int(const std::string& s, const char* opt) {
+  try {
+    std::size_t pos = 0;
+    const int v = std::stoi(s, &pos);
+    if (pos == s.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(fmt::format("{} '{}': not an integer", opt, s));
+}
+
+/// The box of a run of ours: from config.toml in the run directory (the scenario's domain).
+analysis::Box box_from_run_dir(const std::string& snapshots) {
+  namespace fs = std::filesystem;
+  analysis::Box b;
+  const fs::path cfg = fs::path(snapshots).parent_path() / "config.toml";
+  if (!fs::exists(cfg)) return b;
+  RunConfig c = load_run_config(cfg.string());
+  c.chute.place_particles = false;
+  Simulation sim;
+  build_system(c, sim);
+  b.known = true;
+  b.lo = sim.domain.lo;
+  b.hi = sim.domain.hi;
+  b.periodic = sim.domain.periodic;
+  return b;
+}
+
+int run_analyze(const AnalyzeOptions& o) {
+  using namespace analysis;
+  std::string format = o.format;
+  if (format.empty()) format = std::filesystem::path(o.input).extension() == ".h5" ? "ours" : "lammps";
+  if (o.bins < 1) throw InputError(fmt::format("--bins {}: must be >= 1", o.bins));
+  if (o.range.size() != 2 || !(o.range[1] > o.range[0]))
+    throw InputError("--range LO HI: needs two numbers with LO < HI");
+  if (!(o.density > 0)) throw InputError(fmt::format("--density {}: must be > 0", o.density));
+  if (!(o.to >= o.from)) throw InputError(fmt::format("--from {} --to {}: empty time window", o.from, o.to));
+  if (o.dt < 0) throw InputError(fmt::format("--dt {}: must be >= 0", o.dt));
+  Dataset d;
+  if (format == "ours") {
+    if (!o.contacts.empty()) throw InputError("--contacts is for LAMMPS/LIGGGHTS dumps; our snapshots hold their contacts");
+    d = read_snapshots(o.input);
+    if (!o.species.empty() || !o.fixed_types.empty())
+      throw InputError("--species and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and mark prescribed particles)");
+    if (o.box.empty()) d.box = box_from_run_dir(o.input);
+  } else {
+    DumpOptions dopt;
+    dopt.dt = o.dt;
+    dopt.liggghts = format == "liggghts";
+    for (const std::string& item : split_list(o.species)) {
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos) throw InputError(fmt::format("--species '{}': expected TYPE=NAME", item));
+      const std::string name = item.substr(eq + 1);
+      if (name.empty() || name.find_first_of(", \t") != std::string::npos)
+        throw InputError(fmt::format("--species '{}': the name must be non-empty, without spaces or commas", item));
+      dopt.type_names[parse_int(item.substr(0, eq), "--species")] = name;
+    }
+    for (const std::string& t : split_list(o.fixed_types)) dopt.fixed_types.push_back(parse_int(t, "--fixed-types"));
+    d = read_lammps_dump(o.input, dopt);
+    if (!o.contacts.empty()) {
+      const ContactColumns cols = o.contact_columns.empty() ? ContactColumns{} : parse_contact_columns(o.contact_columns);
+      read_lammps_contacts(o.contacts, cols, d);
+    }
+  }
+  if (!o.box.empty()) {
+    if (o.box.size() != 6) throw InputError("--box: needs six numbers XLO XHI YLO YHI ZLO ZHI");
+    d.box.known = true;
+    for (int k = 0; k < 3; ++k) {
+      d.box.lo[k] = o.box[static_cast<std::size_t>(2 * k)];
+      d.box.hi[k] = o.box[static_cast<std::size_t>(2 * k + 1)];
+      if (!(d.box.hi[k] > d.box.lo[k])) throw InputError(fmt::format("--box: {}HI must be > {}LO", "XYZ"[k], "XYZ"[k]));
+    }
+  }
+  if (!o.periodic.empty()) {
+    d.box.periodic = {false, false, false};
+    for (const std::string& a : split_list(o.periodic)) {
+      if (a != "x" && a != "y" && a != "z") throw InputError(fmt::format("--periodic '{}': allowed: x, y, z", a));
+      d.box.periodic[static_cast<std::size_t>(a[0] - 'x')] = true;
+    }
+  }
+  ProfileOptions po;
+  Bins& b = po.bins;
+  if (o.axis == "x" || o.axis == "y" || o.axis == "z") {
+    b.axis = static_cast<Axis>(o.axis[0] - 'x');
+  } else if (o.axis == "r") {
+    b.axis = Axis::r;
+  } else {
+    throw InputError(fmt::format("--axis '{}': allowed: x, y, z, r", o.axis));
+  }
+  b.n = o.bins;
+  b.lo = o.range[0];
+  b.hi = o.range[1];
+  if (!d.box.known)
+    throw InputError(fmt::format("{}: the box is not known (no config.toml beside it): give --box XLO XHI YLO YHI ZLO ZHI",
+                                 o.input));
+  if (b.axis == Axis::r) {
+    if (b.lo < 0) throw InputError("--range: r must be >= 0");
+    if (o.center.size() != 2) throw InputError("--center: needs two numbers CX CY");
+    b.cx = o.center[0];
+    b.cy = o.center[1];
+    b.extent = d.box.length(2);
+  } else {
+    const int a = static_cast<int>(b.axis);
+    b.extent = d.box.length((a + 1) % 3) * d.box.length((a + 2) % 3);
+    if (d.box.periodic[static_cast<std::size_t>(a)]) {
+      b.periodic = true;
+      b.period_lo = d.box.lo[a];
+      b.period = d.box.length(a);
+    }
+  }
+  po.t_from = o.from;
+  po.t_to = o.to;
+  po.include_fixed = o.include_fixed;
+  po.density = o.density;
+  if (o.stress == "branch") {
+    po.method = StressMethod::branch;
+  } else if (o.stress == "point") {
+    po.method = StressMethod::point;
+  } else {
+    throw InputError(fmt::format("--stress '{}': allowed: branch, point", o.stress));
+  }
+  const Profiles p = compute_profiles(d, po);
+  write_profiles_csv(p, o.out);
+  if (!o.quiet) {
+    std::cerr << fmt::format("demix analyze: {} frames ({} with contacts), {} species, {} bins → {}\n", p.frames,
+                             p.contact_frames, p.species.size(), b.n, o.out);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_analyze_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  CLI::App* cmd = app.add_subcommand("analyze", "Bin profiles (fields, stresses, Z) of a run: ours, LAMMPS or LIGGGHTS");
+  cmd->add_option("input", o->input, "snapshots.h5 of a run, or a LAMMPS/LIGGGHTS 'dump custom' text file")->required();
+  cmd->add_option("--format", o->format, "ours | lammps | liggghts (default: ours for .h5, else lammps)")
+      ->check(CLI::IsMember({"ours", "lammps", "liggghts"}));
+  cmd->add_option("--axis", o->axis, "x | y | z (slabs) or r (cylindrical shells about z)");
+  cmd->add_option("--bins", o->bins, "number of bins")->required();
+  cmd->add_option("--range", o->range, "LO HI of the binned coordinate, m")->expected(2)->required();
+  cmd->add_option("--from", o->from, "time window start, s (LAMMPS: step × --dt)");
+  cmd->add_option("--to", o->to, "time window end, s");
+  cmd->add_option("--out", o->out, "profiles CSV to write")->required();
+  cmd->add_option("--contacts", o->contacts, "LAMMPS/LIGGGHTS local contact dump of the same steps (SPEC §3.2a)");
+  cmd->add_option("--contact-columns", o->contact_columns,
+                  "column map of the contact dump, e.g. id_i=1,id_j=2,fn=3,ft=6,dx=9 (the default)");
+  cmd->add_option("--stress", o->stress, "branch (spread along the branch vector, default) | point (contact point)");
+  cmd->add_option("--density", o->density, "particle material density for the kinetic stress, kg/m3 (2520)");
+  cmd->add_flag("--include-fixed", o->include_fixed, "average prescribed (rough-wall, frozen) particles too");
+  cmd->add_option("--species", o->species, "LAMMPS: names of atom types, e.g. 1=small,2=large");
+  cmd->add_option("--fixed-types", o->fixed_types, "LAMMPS: atom types that are prescribed (frozen), e.g. 3");
+  cmd->add_option("--dt", o->dt, "LAMMPS: seconds per timestep, so that --from/--to are times");
+  cmd->add_option("--box", o->box, "XLO XHI YLO YHI ZLO ZHI (default: the dump's box, or config.toml of our run)")
+      ->expected(6);
+  cmd->add_option("--periodic", o->periodic, "periodic axes, e.g. x,z (default: from the dump or config.toml)");
+  cmd->add_option("--center", o->center, "CX CY of the r axis (default 0 0)")->expected(2);
+  cmd->add_flag("--quiet", o->quiet, "no summary line");
+  cmd->callback([o, &action] { action = [o] { return run_analyze(*o); }; });
+}
+
+}  // namespace demix::app

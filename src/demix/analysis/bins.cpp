@@ -1,0 +1,220 @@
+#include "demix/analysis/bins.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace demix::analysis {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// Tanh–sinh nodes on [0, 1]: abscissa u, its complement 1 − u (computed without cancellation)
+/// and the weight. Step 1/16 up to |t| = 3.4: the integrands below (analytic inside each piece,
+/// algebraic endpoint singularities) are integrated to about 1e-15 relative.
+struct Node {
+  double u, one_minus_u, w;
+};
+
+const std::vector<Node>& tanh_sinh_nodes() {
+  static const std::vector<Node> nodes = [] {
+    std::vector<Node> v;
+    const double h = 1.0 / 16.0;
+    for (int k = -54; k <= 54; ++k) {
+      const double t = k * h;
+      const double s = 0.5 * kPi * std::sinh(t);
+      const double c = std::cosh(s);
+      // x = tanh(s) on [-1, 1] → u = (1 + x)/2; 1 − u = 1/(1 + e^{2s}), u = 1/(1 + e^{−2s}).
+      const double u = 1.0 / (1.0 + std::exp(-2.0 * s));
+      const double um = 1.0 / (1.0 + std::exp(2.0 * s));
+      const double w = h * 0.5 * 0.5 * kPi * std::cosh(t) / (c * c);  // dx/dt · h, times 1/2 for u
+      v.push_back({u, um, w});
+    }
+    return v;
+  }();
+  return nodes;
+}
+
+}  // namespace
+
+double sphere_below(double R, double h) {
+  if (h <= -R) return 0.0;
+  if (h >= R) return 4.0 / 3.0 * kPi * R * R * R;
+  const double a = R + h;
+  return kPi * a * a * (3.0 * R - a) / 3.0;  // cap of height a: π a² (3R − a)/3
+}
+
+double disc_overlap_area(double a, double b, double d) {
+  if (a <= 0.0 || b <= 0.0) return 0.0;
+  if (d >= a + b) return 0.0;
+  if (d <= std::fabs(a - b)) {
+    const double m = std::min(a, b);
+    return kPi * m * m;
+  }
+  const double ca = std::clamp((d * d + a * a - b * b) / (2.0 * d * a), -1.0, 1.0);
+  const double cb = std::clamp((d * d + b * b - a * a) / (2.0 * d * b), -1.0, 1.0);
+  const double k = std::max(0.0, (-d + a + b) * (d + a - b) * (d - a + b) * (d + a + b));
+  return a * a * std::acos(ca) + b * b * std::acos(cb) - 0.5 * std::sqrt(k);
+}
+
+double sphere_in_cylinder(double R, double d, double rho) {
+  const double full = 4.0 / 3.0 * kPi * R * R * R;
+  if (rho <= 0.0 || rho <= d - R) return 0.0;
+  if (rho >= d + R) return full;
+  // V = 2 ∫_0^R A(a(z)) dz with a(z) = sqrt(R² − z²), the slice's radius, and A the area of the
+  // slice disc (centre at d) inside the disc of radius rho. A(a) has kinks where a = |rho − d|
+  // and a = rho + d: integrate piecewise between the heights where these happen.
+  std::array<double, 4> cuts{0.0, R, R, R};
+  int nc = 1;
+  for (double a : {std::fabs(rho - d), rho + d}) {
+    if (a < R) cuts[static_cast<std::size_t>(nc++)] = std::sqrt((R - a) * (R + a));
+  }
+  if (nc == 3 && cuts[2] < cuts[1]) std::swap(cuts[1], cuts[2]);
+  cuts[static_cast<std::size_t>(nc)] = R;
+  const auto& nodes = tanh_sinh_nodes();
+  double sum = 0.0;
+  for (int p = 0; p < nc; ++p) {
+    const double z0 = cuts[static_cast<std::size_t>(p)], z1 = cuts[static_cast<std::size_t>(p + 1)];
+    const double L = z1 - z0;
+    if (L <= 0.0) continue;
+    double part = 0.0;
+    for (const Node& q : nodes) {
+      const double z = z0 + L * q.u;
+      // R − z, accurately near the pole (the last piece ends at R).
+      const double Rmz = p == nc - 1 ? L * q.one_minus_u : R - z;
+      const double a = std::sqrt(std::max(0.0, Rmz * (R + z)));
+      part += q.w * disc_overlap_area(a, rho, d);
+    }
+    sum += part * L;
+  }
+  return std::min(full, 2.0 * sum);
+}
+
+double Bins::volume(int k) const {
+  if (axis == Axis::r) {
+    const double a = edge(k), b = edge(k + 1);
+    return kPi * (b * b - a * a) * extent;
+  }
+  return (edge(k + 1) - edge(k)) * extent;
+}
+
+void Bins::sphere(const Vec3& c, double R, std::vector<std::pair<int, double>>& out) const {
+  const double w = (hi - lo) / n;
+  if (axis == Axis::r) {
+    const double d = std::hypot(c.x - cx, c.y - cy);
+    int k0 = static_cast<int>(std::floor((d - R - lo) / w));
+    int k1 = static_cast<int>(std::floor((d + R - lo) / w));
+    k0 = std::max(k0, 0);
+    k1 = std::min(k1, n - 1);
+    if (k0 > k1) return;
+    double below = sphere_in_cylinder(R, d, edge(k0));
+    for (int k = k0; k <= k1; ++k) {
+      const double above = sphere_in_cylinder(R, d, edge(k + 1));
+      if (above > below) out.emplace_back(k, above - below);
+      below = above;
+    }
+    return;
+  }
+  const int ax = static_cast<int>(axis);
+  auto add_image = [&](double s) {
+    int k0 = static_cast<int>(std::floor((s - R - lo) / w));
+    int k1 = static_cast<int>(std::floor((s + R - lo) / w));
+    k0 = std::max(k0, 0);
+    k1 = std::min(k1, n - 1);
+    if (k0 > k1) return;
+    double below = sphere_below(R, edge(k0) - s);
+    for (int k = k0; k <= k1; ++k) {
+      const double above = sphere_below(R, edge(k + 1) - s);
+      if (above > below) out.emplace_back(k, above - below);
+      below = above;
+    }
+  };
+  const double s = c[ax];
+  if (!periodic || period <= 0.0) {
+    add_image(s);
+    return;
+  }
+  const double m0 = std::floor((lo - (s + R)) / period), m1 = std::ceil((hi - (s - R)) / period);
+  for (double m = m0; m <= m1; m += 1.0) {
+    const double si = s + m * period;
+    if (si + R > lo && si - R < hi) add_image(si);
+  }
+}
+
+void Bins::segment(const Vec3& a, const Vec3& b, std::vector<std::pair<int, double>>& out) const {
+  if (axis == Axis::r) {
+    const double px = a.x - cx, py = a.y - cy, qx = b.x, qy = b.y;
+    const double qq = qx * qx + qy * qy, pq = px * qx + py * qy, pp = px * px + py * py;
+    if (qq <= 0.0) {
+      const int k = locate(a);
+      if (k >= 0) out.emplace_back(k, 1.0);
+      return;
+    }
+    // Measure of {t in [0, 1] : |p + t q| <= rho} (an interval: the disc is convex).
+    auto inside = [&](double rho) {
+      const double disc = pq * pq - qq * (pp - rho * rho);
+      if (disc <= 0.0) return 0.0;
+      const double sq = std::sqrt(disc);
+      const double t0 = std::max(0.0, (-pq - sq) / qq), t1 = std::min(1.0, (-pq + sq) / qq);
+      return std::max(0.0, t1 - t0);
+    };
+    const double tmin = std::clamp(-pq / qq, 0.0, 1.0);
+    const double rmin = std::hypot(px + tmin * qx, py + tmin * qy);
+    const double rmax = std::max(std::sqrt(pp), std::hypot(px + qx, py + qy));
+    const double w = (hi - lo) / n;
+    const int k0 = std::max(0, static_cast<int>(std::floor((rmin - lo) / w)));
+    const int k1 = std::min(n - 1, static_cast<int>(std::floor((rmax - lo) / w)));
+    double below = inside(edge(k0));
+    for (int k = k0; k <= k1; ++k) {
+      const double above = inside(edge(k + 1));
+      if (above > below) out.emplace_back(k, above - below);
+      below = above;
+    }
+    return;
+  }
+  const int ax = static_cast<int>(axis);
+  const double s0 = a[ax], ds = b[ax];
+  if (ds == 0.0) {
+    const int k = locate(a);
+    if (k >= 0) out.emplace_back(k, 1.0);
+    return;
+  }
+  const double w = (hi - lo) / n;
+  auto add_image = [&](double shift) {
+    const double lo_s = std::min(s0, s0 + ds) + shift, hi_s = std::max(s0, s0 + ds) + shift;
+    const int k0 = std::max(0, static_cast<int>(std::floor((lo_s - lo) / w)));
+    const int k1 = std::min(n - 1, static_cast<int>(std::floor((hi_s - lo) / w)));
+    for (int k = k0; k <= k1; ++k) {
+      const double len = std::min(hi_s, edge(k + 1)) - std::max(lo_s, edge(k));
+      if (len > 0.0) out.emplace_back(k, len / std::fabs(ds));
+    }
+  };
+  if (!periodic || period <= 0.0) {
+    add_image(0.0);
+    return;
+  }
+  const double smin = std::min(s0, s0 + ds), smax = std::max(s0, s0 + ds);
+  const double m0 = std::floor((lo - smax) / period), m1 = std::ceil((hi - smin) / period);
+  for (double m = m0; m <= m1; m += 1.0) add_image(m * period);
+}
+
+int Bins::locate(const Vec3& p) const {
+  double s = 0.0;
+  if (axis == Axis::r) {
+    s = std::hypot(p.x - cx, p.y - cy);
+  } else {
+    s = p[static_cast<int>(axis)];
+    if (periodic && period > 0.0 && (s < lo || s >= hi)) {
+      // The image of p that lies in the range, if any.
+      const double m = std::ceil((lo - s) / period);
+      s += m * period;
+    }
+  }
+  if (s < lo || s >= hi) return -1;
+  const int k = static_cast<int>(std::floor((s - lo) / (hi - lo) * n));
+  return std::clamp(k, 0, n - 1);
+}
+
+}  // namespace demix::analysis

@@ -1,0 +1,327 @@
+#include "demix/analysis/profiles.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <unordered_map>
+
+#include "demix/core/error.hpp"
+
+namespace demix::analysis {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Entry {
+  std::size_t particle;
+  int bin;
+  double vol;
+};
+
+/// Running time sums of one species in one bin.
+struct Acc {
+  double vol = 0.0;            // Σ over frames of Σ_j V_ij
+  int frames = 0;              // frames with particles of this species in the bin
+  std::array<double, 3> mean{};  // Σ over frames of the snapshot means [3.17]
+  Sym6 corr{};                 // Σ over frames of the snapshot correlations [3.18]
+};
+
+void init(SpeciesProfile& s, const std::string& name, std::size_t n) {
+  s.name = name;
+  s.f.assign(n, kNaN);
+  s.phi.assign(n, kNaN);
+  s.T.assign(n, kNaN);
+  s.vel.assign(n, {kNaN, kNaN, kNaN});
+  s.corr.assign(n, {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN});
+  s.flux.assign(n, {kNaN, kNaN, kNaN});
+  s.sigma_c.assign(n, {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN});
+  s.sigma_k.assign(n, {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN});
+  s.psi_c.assign(n, kNaN);
+  s.psi_k.assign(n, kNaN);
+  s.R_c.assign(n, kNaN);
+  s.R_k.assign(n, kNaN);
+}
+
+}  // namespace
+
+Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
+  const Bins& bins = o.bins;
+  const auto nb = static_cast<std::size_t>(bins.n);
+  const std::size_t S = d.species_names.size();
+  std::vector<const Frame*> frames;
+  for (const Frame& f : d.frames) {
+    if (f.time >= o.t_from && f.time <= o.t_to) frames.push_back(&f);
+  }
+  if (frames.empty())
+    throw InputError(fmt::format("{}: no frame with {} <= time <= {} (the file has {} frames from {} to {})", d.source,
+                                 o.t_from, o.t_to, d.frames.size(), d.frames.front().time, d.frames.back().time));
+  std::vector<std::vector<Acc>> acc(S, std::vector<Acc>(nb));
+  std::vector<std::vector<Sym6>> sig_c(S + 1, std::vector<Sym6>(nb, Sym6{}));
+  std::vector<double> z_sum(nb, 0.0);
+  std::vector<int> z_frames(nb, 0);
+  std::vector<bool> present(S, false);
+  Profiles p;
+  p.frames = static_cast<int>(frames.size());
+  p.have_contacts = true;
+  for (const Frame* f : frames) p.have_contacts = p.have_contacts && f->has_contacts;
+
+  std::vector<Entry> entries;
+  std::vector<std::pair<int, double>> parts;
+  std::vector<double> W(S * nb), Wall(nb), Zs(nb);
+  std::vector<std::array<double, 3>> M(S * nb);
+  std::vector<Sym6> C(S * nb);
+  for (const Frame* fp : frames) {
+    const Frame& f = *fp;
+    auto counted = [&](std::size_t i) { return o.include_fixed || f.motion[i] < 0; };
+    entries.clear();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (!counted(i)) continue;
+      present[static_cast<std::size_t>(f.species[i])] = true;
+      parts.clear();
+      bins.sphere(f.pos[i], f.radius[i], parts);
+      for (const auto& [k, v] : parts) entries.push_back({i, k, v});
+    }
+    // Pass 1: Σ V and Σ V u per species and bin → snapshot means [3.17].
+    std::fill(W.begin(), W.end(), 0.0);
+    std::fill(M.begin(), M.end(), std::array<double, 3>{});
+    std::fill(C.begin(), C.end(), Sym6{});
+    for (const Entry& e : entries) {
+      const std::size_t s = static_cast<std::size_t>(f.species[e.particle]) * nb + static_cast<std::size_t>(e.bin);
+      W[s] += e.vol;
+      for (int a = 0; a < 3; ++a) M[s][static_cast<std::size_t>(a)] += e.vol * f.vel[e.particle][a];
+    }
+    for (std::size_t s = 0; s < S * nb; ++s) {
+      if (W[s] > 0.0) {
+        for (double& m : M[s]) m /= W[s];
+      }
+    }
+    // Pass 2: fluctuations about the same snapshot's bin mean [3.18].
+    for (const Entry& e : entries) {
+      const std::size_t s = static_cast<std::size_t>(f.species[e.particle]) * nb + static_cast<std::size_t>(e.bin);
+      const Vec3& v = f.vel[e.particle];
+      const double du = v.x - M[s][0], dv = v.y - M[s][1], dw = v.z - M[s][2];
+      const Sym6 q{du * du, dv * dv, dw * dw, du * dv, du * dw, dv * dw};
+      for (std::size_t c = 0; c < 6; ++c) C[s][c] += e.vol * q[c];
+    }
+    for (std::size_t sp = 0; sp < S; ++sp) {
+      for (std::size_t k = 0; k < nb; ++k) {
+        const std::size_t s = sp * nb + k;
+        if (!(W[s] > 0.0)) continue;
+        Acc& a = acc[sp][k];
+        a.vol += W[s];
+        ++a.frames;
+        for (std::size_t c = 0; c < 3; ++c) a.mean[c] += M[s][c];
+        for (std::size_t c = 0; c < 6; ++c) a.corr[c] += C[s][c] / W[s];
+      }
+    }
+    if (!f.has_contacts) continue;
+    ++p.contact_frames;
+    std::unordered_map<std::int64_t, std::size_t> index;
+    index.reserve(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) index[f.id[i]] = i;
+    std::vector<int> ncontacts(f.size(), 0);
+    for (const Contact& c : f.contacts) {
+      const auto ii = index.find(c.id_i);
+      if (ii == index.end())
+        throw InputError(fmt::format("{}: frame at time {}: contact names particle {}, which is not in the frame",
+                                     d.source, f.time, c.id_i));
+      const std::size_t i = ii->second;
+      ++ncontacts[i];
+      long j = -1;
+      if (c.id_j >= 0) {
+        const auto jj = index.find(c.id_j);
+        if (jj == index.end())
+          throw InputError(fmt::format("{}: frame at time {}: contact names particle {}, which is not in the frame",
+                                       d.source, f.time, c.id_j));
+        j = static_cast<long>(jj->second);
+        ++ncontacts[jj->second];
+      }
+      // −F ⊗ l [6.23]; the symmetric part, compressive positive.
+      const Vec3& F = c.force;
+      const Vec3& l = c.branch;
+      const Sym6 t{-F.x * l.x, -F.y * l.y, -F.z * l.z, -0.5 * (F.x * l.y + F.y * l.x), -0.5 * (F.x * l.z + F.z * l.x),
+                   -0.5 * (F.y * l.z + F.z * l.y)};
+      parts.clear();
+      if (o.method == StressMethod::branch) {
+        bins.segment(f.pos[i], l, parts);
+      } else {
+        const int k = bins.locate(c.point);
+        if (k >= 0) parts.emplace_back(k, 1.0);
+      }
+      // Species split [6.24, 6.25]: like pairs to their species, unlike pairs half to each; a
+      // contact with a wall or a prescribed particle counts wholly for the counted partner.
+      const int si = counted(i) ? f.species[i] : -1;
+      const int sj = j >= 0 && counted(static_cast<std::size_t>(j)) ? f.species[static_cast<std::size_t>(j)] : -1;
+      for (const auto& [k, w] : parts) {
+        const auto kb = static_cast<std::size_t>(k);
+        for (std::size_t c6 = 0; c6 < 6; ++c6) {
+          sig_c[S][kb][c6] += w * t[c6];
+          if (si >= 0 && sj >= 0 && si != sj) {
+            sig_c[static_cast<std::size_t>(si)][kb][c6] += 0.5 * w * t[c6];
+            sig_c[static_cast<std::size_t>(sj)][kb][c6] += 0.5 * w * t[c6];
+          } else if (si >= 0 || sj >= 0) {
+            sig_c[static_cast<std::size_t>(si >= 0 ? si : sj)][kb][c6] += w * t[c6];
+          }
+        }
+      }
+    }
+    // Coordination number: volume-weighted mean contact count of the counted particles.
+    std::fill(Wall.begin(), Wall.end(), 0.0);
+    std::fill(Zs.begin(), Zs.end(), 0.0);
+    for (const Entry& e : entries) {
+      Wall[static_cast<std::size_t>(e.bin)] += e.vol;
+      Zs[static_cast<std::size_t>(e.bin)] += e.vol * ncontacts[e.particle];
+    }
+    for (std::size_t k = 0; k < nb; ++k) {
+      if (Wall[k] > 0.0) {
+        z_sum[k] += Zs[k] / Wall[k];
+        ++z_frames[k];
+      }
+    }
+  }
+
+  // Time averages and the mixture [3.16]–[3.22].
+  p.lo.resize(nb);
+  p.hi.resize(nb);
+  p.center.resize(nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    p.lo[k] = bins.edge(static_cast<int>(k));
+    p.hi[k] = bins.edge(static_cast<int>(k) + 1);
+    p.center[k] = bins.center(static_cast<int>(k));
+  }
+  init(p.mix, "mix", nb);
+  std::vector<std::size_t> which;
+  for (std::size_t s = 0; s < S; ++s) {
+    if (!present[s]) continue;
+    which.push_back(s);
+    p.species.emplace_back();
+    init(p.species.back(), d.species_names[s], nb);
+  }
+  const double N = static_cast<double>(frames.size());
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double vbin = bins.volume(static_cast<int>(k));
+    double fmix = 0.0;
+    std::array<double, 3> vm{};
+    Sym6 cm{};
+    for (std::size_t q = 0; q < which.size(); ++q) {
+      const Acc& a = acc[which[q]][k];
+      SpeciesProfile& sp = p.species[q];
+      sp.f[k] = a.vol / (N * vbin);  // [3.16]
+      if (a.frames == 0) continue;
+      for (std::size_t c = 0; c < 3; ++c) sp.vel[k][c] = a.mean[c] / a.frames;  // [3.17]
+      for (std::size_t c = 0; c < 6; ++c) sp.corr[k][c] = a.corr[c] / a.frames;  // [3.18]
+      sp.T[k] = (sp.corr[k][0] + sp.corr[k][1] + sp.corr[k][2]) / 3.0;  // [3.19]
+      fmix += sp.f[k];
+      for (std::size_t c = 0; c < 3; ++c) vm[c] += sp.f[k] * sp.vel[k][c];
+      for (std::size_t c = 0; c < 6; ++c) cm[c] += sp.f[k] * sp.corr[k][c];
+    }
+    p.mix.f[k] = fmix;  // [3.20]
+    if (fmix > 0.0) {
+      for (std::size_t c = 0; c < 3; ++c) p.mix.vel[k][c] = vm[c] / fmix;  // [3.21]
+      for (std::size_t c = 0; c < 6; ++c) p.mix.corr[k][c] = cm[c] / fmix;
+      p.mix.T[k] = (p.mix.corr[k][0] + p.mix.corr[k][1] + p.mix.corr[k][2]) / 3.0;
+      p.mix.phi[k] = 1.0;
+      for (std::size_t c = 0; c < 6; ++c) p.mix.sigma_k[k][c] = o.density * fmix * p.mix.corr[k][c];
+    }
+    if (p.have_contacts) {
+      const double nc = static_cast<double>(p.contact_frames);
+      for (std::size_t c = 0; c < 6; ++c) p.mix.sigma_c[k][c] = sig_c[S][k][c] / (nc * vbin);  // [6.23]
+      p.Z.push_back(z_frames[k] > 0 ? z_sum[k] / z_frames[k] : kNaN);
+    }
+    for (std::size_t q = 0; q < which.size(); ++q) {
+      SpeciesProfile& sp = p.species[q];
+      if (p.have_contacts) {
+        const double nc = static_cast<double>(p.contact_frames);
+        for (std::size_t c = 0; c < 6; ++c) sp.sigma_c[k][c] = sig_c[which[q]][k][c] / (nc * vbin);  // [6.24, 6.25]
+      }
+      if (fmix > 0.0) sp.phi[k] = sp.f[k] / fmix;
+      if (acc[which[q]][k].frames == 0) continue;
+      for (std::size_t c = 0; c < 3; ++c) sp.flux[k][c] = sp.f[k] * (sp.vel[k][c] - p.mix.vel[k][c]);  // [3.22]
+      for (std::size_t c = 0; c < 6; ++c) sp.sigma_k[k][c] = o.density * sp.f[k] * sp.corr[k][c];
+      // Partition coefficients (SPEC §3.2): ψ = σ_i/σ, R = ψ/φ, yy components.
+      sp.psi_k[k] = sp.sigma_k[k][1] / p.mix.sigma_k[k][1];
+      sp.R_k[k] = sp.psi_k[k] / sp.phi[k];
+      if (p.have_contacts) {
+        sp.psi_c[k] = sp.sigma_c[k][1] / p.mix.sigma_c[k][1];
+        sp.R_c[k] = sp.psi_c[k] / sp.phi[k];
+      }
+    }
+  }
+  return p;
+}
+
+void write_profiles_csv(const Profiles& p, const std::string& path) {
+  namespace fs = std::filesystem;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw InputError(fmt::format("cannot write '{}'", tmp));
+    std::vector<std::string> head{"bin_lo", "bin_hi", "bin_center", "f_mix"};
+    for (const auto& s : p.species) head.push_back("f_" + s.name);
+    for (const auto& s : p.species) head.push_back("phi_" + s.name);
+    for (const char* c : {"u", "v", "w"}) head.push_back(std::string(c) + "_mix");
+    for (const auto& s : p.species)
+      for (const char* c : {"u", "v", "w"}) head.push_back(std::string(c) + "_" + s.name);
+    for (const char* c : kCorrNames) head.push_back(std::string(c) + "_mix");
+    for (const auto& s : p.species)
+      for (const char* c : kCorrNames) head.push_back(std::string(c) + "_" + s.name);
+    head.push_back("T_mix");
+    for (const auto& s : p.species) head.push_back("T_" + s.name);
+    for (const auto& s : p.species)
+      for (const char* c : {"u", "v", "w"}) head.push_back(fmt::format("flux_{}_{}", c, s.name));
+    for (const char* c : kSymNames) head.push_back(fmt::format("sigma_k_{}", c));
+    for (const auto& s : p.species) head.push_back("sigma_k_yy_" + s.name);
+    for (const auto& s : p.species) head.push_back("psi_k_" + s.name);
+    for (const auto& s : p.species) head.push_back("R_k_" + s.name);
+    if (p.have_contacts) {
+      head.push_back("Z");
+      for (const char* c : kSymNames) head.push_back(fmt::format("sigma_c_{}", c));
+      for (const auto& s : p.species) head.push_back("sigma_c_yy_" + s.name);
+      for (const auto& s : p.species) head.push_back("psi_c_" + s.name);
+      for (const auto& s : p.species) head.push_back("R_c_" + s.name);
+    }
+    for (std::size_t c = 0; c < head.size(); ++c) out << (c ? "," : "") << head[c];
+    out << '\n';
+    for (std::size_t k = 0; k < p.center.size(); ++k) {
+      std::vector<double> row{p.lo[k], p.hi[k], p.center[k], p.mix.f[k]};
+      for (const auto& s : p.species) row.push_back(s.f[k]);
+      for (const auto& s : p.species) row.push_back(s.phi[k]);
+      for (double v : p.mix.vel[k]) row.push_back(v);
+      for (const auto& s : p.species)
+        for (double v : s.vel[k]) row.push_back(v);
+      for (double v : p.mix.corr[k]) row.push_back(v);
+      for (const auto& s : p.species)
+        for (double v : s.corr[k]) row.push_back(v);
+      row.push_back(p.mix.T[k]);
+      for (const auto& s : p.species) row.push_back(s.T[k]);
+      for (const auto& s : p.species)
+        for (double v : s.flux[k]) row.push_back(v);
+      for (double v : p.mix.sigma_k[k]) row.push_back(v);
+      for (const auto& s : p.species) row.push_back(s.sigma_k[k][1]);
+      for (const auto& s : p.species) row.push_back(s.psi_k[k]);
+      for (const auto& s : p.species) row.push_back(s.R_k[k]);
+      if (p.have_contacts) {
+        row.push_back(p.Z[k]);
+        for (double v : p.mix.sigma_c[k]) row.push_back(v);
+        for (const auto& s : p.species) row.push_back(s.sigma_c[k][1]);
+        for (const auto& s : p.species) row.push_back(s.psi_c[k]);
+        for (const auto& s : p.species) row.push_back(s.R_c[k]);
+      }
+      for (std::size_t c = 0; c < row.size(); ++c) {
+        out << (c ? "," : "");
+        if (std::isnan(row[c])) {
+          out << "nan";
+        } else {
+          out << fmt::format("{:.10g}", row[c]);
+        }
+      }
+      out << '\n';
+    }
+    if (!out) throw InputError(fmt::format("writing '{}' failed", tmp));
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace demix::analysis
