@@ -1,0 +1,140 @@
+// Contact stress [6.23]–[6.25] of hand-computed configurations; kinetic stress and ψ, R.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "demix/analysis/profiles.hpp"
+
+using demix::Vec3;
+using namespace demix::analysis;
+
+namespace {
+
+void add(Frame& f, std::int64_t id, int species, double r, const Vec3& x) {
+  f.id.push_back(id);
+  f.species.push_back(species);
+  f.motion.push_back(-1);
+  f.radius.push_back(r);
+  f.pos.push_back(x);
+  f.vel.push_back({});
+  f.omega.push_back({});
+}
+
+/// Two spheres i (at the origin) and j pressed together along y with force magnitude P and a
+/// tangential force T along z; one bin of volume V holding everything.
+Dataset pair(int si, int sj, double P, double T) {
+  Dataset d;
+  d.species_names = {"s", "l"};
+  Frame f;
+  const double ri = si ? 1.5e-3 : 1e-3, rj = sj ? 1.5e-3 : 1e-3;
+  const double l = ri + rj - 1e-5;  // 10 µm overlap
+  add(f, 7, si, ri, {0.01, 0.01, 0.01});
+  add(f, 9, sj, rj, {0.01, 0.01 + l, 0.01});
+  f.has_contacts = true;
+  // Force on i from j: pushes i away from j (−y), plus a tangential part.
+  f.contacts.push_back({7, 9, {0, -P, T}, {0, l, 0}, {0.01, 0.01 + ri - 5e-6, 0.01}});
+  d.frames.push_back(f);
+  return d;
+}
+
+ProfileOptions one_bin(StressMethod m) {
+  ProfileOptions o;
+  o.bins.axis = Axis::y;
+  o.bins.n = 1;
+  o.bins.lo = 0.0;
+  o.bins.hi = 0.02;
+  o.bins.extent = 0.02 * 0.02;  // V = 8e-6 m³
+  o.method = m;
+  return o;
+}
+
+}  // namespace
+
+TEST(ContactStress, TwoParticlesHandComputed) {
+  const double P = 2.0, T = 0.5, V = 8e-6;
+  for (StressMethod m : {StressMethod::branch, StressMethod::point}) {
+    // Small–large: σ = −F ⊗ l / V; σ_yy = −(−P)(l)/V = P l/V (compressive positive), half to each.
+    {
+      const Profiles p = compute_profiles(pair(0, 1, P, T), one_bin(m));
+      const double l = 2.5e-3 - 1e-5;
+      EXPECT_NEAR(p.mix.sigma_c[0][1], P * l / V, 1e-12);
+      EXPECT_NEAR(p.species[0].sigma_c[0][1], 0.5 * P * l / V, 1e-12);
+      EXPECT_NEAR(p.species[1].sigma_c[0][1], 0.5 * P * l / V, 1e-12);
+      // σ_yz (symmetric part): −(F_y l_z + F_z l_y)/(2V) = −T l/(2V).
+      EXPECT_NEAR(p.mix.sigma_c[0][5], -T * l / (2 * V), 1e-12);
+      EXPECT_NEAR(p.mix.sigma_c[0][0], 0.0, 1e-15);
+      EXPECT_NEAR(p.species[0].psi_c[0], 0.5, 1e-12);  // ψ^{c,s} = σ^{c,s}_yy / σ^c_yy
+    }
+    // Small–small: all to the small species [6.24]; large–large all to large [6.25].
+    {
+      const Profiles p = compute_profiles(pair(0, 0, P, T), one_bin(m));
+      const double l = 2e-3 - 1e-5;
+      ASSERT_EQ(p.species.size(), 1u);
+      EXPECT_NEAR(p.species[0].sigma_c[0][1], P * l / V, 1e-12);
+      const Profiles q = compute_profiles(pair(1, 1, P, T), one_bin(m));
+      EXPECT_NEAR(q.species[0].sigma_c[0][1], P * (3e-3 - 1e-5) / V, 1e-12);
+      EXPECT_EQ(q.species[0].name, "l");
+    }
+  }
+}
+
+TEST(ContactStress, BranchSpreadsPointAssigns) {
+  // The same small–large contact in three y-bins of 1 mm starting at the centre of i: the branch
+  // segment (2.49 mm) lies 1/2.49, 1/2.49 and 0.49/2.49 in them; the contact point (0.995 mm
+  // above i) is in the first bin.
+  Dataset d = pair(0, 1, 2.0, 0.0);
+  ProfileOptions o = one_bin(StressMethod::branch);
+  o.bins.n = 3;
+  o.bins.lo = 0.01;
+  o.bins.hi = 0.013;
+  o.bins.extent = 1e-4;
+  const double l = 2.49e-3, V = 1e-3 * 1e-4, s = 2.0 * l / V;
+  Profiles p = compute_profiles(d, o);
+  EXPECT_NEAR(p.mix.sigma_c[0][1], s * 1e-3 / l, 1e-9 * s);
+  EXPECT_NEAR(p.mix.sigma_c[1][1], s * 1e-3 / l, 1e-9 * s);
+  EXPECT_NEAR(p.mix.sigma_c[2][1], s * 0.49e-3 / l, 1e-9 * s);
+  o.method = StressMethod::point;
+  p = compute_profiles(d, o);
+  EXPECT_NEAR(p.mix.sigma_c[0][1], s, 1e-9 * s);
+  EXPECT_EQ(p.mix.sigma_c[1][1], 0.0);
+  EXPECT_EQ(p.mix.sigma_c[2][1], 0.0);
+}
+
+TEST(ContactStress, WallAndFixedContactsCountForTheFreeSpecies) {
+  Dataset d = pair(0, 1, 2.0, 0.0);
+  Frame& f = d.frames[0];
+  f.motion[1] = 0;  // j is a rough-wall particle
+  f.contacts.push_back({7, -1, {0, 3.0, 0}, {0, -1e-3, 0}, {0.01, 0.009, 0.01}});  // flat wall below i
+  const Profiles p = compute_profiles(d, one_bin(StressMethod::branch));
+  const double V = 8e-6, l = 2.49e-3;
+  const double total = (2.0 * l + 3.0 * 1e-3) / V;
+  EXPECT_NEAR(p.mix.sigma_c[0][1], total, 1e-9 * total);
+  ASSERT_EQ(p.species.size(), 1u);  // the fixed particle is not averaged
+  EXPECT_NEAR(p.species[0].sigma_c[0][1], total, 1e-9 * total);
+  EXPECT_NEAR(p.Z[0], 2.0, 1e-15);  // i has two contacts (the fixed particle is not counted)
+}
+
+TEST(KineticStress, PerSpeciesAndPartition) {
+  // Two species in one bin with velocities ±v along y: ⟨v'v'⟩ = v², σ^k_yy = ρ_m f v².
+  Dataset d;
+  d.species_names = {"s", "l"};
+  Frame f;
+  add(f, 0, 0, 1e-3, {0.5, 0.3, 0.5});
+  add(f, 1, 0, 1e-3, {0.5, 0.6, 0.5});
+  add(f, 2, 1, 1e-3, {0.5, 0.4, 0.5});
+  add(f, 3, 1, 1e-3, {0.5, 0.7, 0.5});
+  f.vel = {{0, 0.1, 0}, {0, -0.1, 0}, {0, 0.2, 0}, {0, -0.2, 0}};
+  d.frames.push_back(f);
+  ProfileOptions o;
+  o.bins.n = 1;
+  o.bins.lo = 0;
+  o.bins.hi = 1;
+  o.density = 2500;
+  const Profiles p = compute_profiles(d, o);
+  const double fs = p.species[0].f[0];
+  EXPECT_NEAR(p.species[0].sigma_k[0][1], 2500 * fs * 0.01, 1e-15);
+  EXPECT_NEAR(p.species[1].sigma_k[0][1], 2500 * fs * 0.04, 1e-15);
+  EXPECT_NEAR(p.mix.sigma_k[0][1], 2500 * fs * 0.05, 1e-15);
+  EXPECT_NEAR(p.species[1].psi_k[0], 0.8, 1e-12);
+  EXPECT_NEAR(p.species[1].R_k[0], 1.6, 1e-12);  // ψ/φ with φ = 1/2
+}
