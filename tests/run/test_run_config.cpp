@@ -29,6 +29,30 @@ length = 0.010
 solids_fraction = 0.3
 )";
 
+const char* kGoodParallel = R"([run]
+scenario = "parallel_split_bottom"
+duration = 0.01
+dt = 1e-6
+[contact]
+preset = "thesis-hard"
+[parallel_split_bottom]
+length = 0.021
+fill_height = 0.012
+[filling]
+initial_condition = "mixed"
+)";
+
+const char* kGoodCircular = R"([run]
+scenario = "circular_split_bottom"
+duration = 0.01
+[circular_split_bottom]
+inner_radius = 0.095
+sector_angle = 0.1
+fill_height = 0.010
+[filling]
+kinetic_energy = 1e-10
+)";
+
 fs::path write_config(const std::string& name, const std::string& text) {
   const fs::path dir = fs::temp_directory_path() / "demix-test-config";
   fs::create_directories(dir);
@@ -51,7 +75,30 @@ struct BadCase {
 
 std::vector<BadCase> bad_cases() {
   const std::string g = kGood;
+  const std::string par = kGoodParallel, cir = kGoodCircular;
   return {
+      // Split-bottom cells and their filling.
+      {"parallel_unknown_key", replace(par, "length = 0.021", "length = 0.021\nheight = 0.03"), "unknown key 'parallel_split_bottom.height'"},
+      {"parallel_negative_speed", replace(par, "length = 0.021", "length = 0.021\nspeed = -0.01"), "parallel_split_bottom.speed: value -0.01 is out of range"},
+      {"parallel_glued_swapped", replace(par, "length = 0.021", "length = 0.021\nglued_diameter_min = 0.003"), "must not exceed glued_diameter_max"},
+      {"parallel_unpackable_fill", replace(par, "length = 0.021", "length = 0.021\nsolids_fraction = 0.7"), "parallel_split_bottom.solids_fraction: value 0.7 is out of range"},
+      {"parallel_too_narrow", replace(par, "length = 0.021", "length = 0.021\nwidth = 0.005"), "is too small"},
+      {"parallel_fill_too_low", replace(par, "fill_height = 0.012", "fill_height = 0.003"), "leaves no room above the glued layer"},
+      {"circular_split_outside", replace(cir, "inner_radius = 0.095", "inner_radius = 0.095\nsplit_radius = 0.2"), "must be below outer_radius"},
+      {"circular_inner_beyond_split", replace(cir, "inner_radius = 0.095", "inner_radius = 0.125"), "must exceed inner_radius"},
+      {"circular_sector_too_wide", replace(cir, "sector_angle = 0.1", "sector_angle = 4.0"), "circular_split_bottom.sector_angle: value 4 is out of range"},
+      {"circular_sector_too_narrow", replace(cir, "sector_angle = 0.1", "sector_angle = 0.02"), "two interaction ranges"},
+      {"circular_omega_type", replace(cir, "sector_angle = 0.1", "sector_angle = 0.1\nomega = \"fast\""), "circular_split_bottom.omega: expected a number"},
+      {"experiment_bad_split", "[run]\nscenario = \"experiment_cell\"\nduration = 1\n[experiment_cell]\nsplit_radius = 0.2\n", "experiment_cell.split_radius: must be below outer_radius"},
+      {"filling_unknown_condition", replace(par, "\"mixed\"", "\"striped\""), "'striped' is not known; allowed: mixed, overburden, layered"},
+      {"filling_overburden_too_thick", replace(par, "\"mixed\"", "\"overburden\"\noverburden = 0.02"), "filling.overburden: 0.02 m is not below the fill"},
+      {"filling_pour_denser", replace(replace(par, "\"mixed\"", "\"mixed\"\npour_solids_fraction = 0.55"), "fill_height = 0.012", "fill_height = 0.012\nsolids_fraction = 0.5"), "filling.pour_solids_fraction: 0.55 exceeds"},
+      {"filling_times_swapped", replace(cir, "kinetic_energy = 1e-10", "min_time = 2\nmax_time = 1"), "filling.min_time: must not exceed max_time"},
+      {"filling_negative_energy", replace(cir, "kinetic_energy = 1e-10", "kinetic_energy = -1"), "filling.kinetic_energy: value -1 is out of range"},
+      {"filling_count_with_layers", replace(replace(par, "\"mixed\"", "\"layered\""), "fill_height = 0.012", "fill_height = 0.012\nparticle_count = 100"), "particle_count is given"},
+      {"filling_in_chute", g + "[filling]\nkinetic_energy = 1e-10\n", "unknown key 'filling'"},
+      {"chute_table_in_parallel", par + "[chute]\ndepth = 0.01\n", "unknown key 'chute'"},
+      // The chute and the common tables.
       {"unknown_key", replace(g, "dt = 1e-5", "dt = 1e-5\ntimestep = 1e-5"), "unknown key 'run.timestep'"},
       {"unknown_table", g + "[chutes]\nwidth = 0.05\n", "unknown key 'chutes'"},
       {"unknown_scenario", replace(g, "\"chute\"", "\"hopper\""), "'hopper' is not known; allowed: chute"},
@@ -86,6 +133,28 @@ TEST(RunConfig, GoodFileParses) {
   EXPECT_DOUBLE_EQ(c.duration, 0.01);
   EXPECT_DOUBLE_EQ(c.chute.solids_fraction, 0.3);
   EXPECT_NE(resolved_toml(c).find("rough_areal_density"), std::string::npos);  // defaults filled in
+}
+
+TEST(RunConfig, SplitBottomFilesParseWithDefaults) {
+  const RunConfig p = load_run_config(write_config("good_parallel.toml", kGoodParallel).string());
+  EXPECT_EQ(p.scenario, "parallel_split_bottom");
+  EXPECT_DOUBLE_EQ(p.parallel.fill.height, 0.012);
+  EXPECT_DOUBLE_EQ(p.parallel.speed, 0.01);
+  EXPECT_DOUBLE_EQ(p.parallel.glued.diameter_min, 0.0015);
+  EXPECT_TRUE(p.has_filling());
+  const std::string resolved = resolved_toml(p);
+  EXPECT_NE(resolved.find("[filling]"), std::string::npos);
+  EXPECT_NE(resolved.find("glued_area_fraction"), std::string::npos);
+  const RunConfig c = load_run_config(write_config("good_circular.toml", kGoodCircular).string());
+  EXPECT_DOUBLE_EQ(c.circular.sector_angle, 0.1);
+  EXPECT_DOUBLE_EQ(c.circular.r_outer, 0.145);
+  EXPECT_DOUBLE_EQ(c.settle.kinetic_energy, 1e-10);
+  // The resolved file reads back to the same configuration.
+  const fs::path again = write_config("resolved_circular.toml", resolved_toml(c));
+  const RunConfig c2 = load_run_config(again.string());
+  EXPECT_DOUBLE_EQ(c2.circular.sector_angle, 0.1);
+  EXPECT_DOUBLE_EQ(c2.circular.fill.pour_solids_fraction, c.circular.fill.pour_solids_fraction);
+  EXPECT_EQ(resolved_toml(c2), resolved_toml(c));
 }
 
 TEST(RunConfig, BadFilesNameFileLineAndWhatIsAllowed) {

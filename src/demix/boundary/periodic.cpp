@@ -60,6 +60,7 @@ void Domain::validate(double cutoff) const {
 }
 
 void make_ghosts(Particles& p, const Domain& d, double cutoff, std::vector<GhostLink>& links) {
+  if (links.capacity() < links.size() + links.size() / 8 + 16) links.reserve(links.size() + links.size() / 4 + 64);
   links.clear();
   auto add = [&](std::size_t src, const ImageTransform& step) {
     const std::size_t owner = src < p.n_owned ? src : links[src - p.n_owned].owner;

@@ -4,9 +4,27 @@
 
 namespace demix {
 
+bool PlaneRegion::contains(const Vec3& offset, const Vec3& normal) const {
+  switch (kind) {
+    case Kind::everywhere:
+      return true;
+    case Kind::annulus: {
+      const double rho = norm(offset - dot(offset, normal) * normal);
+      return rho >= lo && rho < hi;
+    }
+    case Kind::band: {
+      const double s = dot(offset, dir);
+      return s >= lo && s < hi;
+    }
+  }
+  return true;
+}
+
 WallContact wall_contact(const PlaneWall& w, const Vec3& x, double r) {
   const double d = dot(x - w.point, w.normal);  // signed distance into the particle region
-  return {r - d, -w.normal, x - d * w.normal};
+  const Vec3 c = x - d * w.normal;
+  if (r - d > 0.0 && !w.region.contains(c - w.point, w.normal)) return {-1.0, -w.normal, c};
+  return {r - d, -w.normal, c};
 }
 
 WallContact wall_contact(const CylinderWall& w, const Vec3& x, double r) {

@@ -10,12 +10,34 @@
 
 namespace demix {
 
+/// Part of a plane that exists (a split base is two planes with complementary regions). The
+/// region is attached to the wall: it is measured from the wall's current point, so it moves
+/// with a translating wall; a radial region stays put when the wall rotates about an axis
+/// through its point. A contact counts only when the contact point lies in the region.
+struct PlaneRegion {
+  enum class Kind { everywhere, annulus, band };
+  Kind kind = Kind::everywhere;
+  double lo = 0.0;   ///< annulus: r_min; band: lowest coordinate along `dir`, m (inclusive)
+  double hi = 0.0;   ///< annulus: r_max; band: highest coordinate along `dir`, m (exclusive)
+  Vec3 dir{1, 0, 0}; ///< band: unit direction in the plane (fixed in space)
+
+  static PlaneRegion everywhere() { return {}; }
+  /// r_min ≤ r < r_max, r = distance in the plane from the wall's point.
+  static PlaneRegion annulus(double r_min, double r_max) { return {Kind::annulus, r_min, r_max, {1, 0, 0}}; }
+  /// lo ≤ (x − point)·dir < hi (±infinity for half-planes).
+  static PlaneRegion band(const Vec3& dir, double lo, double hi) { return {Kind::band, lo, hi, dir}; }
+  /// Whether `offset` (a point of the plane minus the wall's point; normal component ignored)
+  /// lies in the region.
+  bool contains(const Vec3& offset, const Vec3& normal) const;
+};
+
 struct PlaneWall {
   Vec3 point;              ///< a point on the plane, m
   Vec3 normal{0, 0, 1};    ///< unit normal pointing into the region where particles are
   int material = 0;        ///< index into ContactModel::materials
   int motion = -1;         ///< index into the motion list, -1 = at rest
   std::string name;
+  PlaneRegion region{};    ///< where the plane exists (default: everywhere)
 };
 
 struct CylinderWall {
@@ -30,7 +52,8 @@ struct CylinderWall {
 
 /// Geometry of a sphere touching a wall.
 struct WallContact {
-  double overlap;  ///< R − distance from the centre to the surface (> 0: in contact)
+  double overlap;  ///< R − distance from the centre to the surface (> 0: in contact; −1 when the
+                   ///< closest point lies outside the wall's region)
   Vec3 normal;     ///< unit vector from the sphere's centre towards the wall
   Vec3 point;      ///< the point on the wall surface closest to the centre
 };

@@ -72,6 +72,7 @@ void Particles::reserve(std::size_t n) {
 namespace {
 template <class T>
 void apply_order(std::vector<T>& a, const std::vector<std::size_t>& order, std::vector<T>& tmp) {
+  if (tmp.capacity() < a.capacity()) tmp.reserve(a.capacity());  // both halves keep room for ghosts
   tmp.resize(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
   a.swap(tmp);

@@ -8,6 +8,7 @@
 
 #include "demix/contact/laws.hpp"
 #include "demix/contact/time_step.hpp"
+#include "demix/core/buffers.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -405,6 +406,9 @@ void Simulation::step_rk4() {
   sum_w_.assign(n, {});
   for (StageArrays* s : {&pair_stage_, &wall_stage_}) {
     const std::size_t m = s == &pair_stage_ ? spring_.size() : wall_spring_.size();
+    reserve_with_headroom(s->slope, m);
+    reserve_with_headroom(s->rate, m);
+    reserve_with_headroom(s->sum, m);
     s->slope.assign(m, {});
     s->rate.assign(m, {});
     s->sum.assign(m, {});
@@ -504,6 +508,7 @@ void Simulation::rebuild() {
 
   // 2. Remember the active springs by the pair's global ids (directed: from i's view).
   old_springs_.clear();
+  if (old_springs_.capacity() < spring_.size()) old_springs_.reserve(spring_.size() + spring_.size() / 4 + 16);
   if (have_list) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
@@ -532,6 +537,7 @@ void Simulation::rebuild() {
   build_neighbor_list(P, skin_, list_);
 
   // 4. Springs of pairs that persist: same direction, or the reverse pair negated.
+  if (spring_.capacity() < list_.size()) spring_.reserve(list_.other.capacity());
   spring_.assign(list_.size(), {});
   if (!old_springs_.empty()) {
     auto find = [&](std::uint64_t key) -> const Vec3* {

@@ -1,13 +1,63 @@
 #include "demix/io/run_config.hpp"
 
 #include <fmt/format.h>
+#include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "demix/contact/presets.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/toml_reader.hpp"
+#include "demix/run/runner.hpp"
 
 namespace demix {
+
+namespace {
+
+const char* initial_condition_name(InitialCondition c) {
+  switch (c) {
+    case InitialCondition::mixed:
+      return "mixed";
+    case InitialCondition::overburden:
+      return "overburden";
+    case InitialCondition::layered:
+      return "layered";
+  }
+  return "mixed";
+}
+
+/// Keys of the fill shared by the three split-bottom tables.
+void read_fill(TomlTable& t, FillSpec& f) {
+  f.height = t.number("fill_height", f.height, 1e-4, 100.0, "m");
+  f.solids_fraction = t.number("solids_fraction", f.solids_fraction, 0.05, 0.64, "-");
+  f.particle_count = t.integer("particle_count", 0, 0, 100000000);
+  f.gravity = t.number("gravity", f.gravity, 0.0, 1e3, "m/s^2");
+}
+
+void read_glued(TomlTable& t, GluedLayerSpec& g) {
+  g.diameter_min = t.number("glued_diameter_min", g.diameter_min, 1e-6, 1.0, "m");
+  g.diameter_max = t.number("glued_diameter_max", g.diameter_max, 1e-6, 1.0, "m");
+  g.area_fraction = t.number("glued_area_fraction", g.area_fraction, 0.0, 0.8, "-");
+  if (g.diameter_min > g.diameter_max) t.fail("glued_diameter_min", "must not exceed glued_diameter_max");
+}
+
+void write_fill(toml::table& t, const FillSpec& f, const GluedLayerSpec& g) {
+  t.insert("fill_height", f.height);
+  t.insert("solids_fraction", f.solids_fraction);
+  t.insert("particle_count", static_cast<std::int64_t>(f.particle_count));
+  t.insert("gravity", f.gravity);
+  t.insert("glued_diameter_min", g.diameter_min);
+  t.insert("glued_diameter_max", g.diameter_max);
+  t.insert("glued_area_fraction", g.area_fraction);
+}
+
+}  // namespace
+
+const FillSpec& RunConfig::fill() const {
+  if (scenario == "parallel_split_bottom") return parallel.fill;
+  if (scenario == "circular_split_bottom") return circular.fill;
+  return experiment.fill;
+}
 
 RunConfig load_run_config(const std::string& path) {
   const toml::table doc = parse_toml_file(path);
@@ -16,7 +66,7 @@ RunConfig load_run_config(const std::string& path) {
   c.file = path;
 
   TomlTable run = root.table("run");
-  c.scenario = run.string("scenario", c.scenario, {"chute"});
+  c.scenario = run.string("scenario", c.scenario, {"chute", "parallel_split_bottom", "circular_split_bottom", "experiment_cell"});
   c.duration = run.required_number("duration", 0.0, 1e6, "s");
   c.dt = run.number("dt", c.dt, 1e-12, 1e-2, "s");
   c.integrator = run.string("integrator", "verlet", {"verlet", "rk4"}) == "rk4" ? Integrator::rk4
@@ -84,6 +134,100 @@ RunConfig load_run_config(const std::string& path) {
     s.seed = c.seed;
   }
 
+  FillSpec* fill = nullptr;
+  double glued_top = 0.0;
+  std::string table_at;  // file:line of the scenario table, for the builder's own checks
+  if (c.scenario == "parallel_split_bottom") {
+    TomlTable t = root.table("parallel_split_bottom");
+    table_at = t.where(nullptr);
+    ParallelSplitBottomSpec& s = c.parallel;
+    s.length_x = t.number("length", s.length_x, 1e-4, 100.0, "m");
+    s.width_y = t.number("width", s.width_y, 1e-4, 100.0, "m");
+    s.speed = t.number("speed", s.speed, 0.0, 100.0, "m/s");
+    read_fill(t, s.fill);
+    read_glued(t, s.glued);
+    t.reject_unknown();
+    fill = &s.fill;
+    glued_top = s.glued.diameter_max;
+  } else if (c.scenario == "circular_split_bottom") {
+    TomlTable t = root.table("circular_split_bottom");
+    table_at = t.where(nullptr);
+    CircularSplitBottomSpec& s = c.circular;
+    s.r_inner = t.number("inner_radius", s.r_inner, 1e-4, 100.0, "m");
+    s.r_outer = t.number("outer_radius", s.r_outer, 1e-4, 100.0, "m");
+    s.r_split = t.number("split_radius", s.r_split, 1e-4, 100.0, "m");
+    s.omega = t.number("omega", s.omega, -1e3, 1e3, "rad/s");
+    s.sector_angle = t.number("sector_angle", s.sector_angle, 1e-6, std::numbers::pi, "rad");
+    read_fill(t, s.fill);
+    read_glued(t, s.glued);
+    if (!(s.r_inner < s.r_split)) t.fail("split_radius", "must exceed inner_radius");
+    if (!(s.r_split < s.r_outer)) t.fail("split_radius", "must be below outer_radius");
+    t.reject_unknown();
+    fill = &s.fill;
+    glued_top = s.glued.diameter_max;
+  } else if (c.scenario == "experiment_cell") {
+    TomlTable t = root.table("experiment_cell");
+    table_at = t.where(nullptr);
+    ExperimentCellSpec& s = c.experiment;
+    s.r_outer = t.number("outer_radius", s.r_outer, 1e-4, 100.0, "m");
+    s.r_split = t.number("split_radius", s.r_split, 1e-4, 100.0, "m");
+    s.omega = t.number("omega", s.omega, -1e3, 1e3, "rad/s");
+    read_fill(t, s.fill);
+    read_glued(t, s.glued);
+    if (!(s.r_split < s.r_outer)) t.fail("split_radius", "must be below outer_radius");
+    t.reject_unknown();
+    fill = &s.fill;
+    glued_top = s.glued.diameter_max;
+  }
+  if (fill) {
+    TomlTable t = root.table("filling");
+    const std::string ic = t.string("initial_condition", "mixed", {"mixed", "overburden", "layered"});
+    fill->initial_condition = ic == "overburden" ? InitialCondition::overburden
+                              : ic == "layered"  ? InitialCondition::layered
+                                                 : InitialCondition::mixed;
+    fill->overburden = t.number("overburden", fill->overburden, 1e-6, 100.0, "m");
+    fill->mixed_layer = t.number("mixed_layer", fill->mixed_layer, 1e-6, 100.0, "m");
+    fill->pour_solids_fraction = t.number("pour_solids_fraction", fill->pour_solids_fraction, 0.05, 0.6, "-");
+    fill->initial_speed = t.number("initial_speed", fill->initial_speed, 0.0, 10.0, "m/s");
+    SettleSpec& st = c.settle;
+    st.kinetic_energy = t.number("kinetic_energy", st.kinetic_energy, 1e-30, 1.0, "J per particle");
+    st.min_time = t.number("min_time", st.min_time, 0.0, 1e4, "s");
+    st.max_time = t.number("max_time", st.max_time, 0.0, 1e4, "s");
+    st.check_interval = t.number("check_interval", st.check_interval, 1e-9, 1e3, "s");
+    if (st.min_time > st.max_time) t.fail("min_time", "must not exceed max_time");
+    if (fill->pour_solids_fraction > fill->solids_fraction) {
+      t.fail("pour_solids_fraction", fmt::format("{} exceeds the settled solids_fraction {}; allowed: a looser pour",
+                                                 fill->pour_solids_fraction, fill->solids_fraction));
+    }
+    const double free_height = fill->height - glued_top;
+    if (fill->initial_condition == InitialCondition::overburden && !(fill->overburden < free_height)) {
+      t.fail("overburden", fmt::format("{} m is not below the fill above the glued layer; allowed: < {} m", fill->overburden, free_height));
+    }
+    if (fill->initial_condition == InitialCondition::layered && !(fill->mixed_layer < free_height)) {
+      t.fail("mixed_layer", fmt::format("{} m is not below the fill above the glued layer; allowed: < {} m", fill->mixed_layer, free_height));
+    }
+    if (fill->particle_count > 0 && fill->initial_condition != InitialCondition::mixed) {
+      t.fail("initial_condition", "particle_count is given; allowed with it: mixed");
+    }
+    t.reject_unknown();
+    fill->mass_fractions = c.mixture.mass_fractions;
+    fill->seed = c.seed;
+  }
+
+  if (fill) {
+    // What only the geometry with the species can tell (room for the fill, the sector's arc…):
+    // build the cell without particles, before anything is run.
+    RunConfig dry = c;
+    dry.parallel.place_particles = dry.circular.place_particles = dry.experiment.place_particles = false;
+    try {
+      Simulation sim;
+      build_system(dry, sim);
+    } catch (const InputError& e) {
+      if (std::string(e.what()).starts_with(path)) throw;
+      throw InputError(fmt::format("{}: {}", table_at, e.what()));
+    }
+  }
+
   TomlTable out = root.table("output");
   c.output.thermo_interval = out.number("thermo_interval", c.output.thermo_interval, 0.0, 1e6, "s");
   c.output.snapshot_interval = out.number("snapshot_interval", c.output.snapshot_interval, 0.0, 1e6, "s");
@@ -126,6 +270,35 @@ std::string resolved_toml(const RunConfig& c) {
                                   {"rough_areal_density", s.rough_areal_density},
                                   {"initial_speed", s.initial_speed},
                                   {"gravity", s.gravity}});
+  }
+  if (c.scenario == "parallel_split_bottom") {
+    const ParallelSplitBottomSpec& s = c.parallel;
+    toml::table p{{"length", s.length_x}, {"width", s.width_y}, {"speed", s.speed}};
+    write_fill(p, s.fill, s.glued);
+    t.insert("parallel_split_bottom", p);
+  } else if (c.scenario == "circular_split_bottom") {
+    const CircularSplitBottomSpec& s = c.circular;
+    toml::table p{{"inner_radius", s.r_inner}, {"outer_radius", s.r_outer}, {"split_radius", s.r_split},
+                  {"omega", s.omega}, {"sector_angle", s.sector_angle}};
+    write_fill(p, s.fill, s.glued);
+    t.insert("circular_split_bottom", p);
+  } else if (c.scenario == "experiment_cell") {
+    const ExperimentCellSpec& s = c.experiment;
+    toml::table p{{"outer_radius", s.r_outer}, {"split_radius", s.r_split}, {"omega", s.omega}};
+    write_fill(p, s.fill, s.glued);
+    t.insert("experiment_cell", p);
+  }
+  if (c.has_filling()) {
+    const FillSpec& f = c.fill();
+    t.insert("filling", toml::table{{"initial_condition", initial_condition_name(f.initial_condition)},
+                                    {"overburden", f.overburden},
+                                    {"mixed_layer", f.mixed_layer},
+                                    {"pour_solids_fraction", f.pour_solids_fraction},
+                                    {"initial_speed", f.initial_speed},
+                                    {"kinetic_energy", c.settle.kinetic_energy},
+                                    {"min_time", c.settle.min_time},
+                                    {"max_time", c.settle.max_time},
+                                    {"check_interval", c.settle.check_interval}});
   }
   t.insert("output", toml::table{{"thermo_interval", c.output.thermo_interval},
                                  {"snapshot_interval", c.output.snapshot_interval},

@@ -7,6 +7,8 @@
 
 #include "demix/engine/simulation.hpp"
 #include "demix/scenario/chute.hpp"
+#include "demix/scenario/filling.hpp"
+#include "demix/scenario/split_bottom.hpp"
 
 namespace demix {
 
@@ -37,6 +39,15 @@ struct RunConfig {
   bool clamp_normal = false, per_contact = false;
   MixtureConfig mixture;
   ChuteSpec chute;
+  ParallelSplitBottomSpec parallel;     ///< scenario parallel_split_bottom
+  CircularSplitBottomSpec circular;     ///< scenario circular_split_bottom
+  ExperimentCellSpec experiment;        ///< scenario experiment_cell
+  SettleSpec settle;                    ///< [filling]: when the poured fill counts as settled
+
+  /// Whether the scenario is filled and settled before the run (the split-bottom cells).
+  bool has_filling() const { return scenario != "chute"; }
+  /// The fill of the scenario (split-bottom cells only).
+  const FillSpec& fill() const;
   OutputConfig output;
 };
 

@@ -1,5 +1,7 @@
 #include "demix/neighbor/verlet_list.hpp"
 
+#include "demix/core/buffers.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -56,6 +58,8 @@ void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& or
     edge *= 1.25;
     for (int k = 0; k < 3; ++k) dim[k] = static_cast<std::size_t>((hi[k] - lo[k]) / edge) + 1;
   }
+  reserve_with_headroom(cell, n);
+  reserve_with_headroom(start, dim[0] * dim[1] * dim[2] + 1);
   cell.resize(n);
   start.assign(dim[0] * dim[1] * dim[2] + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -70,7 +74,9 @@ void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& or
 
 void build_neighbor_list(const Particles& p, double skin, NeighborList& out) {
   const std::size_t n = p.size();
+  reserve_with_headroom(out.first, p.n_owned + 1);
   out.first.assign(p.n_owned + 1, 0);
+  reserve_with_headroom(out.other, out.other.size());
   out.other.clear();
   if (n == 0) return;
 
@@ -100,6 +106,10 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out) {
   auto& cell_start = out.scratch.cell_start;
   auto& sorted = out.scratch.sorted;
   auto& fill = out.scratch.fill;
+  reserve_with_headroom(cell_of, n);
+  reserve_with_headroom(sorted, n);
+  reserve_with_headroom(cell_start, n_cells + 1);
+  reserve_with_headroom(fill, n_cells);
   cell_of.resize(n);
   sorted.resize(n);
   cell_start.assign(n_cells + 1, 0);

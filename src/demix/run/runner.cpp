@@ -12,6 +12,8 @@
 #include "demix/core/error.hpp"
 #include "demix/io/snapshot_writer.hpp"
 #include "demix/scenario/chute.hpp"
+#include "demix/scenario/filling.hpp"
+#include "demix/scenario/split_bottom.hpp"
 
 namespace demix {
 
@@ -48,6 +50,9 @@ void build_system(const RunConfig& c, Simulation& sim) {
   sim.warn_steps_per_contact = c.warn_steps;
   sim.min_steps_per_contact = c.min_steps;
   if (c.scenario == "chute") build_chute(c.chute, sim, preset.wall_material);
+  if (c.scenario == "parallel_split_bottom") build_parallel_split_bottom(c.parallel, sim, preset.wall_material);
+  if (c.scenario == "circular_split_bottom") build_circular_split_bottom(c.circular, sim, preset.wall_material);
+  if (c.scenario == "experiment_cell") build_experiment_cell(c.experiment, sim, preset.wall_material);
 }
 
 namespace {
@@ -155,7 +160,7 @@ int execute_run(const RunConfig& c, const RunOptions& o) {
     std::fprintf(stderr, "demix run: %s scenario, %zu particles (%zu flowing), %ld steps of %g s, %d thread(s)\n",
                  c.scenario.c_str(), sim.particles.n_owned, flowing, total, c.dt, sim.thread_count());
   }
-  const auto start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   auto last_row = start, last_print = start;
   long last_row_step = 0;
   auto write_row = [&]() {
@@ -175,6 +180,26 @@ int execute_run(const RunConfig& c, const RunOptions& o) {
   try {
     check_health(sim, write_row(), o.max_overlap_fraction);
     snaps.write(sim, c.output.contacts);
+    if (c.has_filling()) {
+      // Filling [§2.5]: settle with the motions at rest, then shear for `duration` from the settle time.
+      long since_row = 0;
+      const long check_steps = std::max(1L, std::lround(c.settle.check_interval / c.dt));
+      const SettleResult settled = settle(sim, c.settle, [&](const Simulation&) {
+        since_row += check_steps;
+        if (since_row >= thermo_every) {
+          check_health(sim, write_row(), o.max_overlap_fraction);
+          since_row = 0;
+        }
+      });
+      check_health(sim, write_row(), o.max_overlap_fraction);
+      snaps.write(sim, c.output.contacts);
+      if (!o.quiet) {
+        std::fprintf(stderr, "demix run: fill settled at t = %.4g s (%lld steps, kinetic energy %.3g J per particle); "
+                     "boundary motion starts\n", settled.time, static_cast<long long>(settled.steps),
+                     settled.kinetic_energy_per_particle);
+      }
+      start = last_print = std::chrono::steady_clock::now();  // progress and ETA of the sheared run
+    }
     for (long s = 1; s <= total; ++s) {
       sim.step();
       if (s % thermo_every == 0 || s == total) check_health(sim, write_row(), o.max_overlap_fraction);

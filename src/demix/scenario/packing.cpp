@@ -12,18 +12,24 @@ namespace demix {
 
 RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const Vec3& hi,
                            double tolerance, int max_iterations) {
+  const Confinement box = [&](Vec3& x, double radius) {
+    for (int k = 0; k < 3; ++k) {
+      if (d.periodic[k]) continue;
+      x[k] = std::clamp(x[k], lo[k] + radius, hi[k] - radius);
+    }
+  };
+  return relax_overlaps(p, d, box, tolerance, max_iterations);
+}
+
+RelaxResult relax_overlaps(Particles& p, const Domain& d, const Confinement& confine,
+                           double tolerance, int max_iterations) {
   const std::size_t n = p.n_owned;
   const double cutoff = 2.0 * max_radius(p);
   std::vector<GhostLink> links;
   NeighborList list;
   std::vector<Vec3> shift(n);
   RelaxResult r;
-  auto clamp_into_box = [&](std::size_t i) {
-    for (int k = 0; k < 3; ++k) {
-      if (d.periodic[k]) continue;
-      p.pos[i][k] = std::clamp(p.pos[i][k], lo[k] + p.radius[i], hi[k] - p.radius[i]);
-    }
-  };
+  auto clamp_into_box = [&](std::size_t i) { confine(p.pos[i], p.radius[i]); };
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_free(i)) clamp_into_box(i);
   }

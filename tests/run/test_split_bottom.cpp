@@ -1,0 +1,385 @@
+// The split-bottom builders [§2.1–2.3] and the PlaneRegion of the split base: counts and fill as
+// asked, no initial overlaps, everything inside the walls, mass fractions as asked, glued layers
+// prescribed and moving with their motion; the sector's base velocity is Ω r and a particle
+// crossing a sector face keeps its cylindrical velocity components.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "demix/contact/presets.hpp"
+#include "demix/core/error.hpp"
+#include "demix/scenario/filling.hpp"
+#include "demix/scenario/split_bottom.hpp"
+
+using namespace demix;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// Largest overlap over all contacts (pairs and walls) divided by the smaller diameter.
+double worst_relative_overlap(const Simulation& sim) {
+  double worst = 0.0;
+  const Particles& p = sim.particles;
+  for (const ContactRecord& c : sim.contacts()) {
+    const double d = 2.0 * (c.id_j < 0 ? p.radius[c.i] : std::min(p.radius[c.i], p.radius[c.j]));
+    worst = std::max(worst, c.overlap / d);
+  }
+  return worst;
+}
+
+/// Expected flowing count for a 50/50-by-mass mixture of one density, solids volume `solid`.
+double expected_count(const ContactModel& m, double solid) {
+  double per_solid = 0.0;
+  for (int s = 0; s < 2; ++s) {
+    const Species& sp = m.species[static_cast<std::size_t>(s)];
+    const double R = sp.mean_radius();
+    per_solid += 0.5 / (4.0 / 3.0 * kPi * R * R * R * (1.0 + sp.polydispersity * sp.polydispersity));
+  }
+  return solid * per_solid;
+}
+
+double large_mass_fraction(const Particles& p) {
+  double m[2] = {0, 0};
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    if (p.is_free(i)) m[p.species[i]] += p.mass[i];
+  }
+  return m[1] / (m[0] + m[1]);
+}
+
+void quiet(Simulation& sim) {
+  sim.dt = 1e-5;
+  sim.threads = 1;  // small systems: one thread is faster, and CI has two cores
+  sim.warn = [](const std::string&) {};
+}
+
+double u_theta(const Vec3& x, const Vec3& v) { return (x.x * v.y - x.y * v.x) / std::hypot(x.x, x.y); }
+double v_r(const Vec3& x, const Vec3& v) { return (x.x * v.x + x.y * v.y) / std::hypot(x.x, x.y); }
+
+}  // namespace
+
+TEST(PlaneRegion, SplitBaseTouchesOnlyWhereItExists) {
+  PlaneWall minus{{0, 0, 0}, {0, 0, 1}, 0, -1, "base y<0", PlaneRegion::band({0, 1, 0}, -1e9, 0.0)};
+  PlaneWall plus{{0, 0, 0}, {0, 0, 1}, 0, -1, "base y>0", PlaneRegion::band({0, 1, 0}, 0.0, 1e9)};
+  const double r = 1e-3;
+  const Vec3 left{0.3, -2e-3, 0.9e-3}, right{0.3, 2e-3, 0.9e-3};
+  EXPECT_NEAR(wall_contact(minus, left, r).overlap, 0.1e-3, 1e-15);
+  EXPECT_LT(wall_contact(plus, left, r).overlap, 0.0);
+  EXPECT_LT(wall_contact(minus, right, r).overlap, 0.0);
+  EXPECT_NEAR(wall_contact(plus, right, r).overlap, 0.1e-3, 1e-15);
+  // The band is measured from the wall's point: a wall translated along x keeps its band.
+  minus.point = {5.0, 0, 0};
+  EXPECT_NEAR(wall_contact(minus, left, r).overlap, 0.1e-3, 1e-15);
+  // Exactly one half owns a point on the split line.
+  const Vec3 on_line{0.0, 0.0, 0.5e-3};
+  EXPECT_EQ((wall_contact(minus, on_line, r).overlap > 0) + (wall_contact(plus, on_line, r).overlap > 0), 1);
+  // Annulus: r_min <= r < r_max about the wall's point.
+  const PlaneWall disk{{0, 0, 0}, {0, 0, 1}, 0, -1, "disk", PlaneRegion::annulus(0.0, 0.121)};
+  const PlaneWall ring{{0, 0, 0}, {0, 0, 1}, 0, -1, "ring", PlaneRegion::annulus(0.121, 1e9)};
+  const Vec3 in{0.08, 0.08, 0.5e-3}, out{0.1, 0.1, 0.5e-3};  // r = 0.113, 0.141
+  EXPECT_GT(wall_contact(disk, in, r).overlap, 0.0);
+  EXPECT_LT(wall_contact(ring, in, r).overlap, 0.0);
+  EXPECT_LT(wall_contact(disk, out, r).overlap, 0.0);
+  EXPECT_GT(wall_contact(ring, out, r).overlap, 0.0);
+  // Far from the plane: no contact either way.
+  EXPECT_LT(wall_contact(disk, Vec3{0.01, 0, 0.01}, r).overlap, 0.0);
+}
+
+TEST(ParallelSplitBottom, BuiltAsAskedAndHalvesMoveApart) {
+  Simulation sim;
+  sim.model = make_preset("thesis-hard").model;
+  ParallelSplitBottomSpec spec;  // the dissertation's 21 × 50 mm cross-section, thinner fill
+  spec.fill.height = 0.012;
+  const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
+  const Particles& p = sim.particles;
+  // Counts: the settled fill of 0.6 between the glued layer's top (2 mm) and H, within rounding.
+  const double solid = 0.6 * 0.021 * 0.050 * (0.012 - 0.002);
+  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sim.model, solid), 2.0);
+  ASSERT_GT(info.flowing, 700u);
+  EXPECT_NEAR(large_mass_fraction(p), 0.5, 0.02);
+  // Glued beads: 0.6 of the base area in beads of 1.5–2 mm, prescribed, on the base, each in the
+  // motion group of its half.
+  const double mean_disk = kPi * (0.75e-3 * 0.75e-3 + 0.75e-3 * 1e-3 + 1e-3 * 1e-3) / 3.0;
+  EXPECT_NEAR(static_cast<double>(info.glued), 0.6 * 0.021 * 0.050 / mean_disk, 1.0);
+  ASSERT_EQ(sim.motions.size(), 2u);
+  EXPECT_GT(info.glued_per_motion[0], 100u);
+  EXPECT_GT(info.glued_per_motion[1], 100u);
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    const double r = p.radius[i];
+    EXPECT_GE(p.pos[i].x, 0.0);
+    EXPECT_LT(p.pos[i].x, 0.021);
+    EXPECT_LE(std::fabs(p.pos[i].y), 0.025 - r + 1e-12);
+    if (!p.is_free(i)) {
+      EXPECT_EQ(p.inv_mass[i], 0.0);
+      EXPECT_EQ(p.motion[i], p.pos[i].y < 0 ? 0 : 1);
+      EXPECT_DOUBLE_EQ(p.pos[i].z, r);
+      EXPECT_GE(2.0 * r, 1.5e-3 - 1e-12);
+      EXPECT_LE(2.0 * r, 2.0e-3 + 1e-12);
+    } else {
+      EXPECT_GE(p.pos[i].z, 0.002 + r - 1e-12);
+      EXPECT_LE(p.pos[i].z, info.pour_top - r + 1e-12);
+    }
+  }
+  // The realised pour is the loose 0.45 asked.
+  EXPECT_NEAR(info.pour_solids_fraction, 0.45, 0.01);
+  // No overlap above 1e-6 d, also through the periodic faces and with the glued beads.
+  sim.dt = 1e-6;
+  sim.threads = 1;
+  sim.expected_impact_speed = 0.05;  // the shear's impacts (the dissertation's dt resolves 9 steps there)
+  sim.warn = [](const std::string&) {};
+  sim.setup();
+  EXPECT_LT(worst_relative_overlap(sim), 1e-6);
+  // The glued halves and their side walls move at ∓V_s x̂.
+  std::size_t km = 0, kp = 0;  // (setup() reorders the particles: find them by id afterwards)
+  while (p.pos[km].y >= 0 || p.is_free(km)) ++km;
+  while (p.pos[kp].y < 0 || p.is_free(kp)) ++kp;
+  const std::int64_t id_minus = p.id[km], id_plus = p.id[kp];
+  const Vec3 xm = p.pos[km], xp = p.pos[kp];
+  sim.run(100);
+  const double t = sim.time();
+  const long im = sim.local_index(id_minus), ip = sim.local_index(id_plus);
+  EXPECT_NEAR(sim.particles.vel[static_cast<std::size_t>(im)].x, -0.01, 1e-15);
+  EXPECT_NEAR(sim.particles.vel[static_cast<std::size_t>(ip)].x, 0.01, 1e-15);
+  auto unwrap = [](double dx) { return dx - 0.021 * std::round(dx / 0.021); };
+  EXPECT_NEAR(unwrap(sim.particles.pos[static_cast<std::size_t>(im)].x - xm.x), -0.01 * t, 1e-12);
+  EXPECT_NEAR(unwrap(sim.particles.pos[static_cast<std::size_t>(ip)].x - xp.x), 0.01 * t, 1e-12);
+  EXPECT_EQ(sim.walls.planes[2].motion, 0);  // side wall y-
+  EXPECT_EQ(sim.walls.planes[3].motion, 1);  // side wall y+
+  EXPECT_NEAR(sim.walls.planes[3].point.x, 0.01 * t, 1e-12);
+}
+
+TEST(ParallelSplitBottom, InitialConditionsTwoAndThree) {
+  for (InitialCondition ic : {InitialCondition::overburden, InitialCondition::layered}) {
+    Simulation sim;
+    sim.model = make_preset("glass-soft").model;
+    ParallelSplitBottomSpec spec;
+    spec.length_x = 0.015;
+    spec.width_y = 0.020;
+    spec.fill.height = 0.014;
+    spec.fill.initial_condition = ic;
+    spec.fill.overburden = 0.004;
+    spec.fill.mixed_layer = 0.004;
+    const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
+    const Particles& p = sim.particles;
+    // The boundary between the layers, in the loose pour's coordinates.
+    const double stretch = spec.fill.solids_fraction / spec.fill.pour_solids_fraction;
+    const double z_b = 0.002 + (0.014 - 0.004 - 0.002) * stretch;
+    const double area = 0.015 * 0.020;
+    const double rho = 2520.0;
+    // Expected large-species mass fraction of the 12 mm above the glued layer: II, a 50/50
+    // mixture (8 mm) under pure large (4 mm); III, pure small (8 mm) under a 50/50 mixture (4 mm).
+    const double expected = ic == InitialCondition::overburden ? (0.5 * 8.0 + 4.0) / 12.0 : (0.5 * 4.0) / 12.0;
+    EXPECT_NEAR(large_mass_fraction(p), expected, 0.03) << static_cast<int>(ic);
+    double solid = 0.0;
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      if (!p.is_free(i)) continue;
+      solid += p.mass[i] / rho;
+      // II: no small particle in the overburden; III: no large one in the sinking base (the
+      // relaxation may push a particle by part of a diameter across the boundary).
+      if (ic == InitialCondition::overburden && p.species[i] == 0) {
+        EXPECT_LT(p.pos[i].z, z_b + 1.5e-3);
+      }
+      if (ic == InitialCondition::layered && p.species[i] == 1) {
+        EXPECT_GT(p.pos[i].z, z_b - 1.5e-3);
+      }
+    }
+    // The whole fill holds the settled solids volume of H − 2 mm over the base.
+    EXPECT_NEAR(solid / (0.6 * area * 0.012), 1.0, 0.03);
+    EXPECT_EQ(info.flowing, info.per_species[0] + info.per_species[1]);
+  }
+}
+
+TEST(Filling, SettledFillHasSmallOverlapsAndLittleEnergyThenMotionsStart) {
+  Simulation sim;
+  sim.model = make_preset("glass-soft").model;
+  ParallelSplitBottomSpec spec;
+  spec.length_x = 0.010;
+  spec.width_y = 0.020;
+  spec.fill.height = 0.010;
+  const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
+  quiet(sim);
+  const Vec3 glued0 = sim.particles.pos[0];
+  const std::int64_t glued_id = sim.particles.id[0];
+  ASSERT_FALSE(sim.particles.is_free(0));
+  SettleSpec st;
+  st.kinetic_energy = 1e-10;
+  double peak = 0.0;
+  const SettleResult r = settle(sim, st, [&](const Simulation& s) { peak = std::max(peak, kinetic_energy_per_particle(s)); });
+  EXPECT_GE(r.time, st.min_time);
+  EXPECT_GT(peak, 100.0 * st.kinetic_energy);  // it really fell
+  EXPECT_LT(r.kinetic_energy_per_particle, st.kinetic_energy);
+  EXPECT_LT(kinetic_energy_per_particle(sim), st.kinetic_energy);
+  EXPECT_LT(worst_relative_overlap(sim), 0.01);
+  // The glued beads were held at rest while settling; the fill top is near H.
+  EXPECT_EQ(sim.particles.pos[static_cast<std::size_t>(sim.local_index(glued_id))], glued0);
+  double top = 0.0;
+  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
+    if (sim.particles.is_free(i)) top = std::max(top, sim.particles.pos[i].z + sim.particles.radius[i]);
+  }
+  EXPECT_NEAR(top, spec.fill.height, 0.003) << info.flowing << " particles";
+  // Now the boundary motion runs from the settle time.
+  EXPECT_DOUBLE_EQ(sim.motions[0].start_time, r.time);
+  sim.run(10);
+  const std::size_t g = static_cast<std::size_t>(sim.local_index(glued_id));
+  EXPECT_NEAR(sim.particles.vel[g].x, glued0.y < 0 ? -0.01 : 0.01, 1e-15);
+}
+
+TEST(CircularSplitBottom, SectorBuiltAsAskedAndBaseRotatesAtOmegaR) {
+  Simulation sim;
+  sim.model = make_preset("thesis-soft").model;
+  CircularSplitBottomSpec spec;  // the small cell, a narrow sector, a thin fill
+  spec.sector_angle = 0.08;
+  spec.fill.height = 0.010;
+  const SplitBottomInfo info = build_circular_split_bottom(spec, sim, 0);
+  const Particles& p = sim.particles;
+  const double area = 0.5 * 0.08 * (0.145 * 0.145 - 0.095 * 0.095);
+  EXPECT_NEAR(info.base_area, area, 1e-15);
+  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sim.model, 0.6 * area * 0.008), 2.0);
+  EXPECT_NEAR(static_cast<double>(info.glued), 0.6 * area / (kPi * 1e-6), 1.0);
+  EXPECT_NEAR(large_mass_fraction(p), 0.5, 0.03);
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    const double rho = std::hypot(p.pos[i].x, p.pos[i].y), th = std::atan2(p.pos[i].y, p.pos[i].x);
+    EXPECT_GE(rho, 0.095 + p.radius[i] - 1e-12);
+    EXPECT_LE(rho, 0.145 - p.radius[i] + 1e-12);
+    EXPECT_GE(th, 0.0);
+    EXPECT_LT(th, 0.08);
+    if (!p.is_free(i)) {
+      EXPECT_EQ(p.motion[i], rho < 0.121 ? 0 : 1);
+      EXPECT_DOUBLE_EQ(p.pos[i].z, p.radius[i]);
+    }
+  }
+  quiet(sim);
+  sim.setup();
+  EXPECT_LT(worst_relative_overlap(sim), 1e-6);
+  sim.run(50);
+  // Streamwise velocity of the glued beads: Ω r inside R_s (and no radial or vertical part), 0 outside.
+  std::size_t inner = 0;
+  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
+    const Particles& q = sim.particles;
+    if (q.is_free(i)) continue;
+    const double rho = std::hypot(q.pos[i].x, q.pos[i].y);
+    const double expect = rho < 0.121 ? 0.15 * rho : 0.0;
+    inner += rho < 0.121;
+    EXPECT_NEAR(u_theta(q.pos[i], q.vel[i]), expect, 1e-12);
+    EXPECT_NEAR(v_r(q.pos[i], q.vel[i]), 0.0, 1e-12);
+    EXPECT_EQ(q.vel[i].z, 0.0);
+  }
+  EXPECT_GT(inner, 30u);  // 0.47 of the 92 beads lie inside R_s
+  // The walls: base split at R_s, inner cylinder rotating with the inner base, outer fixed.
+  ASSERT_EQ(sim.walls.cylinders.size(), 2u);
+  EXPECT_EQ(sim.walls.cylinders[0].motion, 0);
+  EXPECT_EQ(sim.walls.cylinders[1].motion, -1);
+  EXPECT_EQ(sim.walls.planes[0].motion, 0);
+  EXPECT_EQ(sim.walls.planes[1].motion, -1);
+}
+
+TEST(CircularSplitBottom, ParticleCrossingTheSectorFaceKeepsCylindricalComponents) {
+  Simulation sim;
+  sim.model = make_preset("glass-soft").model;
+  CircularSplitBottomSpec spec;
+  spec.sector_angle = 0.1;
+  spec.place_particles = false;
+  build_circular_split_bottom(spec, sim, 0);
+  sim.gravity = {};
+  // One free 2 mm sphere near the face θ = Θ, moving forward (u_θ > 0) and outward.
+  const double th0 = 0.095, r0 = 0.120;
+  const Vec3 x0{r0 * std::cos(th0), r0 * std::sin(th0), 0.010};
+  const Vec3 er{std::cos(th0), std::sin(th0), 0}, et{-std::sin(th0), std::cos(th0), 0};
+  const Vec3 v0 = 0.2 * et + 0.01 * er + Vec3{0, 0, 0.003};
+  sim.particles.add(0, 0, 1e-3, sphere_mass(2520, 1e-3), x0, v0);
+  quiet(sim);
+  sim.setup();
+  sim.run(600);  // 6 ms: 1.2 mm along the arc, past the face (0.6 mm away)
+  const Vec3 x = sim.particles.pos[0], v = sim.particles.vel[0];
+  const double t = sim.time();
+  const Vec3 x_ref = x0 + t * v0;  // straight line, unwrapped
+  const double th = std::atan2(x.y, x.x), th_ref = std::atan2(x_ref.y, x_ref.x);
+  ASSERT_GT(th_ref, 0.1);  // it really crossed
+  EXPECT_NEAR(th, th_ref - 0.1, 1e-9);
+  EXPECT_NEAR(std::hypot(x.x, x.y), std::hypot(x_ref.x, x_ref.y), 1e-12);
+  EXPECT_NEAR(u_theta(x, v), u_theta(x_ref, v0), 1e-9);
+  EXPECT_NEAR(v_r(x, v), v_r(x_ref, v0), 1e-9);
+  EXPECT_NEAR(v.z, 0.003, 1e-12);
+}
+
+TEST(CircularSplitBottom, SphereRestingOnTheRotatingBaseMovesAtOmegaR) {
+  Simulation built;
+  built.model = make_preset("glass-soft").model;
+  CircularSplitBottomSpec spec;
+  spec.sector_angle = 0.08;
+  spec.fill.height = 0.006;
+  build_circular_split_bottom(spec, built, 0);
+  // Keep the glued layer, replace the fill by one 3 mm sphere dropped onto the inner base.
+  Simulation sim;
+  sim.model = built.model;
+  sim.walls = built.walls;
+  sim.motions = built.motions;
+  sim.domain = built.domain;
+  sim.gravity = built.gravity;
+  for (std::size_t i = 0; i < built.particles.n_owned; ++i) {
+    const Particles& q = built.particles;
+    if (!q.is_free(i)) sim.particles.add(q.id[i], q.species[i], q.radius[i], q.mass[i], q.pos[i], {}, {}, q.motion[i]);
+  }
+  const double r0 = 0.105, th0 = 0.04;
+  sim.particles.add(1000000, 1, 1.5e-3, sphere_mass(2520, 1.5e-3), {r0 * std::cos(th0), r0 * std::sin(th0), 0.0045});
+  quiet(sim);
+  SettleSpec st;
+  st.kinetic_energy = 1e-12;
+  const SettleResult s = settle(sim, st);
+  std::printf("settled after %.3f s, %lld steps\n", s.time, static_cast<long long>(s.steps));
+  EXPECT_GE(s.time, st.min_time);
+  EXPECT_LT(s.kinetic_energy_per_particle, 1e-12);
+  EXPECT_DOUBLE_EQ(sim.motions[0].start_time, s.time);
+  sim.run(30000);  // 0.3 s of rotation: about 4.7 mm along the arc, across the sector face
+  const std::size_t i = static_cast<std::size_t>(sim.local_index(1000000));
+  const Vec3 x = sim.particles.pos[i], v = sim.particles.vel[i];
+  const double rho = std::hypot(x.x, x.y);
+  EXPECT_NEAR(u_theta(x, v) / (0.15 * rho), 1.0, 0.02);
+  EXPECT_NEAR(v_r(x, v), 0.0, 0.02 * 0.15 * rho);
+  EXPECT_NEAR(rho, r0, 1e-3);
+}
+
+TEST(ExperimentCell, FullCylinderBuiltAsAsked) {
+  Simulation sim;
+  sim.model = make_preset("glass-soft").model;
+  ExperimentCellSpec spec;  // a small version of the full container
+  spec.r_outer = 0.030;
+  spec.r_split = 0.020;
+  spec.fill.height = 0.008;
+  const SplitBottomInfo info = build_experiment_cell(spec, sim, 0);
+  const Particles& p = sim.particles;
+  const double area = kPi * 0.030 * 0.030;
+  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sim.model, 0.6 * area * 0.006), 2.0);
+  EXPECT_NEAR(large_mass_fraction(p), 0.5, 0.02);
+  EXPECT_FALSE(sim.domain.has_periodicity());
+  ASSERT_EQ(sim.walls.cylinders.size(), 1u);  // no inner wall
+  EXPECT_NEAR(sim.motions[0].omega, 2 * kPi * 0.01, 1e-15);
+  std::size_t inner = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    const double rho = std::hypot(p.pos[i].x, p.pos[i].y);
+    EXPECT_LE(rho, 0.030 - p.radius[i] + 1e-12);
+    if (!p.is_free(i)) {
+      EXPECT_EQ(p.motion[i], rho < 0.020 ? 0 : 1);
+      inner += rho < 0.020;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(inner) / static_cast<double>(info.glued), (0.020 * 0.020) / (0.030 * 0.030), 0.05);
+  quiet(sim);
+  sim.setup();
+  EXPECT_LT(worst_relative_overlap(sim), 1e-6);
+}
+
+TEST(SplitBottom, BadSpecificationsAreRefused) {
+  Simulation sim;
+  sim.model = make_preset("glass-soft").model;
+  CircularSplitBottomSpec narrow;
+  narrow.sector_angle = 0.02;  // 1.9 mm of arc at R_i: less than two interaction ranges
+  EXPECT_THROW(build_circular_split_bottom(narrow, sim, 0), InputError);
+  Simulation sim2;
+  sim2.model = make_preset("glass-soft").model;
+  ParallelSplitBottomSpec low;
+  low.fill.height = 0.003;  // below the glued top + one diameter
+  EXPECT_THROW(build_parallel_split_bottom(low, sim2, 0), InputError);
+}
