@@ -14,6 +14,8 @@ add_library(demix_dem
   tools/collision.cpp
   scenario/packing.cpp
   scenario/chute.cpp
+  scenario/split_bottom.cpp
+  scenario/filling.cpp
   tools/reference_chute.cpp
 )
 target_include_directories(demix_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
