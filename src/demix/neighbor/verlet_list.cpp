@@ -59,7 +59,7 @@ void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& or
     for (int k = 0; k < 3; ++k) dim[k] = static_cast<std::size_t>((hi[k] - lo[k]) / edge) + 1;
   }
   reserve_with_headroom(cell, n);
-  reserve_with_headroom(start, dim[0] * dim[1] * dim[2] + 1);
+  reserve_with_headroom(start, 4 * n + 65);
   cell.resize(n);
   start.assign(dim[0] * dim[1] * dim[2] + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -108,8 +108,9 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out) {
   auto& fill = out.scratch.fill;
   reserve_with_headroom(cell_of, n);
   reserve_with_headroom(sorted, n);
-  reserve_with_headroom(cell_start, n_cells + 1);
-  reserve_with_headroom(fill, n_cells);
+  // The grid never has more than 4 n + 64 cells (see above): reserve that once.
+  reserve_with_headroom(cell_start, 4 * n + 65);
+  reserve_with_headroom(fill, 4 * n + 65);
   cell_of.resize(n);
   sorted.resize(n);
   cell_start.assign(n_cells + 1, 0);
