@@ -371,6 +371,24 @@ TEST(ExperimentCell, FullCylinderBuiltAsAsked) {
   EXPECT_LT(worst_relative_overlap(sim), 1e-6);
 }
 
+TEST(SplitBottom, ParticleCountIsExactAndSetsThePourHeight) {
+  Simulation sim;
+  sim.model = make_preset("glass-soft").model;
+  ParallelSplitBottomSpec spec;
+  spec.length_x = 0.015;
+  spec.width_y = 0.020;
+  spec.fill.particle_count = 301;
+  const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
+  EXPECT_EQ(info.flowing, 301u);
+  EXPECT_NEAR(static_cast<double>(info.per_species[0]) / static_cast<double>(info.per_species[1]), 3.375, 0.05);  // (3/2)³ by number
+  // Their settled height above the glued layer at f = 0.6, stretched by 0.6 / 0.45 for the pour.
+  double solid = 0.0;
+  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
+    if (sim.particles.is_free(i)) solid += sim.particles.mass[i] / 2520.0;
+  }
+  EXPECT_NEAR((info.pour_top - 0.002) / (solid / (0.6 * 0.015 * 0.020) * 0.6 / 0.45), 1.0, 0.03);
+}
+
 TEST(SplitBottom, BadSpecificationsAreRefused) {
   Simulation sim;
   sim.model = make_preset("glass-soft").model;

@@ -190,8 +190,16 @@ int execute_run(const RunConfig& c, const RunOptions& o) {
           check_health(sim, write_row(), o.max_overlap_fraction);
           since_row = 0;
         }
+        const auto now = std::chrono::steady_clock::now();
+        if (!o.quiet && std::chrono::duration<double>(now - last_print).count() > (tty ? 0.5 : 10.0)) {
+          std::fprintf(stderr, "%ssettling: t = %.4f s  kinetic energy %.3g J per particle (criterion %.3g)%s",
+                       tty ? "\r" : "", sim.time(), kinetic_energy_per_particle(sim), c.settle.kinetic_energy,
+                       tty ? "   " : "\n");
+          last_print = now;
+        }
       });
-      check_health(sim, write_row(), o.max_overlap_fraction);
+      if (!o.quiet && tty) std::fprintf(stderr, "\n");
+      if (last_row_step != sim.step_count()) check_health(sim, write_row(), o.max_overlap_fraction);
       snaps.write(sim, c.output.contacts);
       if (!o.quiet) {
         std::fprintf(stderr, "demix run: fill settled at t = %.4g s (%lld steps, kinetic energy %.3g J per particle); "

@@ -27,6 +27,45 @@ double mean_disk_area(double d_min, double d_max) {
   return std::numbers::pi * (a * a + a * b + b * b) / 3.0;
 }
 
+/// Flowing particles per m³ of solid for a composition by mass.
+double particles_per_solid(const ContactModel& m, int n_flow, const std::vector<double>& mass_fractions) {
+  double total = 0.0, per_solid = 0.0;
+  for (int s = 0; s < n_flow; ++s) {
+    const Species& sp = m.species[static_cast<std::size_t>(s)];
+    const double share = mass_fractions[static_cast<std::size_t>(s)] / m.materials.at(static_cast<std::size_t>(sp.material)).density;
+    total += share;
+    per_solid += share / mean_volume(sp.mean_radius(), sp.polydispersity);
+  }
+  return per_solid / total;
+}
+
+/// Particles of each species for a solid volume (or, with total > 0, exactly `total` particles),
+/// from the composition by mass (volume share = mass share / density).
+std::vector<long> counts_for(const ContactModel& m, int n_flow, const std::vector<double>& mass_fractions, double solid,
+                             long total) {
+  const double per_solid = particles_per_solid(m, n_flow, mass_fractions);
+  double total_share = 0.0;
+  for (int s = 0; s < n_flow; ++s) {
+    const Species& sp = m.species[static_cast<std::size_t>(s)];
+    total_share += mass_fractions[static_cast<std::size_t>(s)] / m.materials.at(static_cast<std::size_t>(sp.material)).density;
+  }
+  std::vector<long> counts(static_cast<std::size_t>(n_flow), 0);
+  long assigned = 0;
+  for (int s = 0; s < n_flow; ++s) {
+    const Species& sp = m.species[static_cast<std::size_t>(s)];
+    const double share = mass_fractions[static_cast<std::size_t>(s)] /
+                         m.materials.at(static_cast<std::size_t>(sp.material)).density / total_share;
+    const double number = share / mean_volume(sp.mean_radius(), sp.polydispersity);  // per m³ of solid
+    if (total > 0) {
+      counts[static_cast<std::size_t>(s)] = s + 1 < n_flow ? std::lround(static_cast<double>(total) * number / per_solid) : total - assigned;
+    } else {
+      counts[static_cast<std::size_t>(s)] = std::lround(solid * number);
+    }
+    assigned += counts[static_cast<std::size_t>(s)];
+  }
+  return counts;
+}
+
 /// The plan view of a cell: its area, uniform sampling of a centre at least r from the side
 /// walls, and the projection of a centre back into that region.
 struct BaseShape {
@@ -148,7 +187,12 @@ void place_fill(Simulation& sim, const FillSpec& f, const BaseShape& shape, int 
   std::vector<double> only_floating(static_cast<std::size_t>(n_flow), 0.0), only_sinking = only_floating;
   only_floating[static_cast<std::size_t>(floating)] = 1.0;
   only_sinking[static_cast<std::size_t>(sinking)] = 1.0;
-  const double g = info.glued_top, h = f.height;
+  const double g = info.glued_top;
+  // With a particle count, the fill height is the one these particles reach at the settled fraction.
+  const double h = f.particle_count > 0
+                       ? g + static_cast<double>(f.particle_count) / particles_per_solid(m, n_flow, f.mass_fractions) /
+                                 (f.solids_fraction * shape.area)
+                       : f.height;
   std::vector<Layer> layers;
   switch (f.initial_condition) {
     case InitialCondition::mixed:
@@ -173,27 +217,14 @@ void place_fill(Simulation& sim, const FillSpec& f, const BaseShape& shape, int 
   info.per_species.assign(static_cast<std::size_t>(n_flow), 0);
   double placed_volume = 0.0;
   for (const Layer& layer : layers) {
-    // Counts from the solid volume and the mass fractions (volume share = mass share / density).
-    std::vector<double> share(static_cast<std::size_t>(n_flow));
-    double total = 0.0, per_solid = 0.0;
-    for (int s = 0; s < n_flow; ++s) {
-      const double rho = m.materials.at(static_cast<std::size_t>(species_of(m, s).material)).density;
-      share[static_cast<std::size_t>(s)] = layer.mass_fractions[static_cast<std::size_t>(s)] / rho;
-      total += share[static_cast<std::size_t>(s)];
-    }
-    for (int s = 0; s < n_flow; ++s) {
-      const Species& sp = species_of(m, s);
-      share[static_cast<std::size_t>(s)] /= total;
-      per_solid += share[static_cast<std::size_t>(s)] / mean_volume(sp.mean_radius(), sp.polydispersity);
-    }
-    const double solid = f.particle_count > 0 ? static_cast<double>(f.particle_count) / per_solid
-                                              : f.solids_fraction * shape.area * (layer.z1 - layer.z0);
+    const std::vector<long> counts =
+        f.particle_count > 0 ? counts_for(m, n_flow, layer.mass_fractions, 0.0, f.particle_count)
+                             : counts_for(m, n_flow, layer.mass_fractions, f.solids_fraction * shape.area * (layer.z1 - layer.z0), 0);
     const double zp0 = g + (layer.z0 - g) * stretch, zp1 = g + (layer.z1 - g) * stretch;
     for (int s = 0; s < n_flow; ++s) {
       const Species& sp = species_of(m, s);
       const double rho = m.materials.at(static_cast<std::size_t>(sp.material)).density;
-      const long count = std::lround(solid * share[static_cast<std::size_t>(s)] / mean_volume(sp.mean_radius(), sp.polydispersity));
-      for (long k = 0; k < count; ++k) {
+      for (long k = 0; k < counts[static_cast<std::size_t>(s)]; ++k) {
         const double r = sp.mean_radius() * (1.0 + sp.polydispersity * (2.0 * u01(rng) - 1.0));
         const double z = zp1 - zp0 > 2.0 * r ? zp0 + r + (zp1 - zp0 - 2.0 * r) * u01(rng) : 0.5 * (zp0 + zp1);
         const Vec3 v = f.initial_speed * Vec3{gauss(rng), gauss(rng), gauss(rng)};
@@ -211,6 +242,7 @@ void place_fill(Simulation& sim, const FillSpec& f, const BaseShape& shape, int 
     x.z = std::clamp(x.z, g + r, top - r);
   };
   info.relax_iterations = relax_overlaps(p, sim.domain, in_pour, 1e-6, 50000).iterations;
+  sim.domain.hi.z = top;
 }
 
 /// The common part of all cells once the shape, walls and motions are set.
