@@ -1,6 +1,7 @@
 // Test 10: two runs with the same thread count give bit-identical states.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "../support/systems.hpp"
@@ -43,4 +44,41 @@ TEST(Determinism, ThreadCountsAgreeToRoundOff) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.particles.n_owned; ++i) worst = std::max(worst, norm(a.particles.pos[i] - b.particles.pos[i]));
   EXPECT_LT(worst, 1e-9);
+}
+
+TEST(ContactHistory, SurvivesRebuildsReorderingAndWrapping) {
+  // The same frictional, damped, periodic box once with a wide skin (few rebuilds, no reordering)
+  // and once with a skin so thin that the list is rebuilt — and the particles reordered and
+  // wrapped — nearly every step. Springs handed over by id give the same trajectories up to
+  // round-off; a lost or misassigned spring would change them at the first rebuild.
+  auto run = [](double skin, int sort_every) {
+    Simulation sim;
+    sim.model = test_support::glass_model(0.9, 0.4);
+    test_support::fill_lattice(sim, 5, 14.5e-3, 0.3, 30.0, 17);
+    sim.gravity = {0, 0, -9.81};
+    sim.dt = 2e-6;
+    sim.threads = 1;
+    sim.skin = skin;
+    sim.sort_every = sort_every;
+    sim.setup();
+    sim.run(1500);
+    return sim;
+  };
+  const Simulation few = run(1.5e-3, 0), many = run(2e-6, 1);
+  EXPECT_LT(few.rebuild_count(), 40);
+  EXPECT_GT(many.rebuild_count(), 1000);
+  double worst = 0.0, spin = 0.0;
+  std::size_t sticking = 0;
+  for (std::size_t k = 0; k < few.particles.n_owned; ++k) {
+    const long i = many.local_index(few.particles.id[k]);
+    ASSERT_GE(i, 0);
+    Vec3 d = few.particles.pos[k] - many.particles.pos[static_cast<std::size_t>(i)];
+    for (int a = 0; a < 3; ++a) d[a] -= 14.5e-3 * std::round(d[a] / 14.5e-3);  // wrapped in one run only
+    worst = std::max(worst, norm(d));
+    spin = std::max(spin, norm(few.particles.omega[k] - many.particles.omega[static_cast<std::size_t>(i)]));
+  }
+  for (const ContactRecord& c : few.contacts()) sticking += norm(c.spring) > 0.0;
+  EXPECT_GT(sticking, 20u);  // springs were really loaded
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_LT(spin, 1e-6);
 }

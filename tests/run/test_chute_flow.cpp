@@ -1,0 +1,60 @@
+// Chute at <f> = 0.6, quick size (issue: scenarios, test 6): the flow reaches a steady mean
+// velocity, and in steady state the walls (rough spheres + flat walls) carry the weight of the
+// flowing particles: momentum balance within 2 %. Slow (≈ 1 min): label "slow".
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "demix/contact/presets.hpp"
+#include "demix/scenario/chute.hpp"
+
+using namespace demix;
+
+TEST(ChuteFlow, SteadyStateAndWallsCarryTheWeight) {
+  Simulation sim;
+  const Preset preset = make_preset("glass-soft");
+  sim.model = preset.model;
+  ChuteSpec spec;
+  spec.depth_x = 0.020;
+  spec.length_z = 0.025;
+  spec.solids_fraction = 0.60;
+  build_chute(spec, sim, preset.wall_material);
+  sim.dt = 1e-5;
+  sim.threads = 2;
+  sim.warn = [](const std::string&) {};
+  sim.setup();
+  const Particles& p = sim.particles;
+  double mass = 0.0;
+  for (std::size_t i = 0; i < p.n_owned; ++i) mass += p.is_free(i) ? p.mass[i] : 0.0;
+  auto mean_vz = [&]() {
+    double m = 0.0;
+    for (std::size_t i = 0; i < p.n_owned; ++i) m += p.is_free(i) ? p.mass[i] * p.vel[i].z : 0.0;
+    return m / mass;
+  };
+  sim.run(80000);  // 0.8 s: the fall velocity levels off after ≈ 0.4 s
+  const double v1 = mean_vz();
+  // Average the vertical force that the flowing particles exert on the walls over 0.4 s.
+  double wall_force = 0.0;
+  int samples = 0;
+  for (int k = 0; k < 400; ++k) {
+    sim.run(100);
+    double f = 0.0;
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      if (!p.is_free(i)) f += p.force[i].z;  // on the rough spheres, from the flowing ones
+    }
+    for (const ContactRecord& c : sim.contacts()) {
+      if (c.id_j < 0) f -= c.force.z;  // flat walls: reaction to the force on the particle
+    }
+    wall_force += f;
+    ++samples;
+  }
+  wall_force /= samples;
+  const double v2 = mean_vz();
+  const double weight = mass * 9.81;
+  std::printf("chute: mean vz %.4f -> %.4f m/s over 0.4 s; wall force %.5e N, weight %.5e N, ratio %.4f\n",
+              v1, v2, -wall_force, weight, -wall_force / weight);
+  EXPECT_LT(v2, -0.05);                        // it flows down
+  EXPECT_LT(std::fabs(v2 - v1), 0.02 * std::fabs(v2));  // steady: < 2 % change in 0.4 s
+  EXPECT_NEAR(-wall_force / weight, 1.0, 0.02);
+}
