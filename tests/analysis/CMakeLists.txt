@@ -4,3 +4,18 @@ demix_test(test_analysis_bins SOURCES test_bins.cpp LABELS unit LIBS demix_analy
 demix_test(test_analysis_fields SOURCES test_fields.cpp LABELS unit LIBS demix_analysis)
 demix_test(test_analysis_stress SOURCES test_stress.cpp LABELS unit LIBS demix_analysis)
 demix_test(test_analysis_readers SOURCES test_readers.cpp LABELS unit LIBS demix_analysis)
+# Test 4 of issue 4: a granular column settled by Debian's LAMMPS in the test itself.
+find_program(DEMIX_LMP lmp)
+if(DEMIX_LMP)
+  demix_test(test_analysis_lammps SOURCES test_lammps.cpp LABELS validation LIBS demix_analysis demix_io)
+  target_include_directories(test_analysis_lammps SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(test_analysis_lammps PRIVATE ${HDF5_C_LIBRARIES})
+  target_compile_definitions(test_analysis_lammps PRIVATE DEMIX_LMP="${DEMIX_LMP}" DEMIX_BIN="$<TARGET_FILE:demix>"
+    DEMIX_LAMMPS_INPUT="${CMAKE_CURRENT_SOURCE_DIR}/in.column.lmp")
+  add_dependencies(test_analysis_lammps demix)
+else()
+  message(WARNING "lmp (Debian package lammps) not found: test_analysis_lammps is not built")
+endif()
+demix_test(test_analysis_cli SOURCES test_cli.cpp LABELS unit)
+target_compile_definitions(test_analysis_cli PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
+add_dependencies(test_analysis_cli demix)

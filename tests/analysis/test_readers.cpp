@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "demix_test_readers";
+  const fs::path dir = fs::temp_directory_path() / ("demix_test_readers_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
@@ -73,7 +74,7 @@ TEST(LammpsDump, DamagedAndTruncatedFilesNameFileFrameLine) {
   std::string text = kTwoFrames;
   // Truncated in the second frame's atoms (its header promises 1 atom, the file ends before).
   const std::string trunc = text.substr(0, text.rfind("11 2 0.0015"));
-  expect_error(write_file("trunc.dump", trunc), {"trunc.dump", "frame 1", "timestep 200", "line 20", "truncated"});
+  expect_error(write_file("trunc.dump", trunc), {"trunc.dump", "frame 1", "timestep 200", "line 21", "truncated"});
   // A damaged number in frame 0, line 10.
   std::string bad = text;
   bad.replace(bad.find("0.25 1 0.004"), 4, "0.2x");

@@ -41,7 +41,10 @@ class TextReader {
   }
   /// The next line; end of file is an error (the file is truncated).
   std::string& need(const char* what) {
-    if (!next(line_)) fail(fmt::format("file ends where {} was expected (truncated file?)", what));
+    if (!next(line_)) {
+      ++line_no_;  // the line that is missing
+      fail(fmt::format("file ends where {} was expected (truncated file?)", what));
+    }
     return line_;
   }
   [[noreturn]] void fail(const std::string& what) const {
@@ -123,7 +126,8 @@ bool read_header(TextReader& r, const char* count_item, const char* data_item, F
       if (h.count < 0) r.fail("negative count");
       have_count = true;
     } else if (item.rfind("ITEM: BOX BOUNDS", 0) == 0) {
-      const auto flags = split(std::string_view(item).substr(16));
+      std::vector<std::string> flags;  // copied: the next lines overwrite `item`
+      for (const auto& f : split(std::string_view(item).substr(16))) flags.emplace_back(f);
       for (const auto& f : flags) {
         if (f == "xy" || f == "xz" || f == "yz") r.fail("triclinic box: demix analyses orthogonal boxes only");
       }
