@@ -57,6 +57,14 @@ std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
 // Set-up and validation
 
 void Simulation::setup() {
+  prepare();
+  rebuild();
+  force_time_ = time_;
+  compute_forces(VerletSprings{spring_.data(), 0.0}, VerletSprings{wall_spring_.data(), 0.0});
+  ready_ = true;
+}
+
+void Simulation::prepare() {
   Particles& p = particles;
   if (p.size() != p.n_owned) throw InputError("setup() expects owned particles only (no ghosts)");
   if (!(dt > 0.0)) throw InputError(fmt::format("time step {} s is invalid; allowed: > 0", dt));
@@ -105,11 +113,74 @@ void Simulation::setup() {
   p.reserve(2 * n + 64);
   spring_.clear();
   list_ = NeighborList{};
-  list_.first.assign(n + 1, 0);
-  rebuild();
-  force_time_ = time_;
-  compute_forces(VerletSprings{spring_.data(), 0.0}, VerletSprings{wall_spring_.data(), 0.0});
-  ready_ = true;
+}
+
+EngineState Simulation::export_state() const {
+  EngineState s;
+  s.time = time_;
+  s.step = step_;
+  s.rebuilds = rebuilds_;
+  s.x_at_build = x_at_build_;
+  s.springs = spring_;
+  s.wall_springs = wall_spring_;
+  const Particles& P = particles;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
+      s.spring_keys.push_back(pair_key(P.id[i], P.id[list_.other[k]]));
+    }
+  }
+  for (const PlaneWall& w : walls.planes) {
+    s.plane_points.push_back(w.point);
+    s.plane_normals.push_back(w.normal);
+  }
+  for (const CylinderWall& c : walls.cylinders) {
+    s.cylinder_points.push_back(c.axis_point);
+    s.cylinder_axes.push_back(c.axis_dir);
+  }
+  return s;
+}
+
+void Simulation::resume(const EngineState& s) {
+  Particles& P = particles;
+  const std::size_t n = P.n_owned;
+  if (s.x_at_build.size() != n || s.wall_springs.size() != n * walls.size() ||
+      s.plane_points.size() != walls.planes.size() || s.cylinder_points.size() != walls.cylinders.size()) {
+    throw InputError("the saved state does not belong to this system (particle or wall counts differ)");
+  }
+  prepare();
+  time_ = s.time;
+  step_ = s.step;
+  rebuilds_ = s.rebuilds;
+  wall_spring_ = s.wall_springs;
+  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
+    walls.planes[w].point = s.plane_points[w];
+    walls.planes[w].normal = s.plane_normals[w];
+  }
+  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
+    walls.cylinders[w].axis_point = s.cylinder_points[w];
+    walls.cylinders[w].axis_dir = s.cylinder_axes[w];
+  }
+  // Rebuild the very list of the last build: ghosts and pairs from the positions it was built
+  // from (already wrapped and ordered), then return to the current positions.
+  const std::vector<Vec3> now(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
+  std::copy(s.x_at_build.begin(), s.x_at_build.end(), P.pos.begin());
+  make_ghosts(P, domain, cutoff_, ghosts_);
+  build_neighbor_list(P, skin_, list_);
+  std::copy(now.begin(), now.end(), P.pos.begin());
+  refresh_ghosts(P, ghosts_);
+  x_at_build_ = s.x_at_build;
+  spring_.assign(list_.size(), {});
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t e = list_.first[i]; e < list_.first[i + 1]; ++e, ++k) {
+      if (k >= s.spring_keys.size() || s.spring_keys[k] != pair_key(P.id[i], P.id[list_.other[e]])) {
+        throw InputError("the saved neighbour list does not match the rebuilt one (state from another system?)");
+      }
+      spring_[e] = s.springs[k];
+    }
+  }
+  if (k != s.spring_keys.size()) throw InputError("the saved neighbour list has more entries than the rebuilt one");
+  ready_ = true;  // forces and torques are those saved with the particles
 }
 
 double Simulation::steps_per_shortest_contact(double v) const {

@@ -21,6 +21,18 @@ namespace demix {
 
 enum class Integrator { velocity_verlet, rk4 };
 
+/// Everything beyond the particle arrays (which include forces and torques) and the system
+/// description that a run needs to continue bit for bit: the checkpoint's engine part.
+struct EngineState {
+  double time = 0.0;
+  std::int64_t step = 0, rebuilds = 0;
+  std::vector<Vec3> x_at_build;               ///< owned positions when the list was built
+  std::vector<std::uint64_t> spring_keys;     ///< (id_i << 32 | id_j) of each list entry
+  std::vector<Vec3> springs;                  ///< tangential spring of each list entry
+  std::vector<Vec3> wall_springs;             ///< n_owned × walls
+  std::vector<Vec3> plane_points, plane_normals, cylinder_points, cylinder_axes;
+};
+
 /// One contact as seen from particle i (for diagnostics, analysis and tests).
 struct ContactRecord {
   std::int64_t id_i, id_j;  ///< j = -1 - wall index for wall contacts
@@ -54,6 +66,11 @@ class Simulation {
 
   /// Validates the system, builds ghosts and the neighbour list and computes the initial forces.
   void setup();
+  /// Instead of setup(): continue from a saved state. The particles (same order, with their
+  /// forces and torques) and the system description must be those of the run that saved it.
+  void resume(const EngineState& state);
+  /// The engine part of a checkpoint (call between steps).
+  EngineState export_state() const;
   void step();
   void run(std::int64_t steps);
 
@@ -92,6 +109,7 @@ class Simulation {
   bool needs_rebuild() const;
   void rebuild();
   void check_time_step();
+  void prepare();
   PairParams params(std::size_t i, std::size_t j) const;
   PairParams wall_params(std::size_t i, int slot) const;
   WallContact wall_geometry(std::size_t w, const Vec3& x, double r) const;

@@ -1,0 +1,108 @@
+// Restart: N steps, save, resume in a fresh Simulation, N steps equals 2N steps bit for bit
+// (issue: scenarios, test 3), for a walled periodic box and a rotating sector cell, with both
+// integrators and 1 and 2 threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include "../support/systems.hpp"
+
+using namespace demix;
+
+namespace {
+
+/// A frictional box, periodic in x and y, on a floor, under gravity.
+void walled_box(Simulation& sim) {
+  sim.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sim, 5, 14.5e-3, 0.3, 30.0, 3);
+  sim.domain.periodic = {true, true, false};
+  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, -1, "floor"});
+  sim.gravity = {0, 0, -9.81};
+}
+
+/// A sector (Θ = π/8) between two cylinders; a glued layer and the inner wall rotate.
+void rotating_sector(Simulation& sim) {
+  sim.model = test_support::glass_model(0.9, 0.4);
+  const double theta = M_PI / 8, ri = 0.03, ro = 0.05;
+  sim.domain.sector_angle = theta;
+  sim.motions.push_back(Motion::rotating(10.0));
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::int64_t id = 0;
+  // Glued layer on the base: a polar grid of fixed 2 mm beads rotating with motion 0.
+  for (double r = ri + 1.2e-3; r < ro - 1.2e-3; r += 2.1e-3) {
+    const int n = static_cast<int>(theta * r / 2.1e-3);
+    for (int k = 0; k < n; ++k) {
+      const double a = (k + 0.5) * theta / n;
+      sim.particles.add(id++, 0, 1e-3, sphere_mass(2520.0, 1e-3), {r * std::cos(a), r * std::sin(a), 1e-3}, {}, {}, 0);
+    }
+  }
+  // Free spheres above, on a jittered polar lattice.
+  for (int layer = 0; layer < 3; ++layer) {
+    for (double r = ri + 2e-3; r < ro - 2e-3; r += 3.4e-3) {
+      const int n = static_cast<int>(theta * r / 3.4e-3);
+      for (int k = 0; k < n; ++k) {
+        const double a = (k + 0.5) * theta / n;
+        const int s = (layer + k) % 2;
+        const double rad = (s ? 1.5e-3 : 1e-3) * (0.95 + 0.1 * u(rng));
+        sim.particles.add(id++, s, rad, sphere_mass(2520.0, rad),
+                          {r * std::cos(a), r * std::sin(a), 3.6e-3 + 3.4e-3 * layer}, {0.05 * u(rng), 0, 0});
+      }
+    }
+  }
+  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, -1, "base"});
+  sim.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, ri, false, 0, 0, "inner, rotating"});
+  sim.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, ro, true, 0, -1, "outer"});
+  sim.gravity = {0, 0, -9.81};
+}
+
+bool same(const std::vector<Vec3>& a, const std::vector<Vec3>& b, std::size_t n) {
+  return std::memcmp(a.data(), b.data(), n * sizeof(Vec3)) == 0;
+}
+
+}  // namespace
+
+TEST(Restart, ContinuesBitForBit) {
+  const std::vector<std::pair<const char*, std::function<void(Simulation&)>>> systems = {
+      {"walled periodic box", walled_box}, {"rotating sector", rotating_sector}};
+  for (const auto& [name, build] : systems) {
+    for (Integrator integ : {Integrator::velocity_verlet, Integrator::rk4}) {
+      for (int threads : {1, 2}) {
+        const int n_steps = integ == Integrator::rk4 ? 200 : 500;
+        auto configure = [&](Simulation& s) {
+          build(s);
+          s.dt = 2e-6;
+          s.threads = threads;
+          s.integrator = integ;
+        };
+        Simulation ref;
+        configure(ref);
+        ref.setup();
+        ref.run(2 * n_steps);
+
+        Simulation first;
+        configure(first);
+        first.setup();
+        first.run(n_steps);
+        const EngineState state = first.export_state();
+        Particles saved = first.particles;
+        saved.drop_ghosts();
+
+        Simulation resumed;
+        configure(resumed);
+        resumed.particles = saved;
+        resumed.resume(state);
+        resumed.run(n_steps);
+
+        const std::size_t n = ref.particles.n_owned;
+        EXPECT_GT(ref.rebuild_count(), first.rebuild_count()) << name << " threads " << threads;  // rebuilds after the restart
+        EXPECT_TRUE(same(ref.particles.pos, resumed.particles.pos, n)) << name << " threads " << threads;
+        EXPECT_TRUE(same(ref.particles.vel, resumed.particles.vel, n)) << name << " threads " << threads;
+        EXPECT_TRUE(same(ref.particles.omega, resumed.particles.omega, n)) << name << " threads " << threads;
+        EXPECT_EQ(ref.time(), resumed.time());
+      }
+    }
+  }
+}
