@@ -26,6 +26,7 @@ add_library(demix_io
   io/toml_reader.cpp
   io/run_config.cpp
   io/snapshot_writer.cpp
+  io/checkpoint.cpp
   run/runner.cpp
 )
 target_include_directories(demix_io PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -5,9 +5,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 
 #include "../support/systems.hpp"
+#include "demix/core/error.hpp"
+#include "demix/io/checkpoint.hpp"
 
 using namespace demix;
 
@@ -105,4 +108,46 @@ TEST(Restart, ContinuesBitForBit) {
       }
     }
   }
+}
+
+TEST(Restart, CheckpointFileRoundTripIsBitExact) {
+  // The same through an HDF5 checkpoint file; a truncated file is refused with its name.
+  auto configure = [](Simulation& s) {
+    walled_box(s);
+    s.dt = 2e-6;
+    s.threads = 2;
+  };
+  Simulation ref;
+  configure(ref);
+  ref.setup();
+  ref.run(1000);
+  Simulation first;
+  configure(first);
+  first.setup();
+  first.run(500);
+  const std::string path = (std::filesystem::temp_directory_path() / "demix-test-checkpoint.h5").string();
+  write_checkpoint(first, path);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  Simulation resumed;
+  configure(resumed);
+  resumed.particles = Particles{};
+  read_checkpoint(resumed, path);
+  resumed.run(500);
+  const std::size_t n = ref.particles.n_owned;
+  EXPECT_TRUE(same(ref.particles.pos, resumed.particles.pos, n));
+  EXPECT_TRUE(same(ref.particles.vel, resumed.particles.vel, n));
+  EXPECT_TRUE(same(ref.particles.omega, resumed.particles.omega, n));
+
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size / 2);
+  Simulation broken;
+  configure(broken);
+  broken.particles = Particles{};
+  try {
+    read_checkpoint(broken, path);
+    ADD_FAILURE() << "a truncated checkpoint was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
 }

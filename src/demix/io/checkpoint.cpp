@@ -1,0 +1,162 @@
+#include "demix/io/checkpoint.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <vector>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+
+constexpr int kVersion = 1;
+
+class File {
+ public:
+  explicit File(hid_t id) : id_(id) {}
+  ~File() {
+    if (id_ >= 0) H5Fclose(id_);
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  hid_t id() const { return id_; }
+
+ private:
+  hid_t id_;
+};
+
+template <class T>
+void put(hid_t f, const char* name, hid_t type, const std::vector<T>& v, hsize_t cols = 1) {
+  const hsize_t dims[2] = {static_cast<hsize_t>(v.size()) / cols, cols};
+  const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  const hid_t ds = H5Dcreate2(f, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (ds < 0 || (!v.empty() && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)) {
+    H5Sclose(space);
+    throw SimulationError(fmt::format("checkpoint: writing {} failed", name));
+  }
+  H5Dclose(ds);
+  H5Sclose(space);
+}
+
+void put_vec3(hid_t f, const char* name, const std::vector<Vec3>& v) {
+  std::vector<double> flat;
+  flat.reserve(3 * v.size());
+  for (const Vec3& x : v) flat.insert(flat.end(), {x.x, x.y, x.z});
+  put(f, name, H5T_NATIVE_DOUBLE, flat, 3);
+}
+
+template <class T>
+std::vector<T> get(hid_t f, const std::string& file, const char* name, hid_t type) {
+  const hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+  if (ds < 0) throw InputError(fmt::format("checkpoint '{}': dataset '{}' is missing", file, name));
+  const hid_t space = H5Dget_space(ds);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<T> v(static_cast<std::size_t>(n));
+  const herr_t st = n > 0 ? H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) : 0;
+  H5Sclose(space);
+  H5Dclose(ds);
+  if (st < 0) throw InputError(fmt::format("checkpoint '{}': dataset '{}' cannot be read (damaged file?)", file, name));
+  return v;
+}
+
+std::vector<Vec3> get_vec3(hid_t f, const std::string& file, const char* name) {
+  const std::vector<double> flat = get<double>(f, file, name, H5T_NATIVE_DOUBLE);
+  if (flat.size() % 3 != 0) throw InputError(fmt::format("checkpoint '{}': '{}' is not an N x 3 array", file, name));
+  std::vector<Vec3> v(flat.size() / 3);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = {flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
+  return v;
+}
+
+}  // namespace
+
+void write_checkpoint(const Simulation& sim, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    if (f.id() < 0) throw InputError(fmt::format("cannot create checkpoint '{}'", tmp));
+    const Particles& p = sim.particles;
+    const std::size_t n = p.n_owned;
+    const EngineState s = sim.export_state();
+    put(f.id(), "version", H5T_NATIVE_INT, std::vector<int>{kVersion});
+    put(f.id(), "time", H5T_NATIVE_DOUBLE, std::vector<double>{s.time});
+    put(f.id(), "counters", H5T_NATIVE_INT64, std::vector<std::int64_t>{s.step, s.rebuilds});
+    put(f.id(), "id", H5T_NATIVE_INT64, std::vector<std::int64_t>(p.id.begin(), p.id.begin() + static_cast<long>(n)));
+    put(f.id(), "species", H5T_NATIVE_INT, std::vector<int>(p.species.begin(), p.species.begin() + static_cast<long>(n)));
+    put(f.id(), "motion", H5T_NATIVE_INT, std::vector<int>(p.motion.begin(), p.motion.begin() + static_cast<long>(n)));
+    put(f.id(), "radius", H5T_NATIVE_DOUBLE, std::vector<double>(p.radius.begin(), p.radius.begin() + static_cast<long>(n)));
+    put(f.id(), "mass", H5T_NATIVE_DOUBLE, std::vector<double>(p.mass.begin(), p.mass.begin() + static_cast<long>(n)));
+    auto owned = [n](const std::vector<Vec3>& v) { return std::vector<Vec3>(v.begin(), v.begin() + static_cast<long>(n)); };
+    put_vec3(f.id(), "position", owned(p.pos));
+    put_vec3(f.id(), "velocity", owned(p.vel));
+    put_vec3(f.id(), "omega", owned(p.omega));
+    put_vec3(f.id(), "force", owned(p.force));
+    put_vec3(f.id(), "torque", owned(p.torque));
+    put_vec3(f.id(), "x_at_build", s.x_at_build);
+    put(f.id(), "spring_keys", H5T_NATIVE_UINT64, s.spring_keys);
+    put_vec3(f.id(), "springs", s.springs);
+    put_vec3(f.id(), "wall_springs", s.wall_springs);
+    put_vec3(f.id(), "plane_points", s.plane_points);
+    put_vec3(f.id(), "plane_normals", s.plane_normals);
+    put_vec3(f.id(), "cylinder_points", s.cylinder_points);
+    put_vec3(f.id(), "cylinder_axes", s.cylinder_axes);
+    if (H5Fflush(f.id(), H5F_SCOPE_GLOBAL) < 0) throw SimulationError("checkpoint: flush failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void read_checkpoint(Simulation& sim, const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(fmt::format("checkpoint '{}' does not exist", path));
+  H5E_auto2_t old_handler;
+  void* old_data;
+  H5Eget_auto2(H5E_DEFAULT, &old_handler, &old_data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become InputError, not HDF5 stack dumps
+  File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  H5Eset_auto2(H5E_DEFAULT, old_handler, old_data);
+  if (f.id() < 0) throw InputError(fmt::format("checkpoint '{}' is not a readable HDF5 file (truncated?)", path));
+  const auto version = get<int>(f.id(), path, "version", H5T_NATIVE_INT);
+  if (version.size() != 1 || version[0] != kVersion) {
+    throw InputError(fmt::format("checkpoint '{}' has an unknown version; this demix reads version {}", path, kVersion));
+  }
+  const auto id = get<std::int64_t>(f.id(), path, "id", H5T_NATIVE_INT64);
+  const auto species = get<int>(f.id(), path, "species", H5T_NATIVE_INT);
+  const auto motion = get<int>(f.id(), path, "motion", H5T_NATIVE_INT);
+  const auto radius = get<double>(f.id(), path, "radius", H5T_NATIVE_DOUBLE);
+  const auto mass = get<double>(f.id(), path, "mass", H5T_NATIVE_DOUBLE);
+  const auto pos = get_vec3(f.id(), path, "position");
+  const auto vel = get_vec3(f.id(), path, "velocity");
+  const auto omega = get_vec3(f.id(), path, "omega");
+  const auto force = get_vec3(f.id(), path, "force");
+  const auto torque = get_vec3(f.id(), path, "torque");
+  const std::size_t n = id.size();
+  for (std::size_t k : {species.size(), motion.size(), radius.size(), mass.size(), pos.size(), vel.size(),
+                        omega.size(), force.size(), torque.size()}) {
+    if (k != n) throw InputError(fmt::format("checkpoint '{}': particle arrays of different lengths", path));
+  }
+  Particles& p = sim.particles;
+  if (p.size() != 0) throw InputError("read_checkpoint expects a simulation without particles");
+  for (std::size_t i = 0; i < n; ++i) {
+    p.add(id[i], species[i], radius[i], mass[i], pos[i], vel[i], omega[i], motion[i]);
+    p.force[i] = force[i];
+    p.torque[i] = torque[i];
+  }
+  EngineState s;
+  s.time = get<double>(f.id(), path, "time", H5T_NATIVE_DOUBLE).at(0);
+  const auto counters = get<std::int64_t>(f.id(), path, "counters", H5T_NATIVE_INT64);
+  if (counters.size() != 2) throw InputError(fmt::format("checkpoint '{}': bad counters", path));
+  s.step = counters[0];
+  s.rebuilds = counters[1];
+  s.x_at_build = get_vec3(f.id(), path, "x_at_build");
+  s.spring_keys = get<std::uint64_t>(f.id(), path, "spring_keys", H5T_NATIVE_UINT64);
+  s.springs = get_vec3(f.id(), path, "springs");
+  s.wall_springs = get_vec3(f.id(), path, "wall_springs");
+  s.plane_points = get_vec3(f.id(), path, "plane_points");
+  s.plane_normals = get_vec3(f.id(), path, "plane_normals");
+  s.cylinder_points = get_vec3(f.id(), path, "cylinder_points");
+  s.cylinder_axes = get_vec3(f.id(), path, "cylinder_axes");
+  if (s.springs.size() != s.spring_keys.size()) throw InputError(fmt::format("checkpoint '{}': springs and keys differ in length", path));
+  sim.resume(s);
+}
+
+}  // namespace demix

@@ -1,0 +1,18 @@
+#pragma once
+// Checkpoints: everything a run needs to continue bit for bit (particles with forces and
+// torques, springs with their pair keys, wall springs, wall geometry, time, step, rebuild count)
+// in one HDF5 file, written under a temporary name and renamed into place.
+#include <string>
+
+#include "demix/engine/simulation.hpp"
+
+namespace demix {
+
+void write_checkpoint(const Simulation& sim, const std::string& path);
+
+/// Loads a checkpoint into `sim`, whose system description (model, walls, motions, domain,
+/// settings) must be the one that wrote it and which holds no particles yet; then resumes.
+/// Throws InputError naming the file if it is missing, damaged or from another system.
+void read_checkpoint(Simulation& sim, const std::string& path);
+
+}  // namespace demix
