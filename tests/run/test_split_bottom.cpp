@@ -219,6 +219,8 @@ TEST(Filling, SettledFillHasSmallOverlapsAndLittleEnergyThenMotionsStart) {
     if (sim.particles.is_free(i)) top = std::max(top, sim.particles.pos[i].z + sim.particles.radius[i]);
   }
   EXPECT_NEAR(top, spec.fill.height, 0.003) << info.flowing << " particles";
+  std::printf("%zu particles settled at t = %.3f s: kinetic energy %.3g J per particle, largest overlap %.3g d, top %.2f mm\n",
+              info.flowing, r.time, r.kinetic_energy_per_particle, worst_relative_overlap(sim), top * 1e3);
   // Now the boundary motion runs from the settle time.
   EXPECT_DOUBLE_EQ(sim.motions[0].start_time, r.time);
   sim.run(10);
@@ -336,6 +338,8 @@ TEST(CircularSplitBottom, SphereRestingOnTheRotatingBaseMovesAtOmegaR) {
   const std::size_t i = static_cast<std::size_t>(sim.local_index(1000000));
   const Vec3 x = sim.particles.pos[i], v = sim.particles.vel[i];
   const double rho = std::hypot(x.x, x.y);
+  std::printf("resting sphere at r = %.2f mm: u_theta / (Omega r) = %.5f, v_r = %.3g m/s\n", rho * 1e3,
+              u_theta(x, v) / (0.15 * rho), v_r(x, v));
   EXPECT_NEAR(u_theta(x, v) / (0.15 * rho), 1.0, 0.02);
   EXPECT_NEAR(v_r(x, v), 0.0, 0.02 * 0.15 * rho);
   EXPECT_NEAR(rho, r0, 1e-3);
