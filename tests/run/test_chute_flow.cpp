@@ -1,6 +1,6 @@
 // Chute at <f> = 0.6, quick size (issue: scenarios, test 6): the flow reaches a steady mean
 // velocity, and in steady state the walls (rough spheres + flat walls) carry the weight of the
-// flowing particles: momentum balance within 2 %. Slow (≈ 1 min): label "slow".
+// flowing particles: momentum balance within 2 %. Slow (several minutes): label "slow".
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@ TEST(ChuteFlow, SteadyStateAndWallsCarryTheWeight) {
   spec.solids_fraction = 0.60;
   build_chute(spec, sim, preset.wall_material);
   sim.dt = 1e-5;
-  sim.threads = 2;
+  sim.threads = 2;  // the slow tier runs on a quiet machine
   sim.warn = [](const std::string&) {};
   sim.setup();
   const Particles& p = sim.particles;
@@ -32,13 +32,13 @@ TEST(ChuteFlow, SteadyStateAndWallsCarryTheWeight) {
     for (std::size_t i = 0; i < p.n_owned; ++i) m += p.is_free(i) ? p.mass[i] * p.vel[i].z : 0.0;
     return m / mass;
   };
-  sim.run(80000);  // 0.8 s: the fall velocity levels off after ≈ 0.4 s
+  sim.run(200000);  // 2 s of flow
   const double v1 = mean_vz();
-  // Average the vertical force that the flowing particles exert on the walls over 0.4 s.
+  // Average the vertical force that the flowing particles exert on the walls over 1 s.
   double wall_force = 0.0;
   int samples = 0;
-  for (int k = 0; k < 400; ++k) {
-    sim.run(100);
+  for (int k = 0; k < 5000; ++k) {
+    sim.run(20);
     double f = 0.0;
     for (std::size_t i = 0; i < p.n_owned; ++i) {
       if (!p.is_free(i)) f += p.force[i].z;  // on the rough spheres, from the flowing ones
@@ -52,9 +52,14 @@ TEST(ChuteFlow, SteadyStateAndWallsCarryTheWeight) {
   wall_force /= samples;
   const double v2 = mean_vz();
   const double weight = mass * 9.81;
-  std::printf("chute: mean vz %.4f -> %.4f m/s over 0.4 s; wall force %.5e N, weight %.5e N, ratio %.4f\n",
-              v1, v2, -wall_force, weight, -wall_force / weight);
-  EXPECT_LT(v2, -0.05);                        // it flows down
-  EXPECT_LT(std::fabs(v2 - v1), 0.02 * std::fabs(v2));  // steady: < 2 % change in 0.4 s
-  EXPECT_NEAR(-wall_force / weight, 1.0, 0.02);
+  // Momentum balance M dV/dt = −M g + F_walls holds at every instant; its time average over the
+  // window checks the force bookkeeping, and in steady state it says: the walls carry the weight.
+  const double expected = mass * (9.81 + (v2 - v1) / 1.0);
+  std::printf("chute: mean vz %.4f -> %.4f m/s over 1 s; wall force %.5e N, weight %.5e N, ratio %.4f; "
+              "M (g + dV/dt) = %.5e N, ratio %.4f\n",
+              v1, v2, -wall_force, weight, -wall_force / weight, expected, -wall_force / expected);
+  EXPECT_LT(v2, -0.05);                                  // it flows down
+  EXPECT_NEAR(-wall_force / expected, 1.0, 0.02);        // momentum balance
+  EXPECT_LT(std::fabs(v2 - v1), 0.02 * std::fabs(v2));   // steady: < 2 % change in 1 s
+  EXPECT_NEAR(-wall_force / weight, 1.0, 0.02);          // the walls carry the weight
 }
