@@ -10,3 +10,4 @@ demix_test(test_split_bottom_run SOURCES test_split_bottom_run.cpp LABELS valida
 demix_test(test_cli_errors SOURCES test_cli_errors.cpp LABELS unit)
 target_compile_definitions(test_cli_errors PRIVATE DEMIX_BINARY="${PROJECT_BINARY_DIR}/demix")
 add_dependencies(test_cli_errors demix)
+demix_test(test_lammps_dump SOURCES test_lammps_dump.cpp LABELS unit LIBS demix_io demix_analysis)
