@@ -1,5 +1,5 @@
-# Unit tests (fast, always on) and physics validations. Labels: unit, validation; slow
-# validations carry the label "slow" and are excluded from the default test command.
+# Unit tests (fast, always on) and physics validations. Labels: unit, validation, and slow
+# (one label per test) for long validations excluded from the default test command.
 function(demix_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LABELS;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
