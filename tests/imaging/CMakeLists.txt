@@ -10,3 +10,4 @@ demix_test(test_imaging_errors SOURCES test_imaging_errors.cpp LABELS unit
   LIBS demix_imaging_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(test_imaging_errors PRIVATE DEMIX_BINARY="${PROJECT_BINARY_DIR}/demix")
 add_dependencies(test_imaging_errors demix)
+demix_test(test_imaging_engine_snapshots SOURCES test_engine_snapshots.cpp LABELS unit LIBS demix_imaging demix_io)
