@@ -1,6 +1,7 @@
 // `demix analyze INPUT …`: bin profiles of a run (ours, LAMMPS or LIGGGHTS) — fields
 // [3.16]–[3.22], coordination number, contact and kinetic stresses [6.23]–[6.25] (docs/analysis.md).
 #include <filesystem>
+#include <numbers>
 #include <fmt/format.h>
 #include <iostream>
 #include <limits>
@@ -63,11 +64,22 @@ analysis::Box box_from_run_dir(const std::string& snapshots) {
   b.lo = sim.domain.lo;
   b.hi = sim.domain.hi;
   b.periodic = sim.domain.periodic;
+  b.sector_angle = sim.domain.sector_angle;
   return b;
 }
 
-int run_analyze(const AnalyzeOptions& o) {
+int run_analyze(const AnalyzeOptions& given) {
   using namespace analysis;
+  AnalyzeOptions o = given;
+  // A run directory stands for its snapshots.h5.
+  if (std::filesystem::is_directory(o.input)) {
+    const std::filesystem::path h5 = std::filesystem::path(o.input) / "snapshots.h5";
+    if (!std::filesystem::exists(h5)) {
+      throw InputError(fmt::format("'{}' is a directory without snapshots.h5; give a run directory, a "
+                                   "snapshots.h5 or a LAMMPS/LIGGGHTS dump file", o.input));
+    }
+    o.input = h5.string();
+  }
   std::string format = o.format;
   if (format.empty()) format = std::filesystem::path(o.input).extension() == ".h5" ? "ours" : "lammps";
   if (o.bins < 1) throw InputError(fmt::format("--bins {}: must be >= 1", o.bins));
@@ -139,7 +151,13 @@ int run_analyze(const AnalyzeOptions& o) {
     b.cx = o.center[0];
     b.cy = o.center[1];
     b.extent = d.box.length(2);
+    // A periodic sector holds Θ/2π of every shell (the particles across a face are images).
+    if (d.box.sector_angle > 0.0) b.turn_fraction = d.box.sector_angle / (2.0 * std::numbers::pi);
   } else {
+    if (d.box.sector_angle > 0.0) {
+      throw InputError(fmt::format("{}: the run is a periodic sector; slab bins (--axis x, y, z) would need the "
+                                   "sector's cross-section; use --axis r (shells) for sector runs", o.input));
+    }
     const int a = static_cast<int>(b.axis);
     b.extent = d.box.length((a + 1) % 3) * d.box.length((a + 2) % 3);
     if (d.box.periodic[static_cast<std::size_t>(a)]) {
@@ -173,7 +191,7 @@ int run_analyze(const AnalyzeOptions& o) {
 void add_analyze_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<AnalyzeOptions>();
   CLI::App* cmd = app.add_subcommand("analyze", "Bin profiles (fields, stresses, Z) of a run: ours, LAMMPS or LIGGGHTS");
-  cmd->add_option("input", o->input, "snapshots.h5 of a run, or a LAMMPS/LIGGGHTS 'dump custom' text file")->required();
+  cmd->add_option("input", o->input, "a run directory or its snapshots.h5, or a LAMMPS/LIGGGHTS 'dump custom' text file")->required();
   cmd->add_option("--format", o->format, "ours | lammps | liggghts (default: ours for .h5, else lammps)")
       ->check(CLI::IsMember({"ours", "lammps", "liggghts"}));
   cmd->add_option("--axis", o->axis, "x | y | z (slabs) or r (cylindrical shells about z)");

@@ -218,3 +218,31 @@ TEST(Segment, FractionsSlabAndShell) {
   EXPECT_NEAR(in0, 2.0 / 3.0, 1e-12);
   EXPECT_NEAR(in1, 1.0 / 3.0, 1e-12);
 }
+
+TEST(PartialVolume, SectorShellsHoldTheirShareOfTheTurn) {
+  // Spheres packed in a periodic sector of angle Θ = 0.3 rad (centres well inside r): the solids
+  // fraction from shells with turn_fraction = Θ/2π equals the spheres' volume over the sector's.
+  using namespace demix::analysis;
+  const double theta = 0.3, r1 = 0.05, r2 = 0.08, h = 0.01, R = 1e-3;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Bins b;
+  b.axis = Axis::r;
+  b.n = 1;
+  b.lo = r1;
+  b.hi = r2;
+  b.extent = h;
+  b.turn_fraction = theta / (2.0 * std::numbers::pi);
+  double inside = 0.0, expected = 0.0;
+  std::vector<std::pair<int, double>> parts;
+  for (int k = 0; k < 200; ++k) {
+    const double r = r1 + R + (r2 - r1 - 2 * R) * u(rng), a = theta * u(rng);
+    parts.clear();
+    b.sphere({r * std::cos(a), r * std::sin(a), h * u(rng)}, R, parts);
+    for (const auto& [bin, v] : parts) inside += v;
+    expected += 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  }
+  const double sector_volume = 0.5 * theta * (r2 * r2 - r1 * r1) * h;
+  EXPECT_NEAR(b.volume(0), sector_volume, 1e-15);
+  EXPECT_NEAR(inside / b.volume(0), expected / sector_volume, 1e-12);
+}

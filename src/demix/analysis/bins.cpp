@@ -95,7 +95,7 @@ double sphere_in_cylinder(double R, double d, double rho) {
 double Bins::volume(int k) const {
   if (axis == Axis::r) {
     const double a = edge(k), b = edge(k + 1);
-    return kPi * (b * b - a * a) * extent;
+    return kPi * (b * b - a * a) * extent * turn_fraction;
   }
   return (edge(k + 1) - edge(k)) * extent;
 }

@@ -32,6 +32,8 @@ struct Bins {
   double period_lo = 0.0, period = 0.0;
   /// Slabs: the cross-section area normal to the axis; shells: the height along z. Sets V_bin.
   double extent = 1.0;
+  /// Shells: the fraction of the full turn the data cover (a periodic sector of angle Θ: Θ/2π).
+  double turn_fraction = 1.0;
 
   double edge(int k) const { return k == n ? hi : lo + (hi - lo) * k / n; }
   double center(int k) const { return 0.5 * (edge(k) + edge(k + 1)); }

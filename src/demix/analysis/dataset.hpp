@@ -37,6 +37,7 @@ struct Box {
   bool known = false;
   Vec3 lo, hi;
   std::array<bool, 3> periodic{false, false, false};
+  double sector_angle = 0.0;  ///< > 0: the data cover a periodic sector of this angle about z (rad)
   double length(int k) const { return hi[k] - lo[k]; }
 };
 
