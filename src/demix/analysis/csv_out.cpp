@@ -1,0 +1,50 @@
+#include "demix/analysis/csv_out.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include "demix/core/error.hpp"
+
+namespace demix::analysis {
+
+std::string table_csv_text(const NumericTable& t) {
+  std::string s;
+  for (std::size_t c = 0; c < t.head.size(); ++c) {
+    if (c) s += ',';
+    s += t.head[c];
+  }
+  s += '\n';
+  for (const auto& row : t.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) s += ',';
+      if (std::isnan(row[c])) {
+        s += "nan";
+      } else if (std::isinf(row[c])) {
+        s += row[c] > 0 ? "inf" : "-inf";
+      } else {
+        s += fmt::format("{:.10g}", row[c]);
+      }
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
+    if (!out) throw InputError(fmt::format("cannot write '{}'", tmp));
+    out << text;
+    if (!out.flush()) throw InputError(fmt::format("writing '{}' failed", tmp));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+}
+
+}  // namespace demix::analysis
