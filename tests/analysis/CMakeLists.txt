@@ -19,3 +19,9 @@ endif()
 demix_test(test_analysis_cli SOURCES test_cli.cpp LABELS unit)
 target_compile_definitions(test_analysis_cli PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_analysis_cli demix)
+# Derived results (SPEC §3.3-3.4): contact clusters, segregation index and its fits, shear-band
+# erf fit [2.1]/[2.2], kinetic-theory prediction [4.1]-[4.14], and the `demix analyze` subcommands.
+demix_test(test_analysis_clusters SOURCES test_clusters.cpp LABELS unit LIBS demix_analysis)
+demix_test(test_analysis_segregation_index SOURCES test_segregation_index.cpp LABELS unit LIBS demix_analysis)
+demix_test(test_analysis_shear_band SOURCES test_shear_band.cpp LABELS unit LIBS demix_analysis)
+demix_test(test_analysis_kinetic_theory SOURCES test_kinetic_theory.cpp LABELS unit LIBS demix_analysis)
