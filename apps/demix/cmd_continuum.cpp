@@ -1,11 +1,17 @@
 // `demix continuum`: the continuum segregation models of SPEC §4 — `solve` (1-D kinetic-stress
-// model [7.1]-[7.3]), `fit` (least-squares q, D to a concentration map) and `solve2d` (the combined
-// 2-D model with [6.22] gravity segregation, configured by TOML).
+// model [7.1]-[7.3]), `fit` (least-squares q, D to a concentration map: the solver's own or a
+// space-time map of `demix analyze --window`) and `solve2d` (the combined 2-D model with [6.22]
+// gravity segregation, configured by TOML). `solve` and `fit` also read their options from a TOML
+// file (`--config`), strictly; the command line overrides the file.
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <climits>
 #include <cmath>
+#include <functional>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -17,6 +23,7 @@
 #include "demix/continuum/model1d.hpp"
 #include "demix/continuum/model2d.hpp"
 #include "demix/core/error.hpp"
+#include "demix/io/toml_reader.hpp"
 
 namespace demix::app {
 
@@ -24,15 +31,146 @@ namespace {
 
 namespace dc = demix::continuum;
 
+// ---- --config FILE.toml for solve and fit -----------------------------------------------------
+
+/// Throws for the first key of `t` not in `allowed`: "FILE:LINE: unknown key 'k'; allowed: …".
+void check_keys(const toml::table& t, const std::string& file, const std::string& path,
+                const std::vector<std::string>& allowed) {
+  for (auto&& [k, v] : t) {
+    const std::string key(k.str());
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string list;
+    for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    const int line = v.source().begin.line > 0 ? static_cast<int>(v.source().begin.line) : 1;
+    throw InputError(fmt::format("{}:{}: unknown key '{}'; allowed: {}", file, line,
+                                 path.empty() ? key : path + "." + key, list));
+  }
+}
+
+/// The options of one subcommand that may also be given as keys of a TOML file: the key is the long
+/// option name without its dashes, inner dashes as underscores (--t-end → t_end). A value given on
+/// the command line overrides the file's; the file's values are type-checked all the same.
+class ConfigKeys {
+ public:
+  template <typename T>
+  CLI::Option* add(CLI::App* cmd, const std::string& name, T& var, const std::string& help,
+                   std::string unit = "", std::vector<std::string> allowed = {}) {
+    CLI::Option* opt = cmd->add_option(name, var, help);
+    entries_.push_back({key_of(name), name, opt,
+                        [&var, unit, allowed](TomlTable& t, const std::string& key, bool assign) {
+                          T v = read<T>(t, key, var, unit, allowed);
+                          if (assign) var = v;
+                        }});
+    return opt;
+  }
+  CLI::Option* flag(CLI::App* cmd, const std::string& name, bool& var, const std::string& help) {
+    CLI::Option* opt = cmd->add_flag(name, var, help);
+    entries_.push_back({key_of(name), name, opt, [&var](TomlTable& t, const std::string& key, bool assign) {
+                          const bool v = t.boolean(key, var);
+                          if (assign) var = v;
+                        }});
+    return opt;
+  }
+
+  /// Reads `file` (when not empty) and sets every option that the command line did not give.
+  void apply(const std::string& file) {
+    if (file.empty()) return;
+    file_ = file;
+    const toml::table t = parse_toml_file(file);
+    std::vector<std::string> allowed;
+    for (const Entry& e : entries_) allowed.push_back(e.key);
+    check_keys(t, file, "", allowed);
+    TomlTable tt(t, file, "");
+    for (const Entry& e : entries_) {
+      const toml::node* n = t.get(e.key);
+      if (n == nullptr) continue;
+      const bool from_file = e.option->count() == 0;
+      e.read(tt, e.key, from_file);
+      if (from_file) line_[e.name] = n->source().begin.line > 0 ? static_cast<int>(n->source().begin.line) : 1;
+    }
+  }
+
+  /// Whether option `name` (e.g. "--width") was given, on the command line or in the file.
+  [[nodiscard]] bool given(const std::string& name) const {
+    for (const Entry& e : entries_)
+      if (e.name == name) return e.option->count() > 0 || line_.count(name) != 0;
+    return false;
+  }
+  void require(const std::string& name, const std::string& what) const {
+    if (!given(name))
+      throw InputError(fmt::format("{} is required ({}); or give the key '{}' in the --config file",
+                                   name, what, key_of(name)));
+  }
+
+  /// Runs `f`; an InputError about an option whose value came from the file ("--width -1: …")
+  /// is rethrown as "FILE:LINE: --width -1: …".
+  int run(const std::function<int()>& f) const {
+    try {
+      return f();
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      for (const auto& [name, line] : line_)
+        if (what.rfind(name + " ", 0) == 0 || what.rfind(name + ":", 0) == 0)
+          throw InputError(fmt::format("{}:{}: {} (key '{}')", file_, line, what, key_of(name)));
+      throw;
+    }
+  }
+
+ private:
+  struct Entry {
+    std::string key, name;
+    CLI::Option* option;
+    std::function<void(TomlTable&, const std::string&, bool)> read;
+  };
+
+  static std::string key_of(const std::string& name) {
+    std::string k = name.substr(name.find_first_not_of('-'));
+    for (char& c : k)
+      if (c == '-') c = '_';
+    return k;
+  }
+
+  template <typename T>
+  static T read(TomlTable& t, const std::string& key, const T& fallback, const std::string& unit,
+                const std::vector<std::string>& allowed) {
+    constexpr double big = std::numeric_limits<double>::max();
+    if constexpr (std::is_same_v<T, double>) {
+      return t.number(key, fallback, -big, big, unit.c_str());
+    } else if constexpr (std::is_same_v<T, int>) {
+      return static_cast<int>(t.integer(key, fallback, INT_MIN, INT_MAX));
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      return t.string(key, fallback, allowed);
+    } else {
+      static_assert(std::is_same_v<T, std::vector<double>>);
+      std::vector<double> v = t.numbers(key, fallback, -big, big);
+      if (v.size() != 2) t.fail(key, fmt::format("expected an array of two numbers [A, B] ({})", unit));
+      return v;
+    }
+  }
+
+  std::vector<Entry> entries_;
+  std::map<std::string, int> line_;  // option name → line in the file, for the values taken from it
+  std::string file_;
+};
+
 struct ProfileOptions {
   std::vector<double> sigma_exp;  // A B
   std::string profile;            // analyze CSV
   double rho = 0.0, rho_material = 2520.0;
 
+  [[nodiscard]] bool given() const { return !profile.empty() || !sigma_exp.empty(); }
   dc::StressProfile make() const {
     if (!profile.empty() && !sigma_exp.empty())
       throw InputError("give either --sigma-k-exp A B or --profile FILE, not both");
-    if (!profile.empty()) return dc::StressProfile::read_csv(profile, rho_material);
+    if (!profile.empty()) {
+      // A space-time map of `analyze --window` (column t) gives its time averages.
+      if (dc::CsvTable::read(profile).has("t")) {
+        dc::MapColumns c;
+        c.position = "bin_center";
+        return dc::profile_from_map(profile, c, rho_material);
+      }
+      return dc::StressProfile::read_csv(profile, rho_material);
+    }
     if (sigma_exp.size() != 2)
       throw InputError(
           "the kinetic stress is required: --sigma-k-exp A B (Pa, 1/m) or --profile FILE");
@@ -40,15 +178,16 @@ struct ProfileOptions {
       throw InputError(fmt::format("--rho {}: the density must be > 0 (kg/m^3)", rho));
     return dc::StressProfile::exponential(sigma_exp[0], sigma_exp[1], rho);
   }
-  void add(CLI::App* cmd) {
-    cmd->add_option("--sigma-k-exp", sigma_exp,
-                    "Analytic kinetic stress sigma^k_yy = A exp(B|y|): A (Pa) B (1/m)")
+  void add(CLI::App* cmd, ConfigKeys& keys) {
+    keys.add(cmd, "--sigma-k-exp", sigma_exp,
+             "Analytic kinetic stress sigma^k_yy = A exp(B|y|): A (Pa) B (1/m)", "Pa, 1/m")
         ->expected(2);
-    cmd->add_option("--rho", rho, "Constant bulk density for --sigma-k-exp, kg/m^3");
-    cmd->add_option("--profile", profile,
-                    "Profile CSV (columns bin_center, sigma_k_yy, rho or f_mix)");
-    cmd->add_option("--rho-material", rho_material,
-                    "Material density for f_mix, kg/m^3 (default 2520)");
+    keys.add(cmd, "--rho", rho, "Constant bulk density for --sigma-k-exp, kg/m^3", "kg/m^3");
+    keys.add(cmd, "--profile", profile,
+             "Profile CSV (columns bin_center, sigma_k_yy, rho or f_mix; an analyze --window map: "
+             "its time averages)");
+    keys.add(cmd, "--rho-material", rho_material,
+             "Material density for f_mix, kg/m^3 (default 2520)", "kg/m^3");
   }
 };
 
@@ -63,10 +202,15 @@ struct SolveOptions {
   double width = 0, q = 0, d = 0, drift = 0, t_end = -1, t_out = 0, dt = 0, phi0 = 0.5;
   int cells = 0;
   bool steady = false;
-  std::string out, index, scheme = "bdf2";
+  std::string out, index, scheme = "bdf2", config;
+  ConfigKeys keys;
 };
 
 int run_solve(const SolveOptions& o) {
+  o.keys.require("--width", "the cell width W, m");
+  o.keys.require("--cells", "the number of cells");
+  o.keys.require("--q", "the segregation coefficient q, s");
+  o.keys.require("--D", "the diffusivity D, m^2/s");
   if (o.out.empty()) throw InputError("--out FILE is required");
   if (!(o.phi0 >= 0.0 && o.phi0 <= 1.0))
     throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", o.phi0));
@@ -133,9 +277,10 @@ int run_solve(const SolveOptions& o) {
 
 struct FitOptions {
   ProfileOptions prof;
-  std::string map, residuals;
-  double width = 0, q0 = 0, d0 = 0, phi0 = -1, dt = 0, b0 = 0;
+  std::string map, residuals, species, config;
+  double width = 0, q0 = 0, d0 = 0, phi0 = -1, dt = 0;
   bool fit_b = false;
+  ConfigKeys keys;
 };
 
 nlohmann::json finite_or_null(double v) {
@@ -143,9 +288,20 @@ nlohmann::json finite_or_null(double v) {
 }
 
 int run_fit(const FitOptions& o) {
-  const dc::ConcentrationMap map = dc::read_map(o.map);
+  o.keys.require("--map", "the concentration map CSV");
+  o.keys.require("--q0", "the starting q, s");
+  o.keys.require("--D0", "the starting D, m^2/s");
+  const dc::MapColumns columns = o.species.empty() ? dc::MapColumns{} : dc::MapColumns::analyze(o.species);
+  const dc::ConcentrationMap map = dc::read_map(o.map, columns);
   dc::FitSetup s;
-  s.profile = o.prof.make();
+  // ρ(y), σ^k_yy(y): --sigma-k-exp or --profile, else the time averages of an analyze map.
+  std::string profile_source = o.prof.profile.empty() ? "sigma_k_exp" : "profile";
+  if (!o.prof.given() && !o.species.empty()) {
+    s.profile = dc::profile_from_map(o.map, columns, o.prof.rho_material);
+    profile_source = "map";
+  } else {
+    s.profile = o.prof.make();
+  }
   s.width = o.width;
   s.phi0 = o.phi0;
   s.q0 = o.q0;
@@ -169,7 +325,9 @@ int run_fit(const FitOptions& o) {
   out["covariance"] = cov;
   out["rss"] = r.rss;
   out["residual_std"] = r.residual_std;
+  out["residual_rms"] = r.residual_rms;
   out["points"] = r.points;
+  out["missing_cells"] = r.missing;
   out["dof"] = r.dof;
   out["converged"] = r.converged;
   out["model_evaluations"] = r.evaluations;
@@ -177,6 +335,8 @@ int run_fit(const FitOptions& o) {
   out["width"] = r.width;
   out["cells"] = map.y.size();
   out["frames"] = map.times.size();
+  out["map_columns"] = {columns.time, columns.position, columns.phi};
+  out["profile_source"] = profile_source;
   if (!o.residuals.empty()) {
     dc::write_file_atomically(o.residuals, dc::residual_csv(map, r.model));
     out["residuals_file"] = o.residuals;
@@ -187,104 +347,113 @@ int run_fit(const FitOptions& o) {
 
 // ---- solve2d: TOML configuration -------------------------------------------------------------
 
-template <typename T>
-T need(const toml::table& t, const std::string& file, const std::string& key) {
-  const auto node = t.at_path(key);
-  if (!node) throw InputError(fmt::format("{}: missing key '{}'", file, key));
-  if constexpr (std::is_same_v<T, double>) {
-    if (const auto v = node.value<double>()) return *v;
-  } else if constexpr (std::is_same_v<T, int>) {
-    if (const auto v = node.value<int64_t>()) return static_cast<int>(*v);
-  } else {
-    if (const auto v = node.value<std::string>()) return *v;
-  }
-  const char* want = std::is_same_v<T, double> ? "a number"
-                     : std::is_same_v<T, int>  ? "an integer"
-                                               : "a string";
-  throw InputError(fmt::format("{}: key '{}' must be {}", file, key, want));
-}
-
-template <typename T>
-T get(const toml::table& t, const std::string& file, const std::string& key, T fallback) {
-  return t.at_path(key) ? need<T>(t, file, key) : fallback;
-}
-
-std::pair<double, double> need_range(const toml::table& t, const std::string& file,
-                                     const std::string& key) {
-  const toml::array* a = t.at_path(key).as_array();
-  if (a == nullptr || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>())
-    throw InputError(
-        fmt::format("{}: key '{}' must be an array of two numbers [min, max]", file, key));
-  return {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
-}
-
 struct Solve2dOptions {
   std::string config, out;
 };
 
+/// Sub-table `key` of `t` checked against `allowed` (an absent table: empty).
+TomlTable section(TomlTable& top, const toml::table& t, const std::string& file, const std::string& key,
+                  const std::vector<std::string>& allowed) {
+  TomlTable s = top.table(key);  // fails unless a table
+  if (const toml::table* raw = t.get_as<toml::table>(key)) check_keys(*raw, file, key, allowed);
+  return s;
+}
+
+/// An integer key that must be present.
+long need_integer(TomlTable& t, const std::string& key, long lo, long hi) {
+  if (!t.has(key)) t.fail(key, fmt::format("missing required integer; allowed: {} <= value <= {}", lo, hi));
+  return t.integer(key, 0, lo, hi);
+}
+
+/// A key holding [min, max] with min < max.
+std::pair<double, double> need_range(TomlTable& t, const std::string& key, const char* unit) {
+  if (!t.has(key)) t.fail(key, fmt::format("missing required range [min, max] ({})", unit));
+  constexpr double big = std::numeric_limits<double>::max();
+  const std::vector<double> v = t.numbers(key, {}, -big, big);
+  if (v.size() != 2 || !(v[0] < v[1]))
+    t.fail(key, fmt::format("expected an array of two numbers [min, max] with min < max ({})", unit));
+  return {v[0], v[1]};
+}
+
 int run_solve2d(const Solve2dOptions& o) {
-  toml::table t;
-  try {
-    t = toml::parse_file(o.config);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << o.config << ":" << e.source().begin.line << ": " << e.description();
-    throw InputError(msg.str());
-  }
   const std::string& f = o.config;
+  const toml::table t = parse_toml_file(f);
+  check_keys(t, f, "", {"grid", "model", "gravity", "fields", "time", "output"});
+  TomlTable top(t, f, "");
+  constexpr double big = std::numeric_limits<double>::max();
+  TomlTable tg = section(top, t, f, "grid", {"geometry", "x", "nx", "z", "nz"});
+  TomlTable tm = section(top, t, f, "model", {"q", "D", "phi0"});
+  const bool has_gravity = top.has("gravity");
+  TomlTable tgr = section(top, t, f, "gravity", {"g", "incline_deg", "c_D"});
+  TomlTable tf =
+      section(top, t, f, "fields", {"file", "profile", "sigma_k_exp", "rho", "rho_material"});
+  TomlTable tt = section(top, t, f, "time", {"t_end", "t_out", "dt", "scheme"});
+  TomlTable to = section(top, t, f, "output", {"file"});
   dc::Grid2D g;
-  const std::string geom = get<std::string>(t, f, "grid.geometry", "planar");
-  if (geom == "planar") {
-    g.geometry = dc::Geometry::planar;
-  } else if (geom == "axisymmetric") {
-    g.geometry = dc::Geometry::axisymmetric;
-  } else {
-    throw InputError(fmt::format(
-        "{}: grid.geometry = '{}'; allowed: planar (y-z), axisymmetric (r-z)", f, geom));
-  }
-  std::tie(g.x_min, g.x_max) = need_range(t, f, "grid.x");
-  std::tie(g.z_min, g.z_max) = need_range(t, f, "grid.z");
-  g.nx = need<int>(t, f, "grid.nx");
-  g.nz = need<int>(t, f, "grid.nz");
+  const std::string geom = tg.string("geometry", "planar", {"planar", "axisymmetric"});
+  g.geometry = geom == "planar" ? dc::Geometry::planar : dc::Geometry::axisymmetric;
+  std::tie(g.x_min, g.x_max) = need_range(tg, "x", "m");
+  std::tie(g.z_min, g.z_max) = need_range(tg, "z", "m");
+  g.nx = static_cast<int>(need_integer(tg, "nx", 1, 100000));
+  g.nz = static_cast<int>(need_integer(tg, "nz", 1, 100000));
   dc::Model2DParams p;
-  p.q = get<double>(t, f, "model.q", 0.0);
-  p.diffusivity = need<double>(t, f, "model.D");
-  if (t.at_path("gravity")) {
-    const double deg = get<double>(t, f, "gravity.incline_deg", 0.0);
-    p.gravity_speed =
-        dc::gray_thornton_speed(get<double>(t, f, "gravity.g", 9.81),
-                                deg * std::numbers::pi / 180.0, need<double>(t, f, "gravity.c_D"));
+  p.q = tm.number("q", 0.0, -big, big, "s");
+  p.diffusivity = tm.required_number("D", 0.0, big, "m^2/s");
+  const double phi0 = tm.number("phi0", 0.5, 0.0, 1.0, "-");
+  if (has_gravity) {
+    const double deg = tgr.number("incline_deg", 0.0, -90.0, 90.0, "degrees");
+    p.gravity_speed = dc::gray_thornton_speed(tgr.number("g", 9.81, 0.0, big, "m/s^2"),
+                                              deg * std::numbers::pi / 180.0,
+                                              tgr.required_number("c_D", 0.0, big, "1/s"));
   }
   dc::Fields2D fields;
-  const double rho_material = get<double>(t, f, "fields.rho_material", 2520.0);
-  if (t.at_path("fields.file")) {
-    fields = dc::read_fields_csv(need<std::string>(t, f, "fields.file"), g, rho_material);
-  } else {
-    // Analytic: σ^k = A exp(B |x − x_c|) (x_c the centre of the x range), constant ρ, no flow.
-    const toml::array* a = t.at_path("fields.sigma_k_exp").as_array();
-    if (a == nullptr || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>())
-      throw InputError(fmt::format("{}: give fields.file or fields.sigma_k_exp = [A, B]", f));
-    const double sa = *(*a)[0].value<double>(), sb = *(*a)[1].value<double>();
-    const double rho = need<double>(t, f, "fields.rho");
-    const double xc = 0.5 * (g.x_min + g.x_max), dx = (g.x_max - g.x_min) / g.nx;
+  const double rho_material = tf.number("rho_material", 2520.0, 0.0, big, "kg/m^3");
+  const int sources = (tf.has("file") ? 1 : 0) + (tf.has("profile") ? 1 : 0) + (tf.has("sigma_k_exp") ? 1 : 0);
+  if (sources != 1)
+    throw InputError(fmt::format("{}: [fields] needs exactly one of file = \"fields.csv\" (2-D cell values), "
+                                 "profile = \"profile.csv\" (an analyze profile along x, uniform in z) or "
+                                 "sigma_k_exp = [A, B] with rho; {} given",
+                                 top.where(t.get("fields")), sources));
+  const auto cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.nz);
+  const double xc = 0.5 * (g.x_min + g.x_max), dx = (g.x_max - g.x_min) / g.nx;
+  if (tf.has("file")) {
+    fields = dc::read_fields_csv(tf.string("file", "", {}), g, rho_material);
+  } else if (tf.has("profile")) {
+    // A DEM profile along x (y in the chute or the parallel cell; r in the circular one):
+    // σ^k_yy and ρ = ρ_m f_mix interpolated to the cell centres, the same at every height, no flow.
+    const std::string prof_file = tf.string("profile", "", {});
+    ProfileOptions po;
+    po.profile = prof_file;
+    po.rho_material = rho_material;
+    const dc::StressProfile prof = po.make();
     for (int k = 0; k < g.nz; ++k)
       for (int i = 0; i < g.nx; ++i) {
-        fields.sigma_k.push_back(sa * std::exp(sb * std::abs(g.x_min + (i + 0.5) * dx - xc)));
+        const double x = g.x_min + (i + 0.5) * dx;
+        fields.sigma_k.push_back(prof.sigma(x));
+        fields.rho.push_back(prof.rho(x));
+      }
+  } else {
+    // Analytic: σ^k = A exp(B |x − x_c|) (x_c the centre of the x range), constant ρ, no flow.
+    const std::vector<double> ab = tf.numbers("sigma_k_exp", {}, -big, big);
+    if (ab.size() != 2) tf.fail("sigma_k_exp", "expected an array of two numbers [A, B] (Pa, 1/m)");
+    const double rho = tf.required_number("rho", 0.0, big, "kg/m^3");
+    for (int k = 0; k < g.nz; ++k)
+      for (int i = 0; i < g.nx; ++i) {
+        fields.sigma_k.push_back(ab[0] * std::exp(ab[1] * std::abs(g.x_min + (i + 0.5) * dx - xc)));
         fields.rho.push_back(rho);
       }
   }
+  if (fields.sigma_k.size() != cells) throw InputError(fmt::format("{}: fields do not match the grid", f));
   const dc::Model2D model(g, fields, p);
-  const double t_end = need<double>(t, f, "time.t_end");
-  if (!(t_end > 0.0))
-    throw InputError(fmt::format("{}: time.t_end = {}; must be > 0 (s)", f, t_end));
-  const double t_out = get<double>(t, f, "time.t_out", t_end / 100.0);
-  if (!(t_out > 0.0))
-    throw InputError(fmt::format("{}: time.t_out = {}; must be > 0 (s)", f, t_out));
+  const double t_end = tt.required_number("t_end", 0.0, big, "s");
+  if (!(t_end > 0.0)) tt.fail("t_end", fmt::format("value {} must be > 0 (s)", t_end));
+  const double t_out = tt.number("t_out", t_end / 100.0, 0.0, big, "s");
+  if (!(t_out > 0.0)) tt.fail("t_out", fmt::format("value {} must be > 0 (s)", t_out));
   dc::IntegratorOptions opt;
-  opt.scheme = parse_scheme(get<std::string>(t, f, "time.scheme", "bdf2"));
-  opt.dt_max = get<double>(t, f, "time.dt", t_out / 10.0);
-  const double phi0 = get<double>(t, f, "model.phi0", 0.5);
-  const std::string out = !o.out.empty() ? o.out : get<std::string>(t, f, "output.file", "");
+  opt.scheme = parse_scheme(tt.string("scheme", "bdf2", {"bdf2", "euler"}));
+  opt.dt_max = tt.number("dt", t_out / 10.0, 0.0, big, "s");
+  if (!(opt.dt_max > 0.0)) tt.fail("dt", fmt::format("value {} must be > 0 (s)", opt.dt_max));
+  const std::string out = !o.out.empty() ? o.out : to.string("file", "", {});
   if (out.empty()) throw InputError("solve2d: give --out FILE or output.file in the configuration");
   dc::Integrator integ(model.system(), std::vector<double>(model.system().cells(), phi0), opt);
   std::ostringstream csv;
@@ -321,40 +490,60 @@ int run_solve2d(const Solve2dOptions& o) {
 void add_continuum_command(CLI::App& app, Action& action) {
   CLI::App* top = app.add_subcommand("continuum", "Continuum segregation models (SPEC section 4)");
   top->require_subcommand(1);
+  const std::string config_help =
+      "TOML file with options as keys (the long name, dashes as underscores: t_end = 5.0); the "
+      "command line overrides it";
 
   auto so = std::make_shared<SolveOptions>();
+  ConfigKeys& sk = so->keys;
   CLI::App* solve = top->add_subcommand("solve", "Solve the 1-D kinetic-stress model [7.1]-[7.3]");
-  solve->add_option("--width", so->width, "Cell width W, m (domain -W/2..W/2)")->required();
-  solve->add_option("--cells", so->cells, "Number of finite-volume cells")->required();
-  so->prof.add(solve);
-  solve->add_option("--q", so->q, "Segregation coefficient q = B/c_D, s")->required();
-  solve->add_option("--D", so->d, "Diffusivity D = d/c_D, m^2/s")->required();
-  solve->add_option("--drift", so->drift,
-                    "Extra constant segregation speed toward +y, m/s (Gray-Thornton [6.22])");
-  solve->add_option("--phi0", so->phi0, "Uniform initial phi_l (default 0.5 [7.2])");
-  solve->add_option("--t-end", so->t_end, "End time, s");
-  solve->add_option("--t-out", so->t_out, "Output interval, s (default t_end/100)");
-  solve->add_option("--dt", so->dt, "Largest time step, s (default t_out/10)");
-  solve->add_option("--scheme", so->scheme, "bdf2 (default) or euler");
-  solve->add_flag("--steady", so->steady, "Compute the steady no-flux profile directly");
-  solve->add_option("--out", so->out,
-                    "Output CSV (t, y, phi_l, phi_s; with --steady: y, phi_l, phi_s)");
-  solve->add_option("--index", so->index,
-                    "Also write the segregation index CSV (t, sigma_bar, mass)");
-  solve->callback([so, &action] { action = [so] { return run_solve(*so); }; });
+  solve->add_option("--config", so->config, config_help);
+  sk.add(solve, "--width", so->width, "Cell width W, m (domain -W/2..W/2)", "m");
+  sk.add(solve, "--cells", so->cells, "Number of finite-volume cells");
+  so->prof.add(solve, sk);
+  sk.add(solve, "--q", so->q, "Segregation coefficient q = B/c_D, s", "s");
+  sk.add(solve, "--D", so->d, "Diffusivity D = d/c_D, m^2/s", "m^2/s");
+  sk.add(solve, "--drift", so->drift,
+         "Extra constant segregation speed toward +y, m/s (Gray-Thornton [6.22])", "m/s");
+  sk.add(solve, "--phi0", so->phi0, "Uniform initial phi_l (default 0.5 [7.2])");
+  sk.add(solve, "--t-end", so->t_end, "End time, s", "s");
+  sk.add(solve, "--t-out", so->t_out, "Output interval, s (default t_end/100)", "s");
+  sk.add(solve, "--dt", so->dt, "Largest time step, s (default t_out/10)", "s");
+  sk.add(solve, "--scheme", so->scheme, "bdf2 (default) or euler", "", {"bdf2", "euler"});
+  sk.flag(solve, "--steady", so->steady, "Compute the steady no-flux profile directly");
+  sk.add(solve, "--out", so->out, "Output CSV (t, y, phi_l, phi_s; with --steady: y, phi_l, phi_s)");
+  sk.add(solve, "--index", so->index, "Also write the segregation index CSV (t, sigma_bar, mass)");
+  solve->callback([so, &action] {
+    action = [so] {
+      so->keys.apply(so->config);
+      return so->keys.run([&] { return run_solve(*so); });
+    };
+  });
 
   auto fo = std::make_shared<FitOptions>();
+  ConfigKeys& fk = fo->keys;
   CLI::App* fit = top->add_subcommand("fit", "Least-squares fit of q and D to a concentration map");
-  fit->add_option("--map", fo->map, "Concentration map CSV (t, y, phi_l[, phi_s])")->required();
-  fo->prof.add(fit);
-  fit->add_option("--width", fo->width, "Cell width W, m (default: from the map's cell centres)");
-  fit->add_option("--q0", fo->q0, "Starting q, s")->required();
-  fit->add_option("--D0", fo->d0, "Starting D, m^2/s")->required();
-  fit->add_flag("--fit-B", fo->fit_b, "Also fit the exponent B of --sigma-k-exp");
-  fit->add_option("--phi0", fo->phi0, "Uniform initial phi_l (default: the map's mean)");
-  fit->add_option("--dt", fo->dt, "Largest time step, s (default: 1/20 of the frame interval)");
-  fit->add_option("--residuals", fo->residuals, "Write the residual map CSV");
-  fit->callback([fo, &action] { action = [fo] { return run_fit(*fo); }; });
+  fit->add_option("--config", fo->config, config_help);
+  fk.add(fit, "--map", fo->map,
+         "Concentration map CSV: the solver's (t, y, phi_l) or, with --species, an analyze --window "
+         "map (t, bin_center, phi_<species>, f_mix, sigma_k_yy)");
+  fk.add(fit, "--species", fo->species,
+         "Species whose phi_<species> the analyze map holds (the large one); without --profile or "
+         "--sigma-k-exp, rho and sigma_k_yy are the map's time averages");
+  fo->prof.add(fit, fk);
+  fk.add(fit, "--width", fo->width, "Cell width W, m (default: from the map's cell centres)", "m");
+  fk.add(fit, "--q0", fo->q0, "Starting q, s", "s");
+  fk.add(fit, "--D0", fo->d0, "Starting D, m^2/s", "m^2/s");
+  fk.flag(fit, "--fit-B", fo->fit_b, "Also fit the exponent B of --sigma-k-exp");
+  fk.add(fit, "--phi0", fo->phi0, "Uniform initial phi_l (default: the map's mean)");
+  fk.add(fit, "--dt", fo->dt, "Largest time step, s (default: 1/20 of the frame interval)", "s");
+  fk.add(fit, "--residuals", fo->residuals, "Write the residual map CSV");
+  fit->callback([fo, &action] {
+    action = [fo] {
+      fo->keys.apply(fo->config);
+      return fo->keys.run([&] { return run_fit(*fo); });
+    };
+  });
 
   auto o2 = std::make_shared<Solve2dOptions>();
   CLI::App* s2 =

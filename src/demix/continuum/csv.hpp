@@ -18,6 +18,8 @@ class CsvTable {
   /// The column `name`; throws InputError (naming the file and the columns present) if absent.
   [[nodiscard]] const std::vector<double>& column(const std::string& name) const;
   [[nodiscard]] std::size_t rows() const { return rows_; }
+  /// Column names in header order.
+  [[nodiscard]] const std::vector<std::string>& names() const { return names_; }
   [[nodiscard]] const std::string& path() const { return path_; }
   /// 1-based line number in the file of data row `row` (for error messages).
   [[nodiscard]] int line_of(std::size_t row) const { return lines_.at(row); }

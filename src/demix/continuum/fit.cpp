@@ -66,7 +66,7 @@ struct Residuals {
   mutable int evaluations = 0;
 
   int inputs() const { return setup->fit_b ? 3 : 2; }
-  int values() const { return static_cast<int>(map->times.size() * map->y.size()); }
+  int values() const { return defined_cells(*map); }
 
   /// x = (q/q_s, ln D[, B/B_s]) with scales from the starting values.
   void unpack(const Eigen::VectorXd& x, double& q, double& d, double& b) const {
@@ -88,7 +88,8 @@ struct Residuals {
         model_map(*map, profile_for(b), width, phi0, q, d, setup->integrator);
     Eigen::Index i = 0;
     for (std::size_t k = 0; k < map->times.size(); ++k)
-      for (std::size_t j = 0; j < map->y.size(); ++j) f[i++] = m.phi[k][j] - map->phi[k][j];
+      for (std::size_t j = 0; j < map->y.size(); ++j)
+        if (!std::isnan(map->phi[k][j])) f[i++] = m.phi[k][j] - map->phi[k][j];
   }
 
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
@@ -121,33 +122,107 @@ struct Residuals {
 
 }  // namespace
 
-ConcentrationMap read_map(const std::string& path) {
+MapColumns MapColumns::analyze(const std::string& species) {
+  if (species.empty()) throw InputError("--species: the species name must not be empty");
+  MapColumns c;
+  c.time = "t";
+  c.position = "bin_center";
+  c.phi = "phi_" + species;
+  return c;
+}
+
+ConcentrationMap read_map(const std::string& path, const MapColumns& columns) {
   const CsvTable t = CsvTable::read(path);
-  const std::vector<double>& tc = t.column("t");
-  const std::vector<double>& yc = t.column("y");
-  const std::vector<double>& pc = t.column("phi_l");
+  auto species = [&t] {
+    std::string present;
+    for (const std::string& name : t.names())
+      if (name.rfind("phi_", 0) == 0) present += (present.empty() ? "" : ", ") + name.substr(4);
+    return present.empty() ? std::string("none") : present;
+  };
+  if (!t.has(columns.position) && columns.position == "y" && t.has("bin_center"))
+    throw InputError(fmt::format(
+        "map '{}' is an analyze map (bin_center, phi_<species>): give --species NAME (species in "
+        "the map: {})",
+        path, species()));
+  if (!t.has(columns.phi) && t.has(columns.position))
+    throw InputError(fmt::format("map '{}' has no column '{}'; species in the map: {}", path,
+                                 columns.phi, species()));
+  const std::vector<double>& tc = t.column(columns.time);
+  const std::vector<double>& yc = t.column(columns.position);
+  const std::vector<double>& pc = t.column(columns.phi);
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (!std::isfinite(tc[r]) || !std::isfinite(yc[r]))
+      throw InputError(fmt::format("{}:{}: {} = {}, {} = {}; both must be finite numbers", path,
+                                   t.line_of(r), columns.time, tc[r], columns.position, yc[r]));
   ConcentrationMap m;
   m.times = distinct(tc);
   m.y = distinct(yc);
+  if (m.times.empty())
+    throw InputError(fmt::format("map '{}' has no data rows", path));
   if (t.rows() != m.times.size() * m.y.size())
-    throw InputError(fmt::format("map '{}': {} rows, but {} distinct times × {} distinct y need {}",
-                                 path, t.rows(), m.times.size(), m.y.size(),
+    throw InputError(fmt::format("map '{}': {} rows, but {} distinct times × {} distinct {} need {}",
+                                 path, t.rows(), m.times.size(), m.y.size(), columns.position,
                                  m.times.size() * m.y.size()));
   m.phi.assign(m.times.size(),
                std::vector<double>(m.y.size(), std::numeric_limits<double>::quiet_NaN()));
+  std::vector<std::vector<char>> seen(m.times.size(), std::vector<char>(m.y.size(), 0));
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    if (!(pc[r] >= 0.0 && pc[r] <= 1.0))
-      throw InputError(
-          fmt::format("{}:{}: phi_l = {}; allowed: 0 <= phi_l <= 1", path, t.line_of(r), pc[r]));
-    double& cell = m.phi[index_of(m.times, tc[r])][index_of(m.y, yc[r])];
-    if (!std::isnan(cell))
-      throw InputError(
-          fmt::format("{}:{}: (t = {}, y = {}) appears twice", path, t.line_of(r), tc[r], yc[r]));
-    cell = pc[r];
+    if (!std::isnan(pc[r]) && !(pc[r] >= 0.0 && pc[r] <= 1.0))
+      throw InputError(fmt::format("{}:{}: {} = {}; allowed: 0 <= {} <= 1, or nan (no data)", path,
+                                   t.line_of(r), columns.phi, pc[r], columns.phi));
+    const std::size_t k = index_of(m.times, tc[r]), j = index_of(m.y, yc[r]);
+    if (seen[k][j] != 0)
+      throw InputError(fmt::format("{}:{}: ({} = {}, {} = {}) appears twice", path, t.line_of(r),
+                                   columns.time, tc[r], columns.position, yc[r]));
+    seen[k][j] = 1;
+    m.phi[k][j] = pc[r];
   }
   if (m.times.front() < 0.0)
     throw InputError(fmt::format("map '{}': time {} < 0", path, m.times.front()));
   return m;
+}
+
+StressProfile profile_from_map(const std::string& path, const MapColumns& columns,
+                               double rho_material) {
+  if (!(rho_material > 0.0) || !std::isfinite(rho_material))
+    throw InputError(fmt::format("--rho-material {}: must be > 0 (kg/m^3)", rho_material));
+  const CsvTable t = CsvTable::read(path);
+  const std::vector<double>& yc = t.column(columns.position);
+  const std::vector<double>& fc = t.column("f_mix");
+  const std::vector<double>& sc = t.column("sigma_k_yy");
+  const std::vector<double> y = distinct(yc);
+  std::vector<double> f_sum(y.size(), 0.0), s_sum(y.size(), 0.0);
+  std::vector<int> f_n(y.size(), 0), s_n(y.size(), 0);
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const std::size_t j = index_of(y, yc[r]);
+    if (std::isfinite(fc[r])) {
+      f_sum[j] += fc[r];
+      ++f_n[j];
+    }
+    if (std::isfinite(sc[r])) {
+      s_sum[j] += sc[r];
+      ++s_n[j];
+    }
+  }
+  std::vector<double> sigma(y.size()), rho(y.size());
+  for (std::size_t j = 0; j < y.size(); ++j) {
+    const double f = f_n[j] > 0 ? f_sum[j] / f_n[j] : 0.0;
+    if (!(f > 0.0) || s_n[j] == 0)
+      throw InputError(fmt::format(
+          "map '{}': the bin at {} = {} holds no particles in any window (f_mix = {}, {} windows "
+          "with sigma_k_yy); bin only the flowing region (analyze --range)",
+          path, columns.position, y[j], f, s_n[j]));
+    rho[j] = rho_material * f;
+    sigma[j] = s_sum[j] / s_n[j];
+  }
+  return StressProfile::table(y, sigma, rho, path);
+}
+
+int defined_cells(const ConcentrationMap& map) {
+  int n = 0;
+  for (const auto& row : map.phi)
+    for (const double v : row) n += std::isnan(v) ? 0 : 1;
+  return n;
 }
 
 std::string map_csv(const ConcentrationMap& map) {
@@ -200,9 +275,15 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
     r.phi0 = setup.phi0;
   } else {
     double s = 0;
+    int n = 0;
     for (const auto& row : map.phi)
-      for (const double v : row) s += v;
-    r.phi0 = s / static_cast<double>(map.times.size() * map.y.size());
+      for (const double v : row)
+        if (!std::isnan(v)) {
+          s += v;
+          ++n;
+        }
+    if (n == 0) throw InputError("fit map: every cell is nan (no data)");
+    r.phi0 = s / n;
   }
   IntegratorOptions opt = setup.integrator;
   if (!(opt.dt_max > 0.0)) {
@@ -253,8 +334,10 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   }
   r.points = m;
   r.dof = m - p;
+  r.missing = static_cast<int>(map.times.size() * map.y.size()) - m;
   r.rss = f0.squaredNorm();
   r.residual_std = std::sqrt(r.rss / r.dof);
+  r.residual_rms = std::sqrt(r.rss / m);
   const Eigen::MatrixXd jtj = jac.transpose() * jac;
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
   r.covariance.assign(

@@ -9,15 +9,33 @@
 
 namespace demix::continuum {
 
-/// φ^l on a (time × cell centre) grid: phi[k][j] at times[k], y[j].
+/// φ^l on a (time × cell centre) grid: phi[k][j] at times[k], y[j]. NaN marks a cell without data
+/// (a bin that held no particles in that window); the fit leaves such cells out of the residual.
 struct ConcentrationMap {
   std::vector<double> times, y;
   std::vector<std::vector<double>> phi;
 };
 
-/// Reads the CSV the solver writes (columns t, y, phi_l[, phi_s]; rows in any order, every
-/// (t, y) pair exactly once). Throws InputError naming the file and line otherwise.
-ConcentrationMap read_map(const std::string& path);
+/// The column names a map is read from: the solver's own output (t, y, phi_l), or a space–time map
+/// of `demix analyze --window` (t = window centre, bin_center, phi_<species>).
+struct MapColumns {
+  std::string time = "t", position = "y", phi = "phi_l";
+  /// The columns of an `analyze --window` map for the (large) species `species`.
+  static MapColumns analyze(const std::string& species);
+};
+
+/// Reads a map CSV (rows in any order, every (t, y) pair exactly once; a `nan` concentration is a
+/// cell without data). Throws InputError naming the file and line otherwise.
+ConcentrationMap read_map(const std::string& path, const MapColumns& columns = {});
+
+/// ρ(y) = ρ_m ⟨f_mix⟩ and σ^k_yy(y) = ⟨sigma_k_yy⟩ from the columns f_mix and sigma_k_yy of an
+/// `analyze --window` map, each averaged over the windows where it is defined (NaN skipped), at the
+/// bin centres. Throws InputError if a bin holds no particles in any window (ρ = 0).
+StressProfile profile_from_map(const std::string& path, const MapColumns& columns,
+                               double rho_material);
+
+/// Number of cells of the map that hold data (not NaN).
+int defined_cells(const ConcentrationMap& map);
 
 /// CSV text of a map: columns t, y, phi_l, phi_s, 17 significant digits.
 std::string map_csv(const ConcentrationMap& map);
@@ -38,11 +56,13 @@ struct FitResult {
   std::vector<std::string> names;  ///< "q", "D"[, "B"]
   std::vector<double> values, std_errors;
   std::vector<std::vector<double>> covariance;
-  double rss = 0, residual_std = 0;
+  double rss = 0, residual_std = 0;  ///< Σ r², sqrt(RSS/dof)
+  double residual_rms = 0;           ///< sqrt(RSS/points)
   int points = 0, dof = 0, evaluations = 0;
+  int missing = 0;  ///< cells of the map without data (NaN), left out of the residual
   bool converged = false;
   double phi0 = 0, width = 0;
-  ConcentrationMap model, residual;  ///< best-fit model and data − model on the map's grid
+  ConcentrationMap model, residual;  ///< best-fit model and data − model (NaN where no data)
 };
 
 FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup);

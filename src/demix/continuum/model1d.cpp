@@ -115,7 +115,7 @@ Model1D::Model1D(const Model1DParams& p, const StressProfile& profile) : p_(p) {
   if (!std::isfinite(p.q))
     throw InputError(fmt::format("--q {}: must be a finite number (s)", p.q));
   if (!std::isfinite(p.drift))
-    throw InputError(fmt::format("drift {}: must be a finite number (m/s)", p.drift));
+    throw InputError(fmt::format("--drift {}: must be a finite number (m/s)", p.drift));
   const auto n = static_cast<std::size_t>(p.cells);
   h_ = p.width / static_cast<double>(n);
   y_.resize(n);
