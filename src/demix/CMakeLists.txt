@@ -27,6 +27,7 @@ add_library(demix_io
   io/run_config.cpp
   io/snapshot_writer.cpp
   io/checkpoint.cpp
+  io/thermo_log.cpp
   io/lammps_dump_writer.cpp
   run/runner.cpp
 )

@@ -11,3 +11,6 @@ demix_test(test_cli_errors SOURCES test_cli_errors.cpp LABELS unit)
 target_compile_definitions(test_cli_errors PRIVATE DEMIX_BINARY="${PROJECT_BINARY_DIR}/demix")
 add_dependencies(test_cli_errors demix)
 demix_test(test_lammps_dump SOURCES test_lammps_dump.cpp LABELS unit LIBS demix_io demix_analysis)
+# Test 3 of the scenarios issue: stop + resume equals one run, bit for bit, for every scenario.
+demix_test(test_restart_runs SOURCES test_restart_runs.cpp LABELS validation LIBS demix_io demix_analysis)
+target_compile_definitions(test_restart_runs PRIVATE DEMIX_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

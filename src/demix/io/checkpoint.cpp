@@ -27,6 +27,22 @@ class File {
   hid_t id_;
 };
 
+/// Silences HDF5's printed error stack while a possibly damaged file is read.
+class QuietErrors {
+ public:
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t handler_;
+  void* data_;
+};
+
 template <class T>
 void put(hid_t f, const char* name, hid_t type, const std::vector<T>& v, hsize_t cols = 1) {
   const hsize_t dims[2] = {static_cast<hsize_t>(v.size()) / cols, cols};
@@ -69,9 +85,56 @@ std::vector<Vec3> get_vec3(hid_t f, const std::string& file, const char* name) {
   return v;
 }
 
+void put_meta(hid_t f, const CheckpointMeta& meta) {
+  const hid_t g = H5Gcreate2(f, "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  auto attribute = [&](const std::string& name, hid_t type, const void* value) {
+    const hid_t a = H5Acreate2(g, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+    const bool ok = a >= 0 && H5Awrite(a, type, value) >= 0;
+    if (a >= 0) H5Aclose(a);
+    if (!ok) throw SimulationError(fmt::format("checkpoint: writing run/{} failed", name));
+  };
+  for (const auto& [name, v] : meta.ints) attribute(name, H5T_NATIVE_INT64, &v);
+  for (const auto& [name, v] : meta.reals) attribute(name, H5T_NATIVE_DOUBLE, &v);
+  H5Sclose(space);
+  H5Gclose(g);
+}
+
+herr_t read_meta_attribute(hid_t g, const char* name, const H5A_info_t*, void* out) {
+  auto& meta = *static_cast<CheckpointMeta*>(out);
+  const hid_t a = H5Aopen(g, name, H5P_DEFAULT);
+  if (a < 0) return -1;
+  const hid_t type = H5Aget_type(a);
+  const H5T_class_t cls = H5Tget_class(type);
+  herr_t st = -1;
+  if (cls == H5T_INTEGER) {
+    std::int64_t v = 0;
+    st = H5Aread(a, H5T_NATIVE_INT64, &v);
+    meta.ints[name] = v;
+  } else if (cls == H5T_FLOAT) {
+    double v = 0.0;
+    st = H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+    meta.reals[name] = v;
+  }
+  H5Tclose(type);
+  H5Aclose(a);
+  return st < 0 ? -1 : 0;
+}
+
+CheckpointMeta get_meta(hid_t f, const std::string& file) {
+  CheckpointMeta meta;
+  if (H5Lexists(f, "run", H5P_DEFAULT) <= 0) return meta;
+  const hid_t g = H5Gopen2(f, "run", H5P_DEFAULT);
+  hsize_t idx = 0;
+  const herr_t st = g >= 0 ? H5Aiterate2(g, H5_INDEX_NAME, H5_ITER_INC, &idx, read_meta_attribute, &meta) : -1;
+  if (g >= 0) H5Gclose(g);
+  if (st < 0) throw InputError(fmt::format("checkpoint '{}': group /run cannot be read (damaged file?)", file));
+  return meta;
+}
+
 }  // namespace
 
-void write_checkpoint(const Simulation& sim, const std::string& path) {
+void write_checkpoint(const Simulation& sim, const std::string& path, const CheckpointMeta& meta) {
   const std::string tmp = path + ".tmp";
   {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
@@ -101,19 +164,16 @@ void write_checkpoint(const Simulation& sim, const std::string& path) {
     put_vec3(f.id(), "plane_normals", s.plane_normals);
     put_vec3(f.id(), "cylinder_points", s.cylinder_points);
     put_vec3(f.id(), "cylinder_axes", s.cylinder_axes);
+    put_meta(f.id(), meta);
     if (H5Fflush(f.id(), H5F_SCOPE_GLOBAL) < 0) throw SimulationError("checkpoint: flush failed");
   }
   std::filesystem::rename(tmp, path);
 }
 
-void read_checkpoint(Simulation& sim, const std::string& path) {
+CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("checkpoint '{}' does not exist", path));
-  H5E_auto2_t old_handler;
-  void* old_data;
-  H5Eget_auto2(H5E_DEFAULT, &old_handler, &old_data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become InputError, not HDF5 stack dumps
+  const QuietErrors quiet;  // errors become InputError, not HDF5 stack dumps
   File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  H5Eset_auto2(H5E_DEFAULT, old_handler, old_data);
   if (f.id() < 0) throw InputError(fmt::format("checkpoint '{}' is not a readable HDF5 file (truncated?)", path));
   const auto version = get<int>(f.id(), path, "version", H5T_NATIVE_INT);
   if (version.size() != 1 || version[0] != kVersion) {
@@ -156,7 +216,9 @@ void read_checkpoint(Simulation& sim, const std::string& path) {
   s.cylinder_points = get_vec3(f.id(), path, "cylinder_points");
   s.cylinder_axes = get_vec3(f.id(), path, "cylinder_axes");
   if (s.springs.size() != s.spring_keys.size()) throw InputError(fmt::format("checkpoint '{}': springs and keys differ in length", path));
+  CheckpointMeta meta = get_meta(f.id(), path);
   sim.resume(s);
+  return meta;
 }
 
 }  // namespace demix

@@ -2,17 +2,27 @@
 // Checkpoints: everything a run needs to continue bit for bit (particles with forces and
 // torques, springs with their pair keys, wall springs, wall geometry, time, step, rebuild count)
 // in one HDF5 file, written under a temporary name and renamed into place.
+#include <cstdint>
+#include <map>
 #include <string>
 
 #include "demix/engine/simulation.hpp"
 
 namespace demix {
 
-void write_checkpoint(const Simulation& sim, const std::string& path);
+/// What a driver (the runner) needs besides the engine state to continue: its phase, output
+/// counters and so on, as named integers and reals (stored as attributes of the group /run).
+struct CheckpointMeta {
+  std::map<std::string, std::int64_t> ints;
+  std::map<std::string, double> reals;
+};
+
+void write_checkpoint(const Simulation& sim, const std::string& path, const CheckpointMeta& meta = {});
 
 /// Loads a checkpoint into `sim`, whose system description (model, walls, motions, domain,
 /// settings) must be the one that wrote it and which holds no particles yet; then resumes.
 /// Throws InputError naming the file if it is missing, damaged or from another system.
-void read_checkpoint(Simulation& sim, const std::string& path);
+/// Returns the driver's metadata.
+CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path);
 
 }  // namespace demix

@@ -232,6 +232,10 @@ RunConfig load_run_config(const std::string& path) {
   c.output.thermo_interval = out.number("thermo_interval", c.output.thermo_interval, 0.0, 1e6, "s");
   c.output.snapshot_interval = out.number("snapshot_interval", c.output.snapshot_interval, 0.0, 1e6, "s");
   c.output.contacts = out.boolean("contacts", false);
+  c.output.checkpoint_interval = out.number("checkpoint_interval", c.output.checkpoint_interval, 0.0, 1e9, "s");
+  c.output.checkpoint_wall_interval =
+      out.number("checkpoint_wall_interval", c.output.checkpoint_wall_interval, 0.0, 1e9, "s of wall time");
+  c.output.keep_checkpoints = static_cast<int>(out.integer("keep_checkpoints", c.output.keep_checkpoints, 1, 1000));
   out.reject_unknown();
   root.reject_unknown();
   return c;
@@ -302,7 +306,10 @@ std::string resolved_toml(const RunConfig& c) {
   }
   t.insert("output", toml::table{{"thermo_interval", c.output.thermo_interval},
                                  {"snapshot_interval", c.output.snapshot_interval},
-                                 {"contacts", c.output.contacts}});
+                                 {"contacts", c.output.contacts},
+                                 {"checkpoint_interval", c.output.checkpoint_interval},
+                                 {"checkpoint_wall_interval", c.output.checkpoint_wall_interval},
+                                 {"keep_checkpoints", c.output.keep_checkpoints}});
   std::ostringstream os;
   os << "# Fully resolved configuration written by demix (every default filled in).\n" << t << '\n';
   return os.str();

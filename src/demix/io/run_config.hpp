@@ -22,6 +22,12 @@ struct OutputConfig {
   double thermo_interval = 0.01;    ///< s of simulated time between thermo.csv rows
   double snapshot_interval = 0.1;   ///< s between snapshot frames (0: only the final state)
   bool contacts = false;            ///< also write every contact with each frame
+  /// Checkpoints (and publication of the outputs) every this much simulated time, s (0: none on
+  /// that clock); they are also written every checkpoint_wall_interval of wall time, on SIGTERM or
+  /// SIGINT, and at the end of the run.
+  double checkpoint_interval = 0.0;
+  double checkpoint_wall_interval = 600.0;  ///< s of wall time (0: none on that clock)
+  int keep_checkpoints = 2;                 ///< newest checkpoints kept in DIR/checkpoints
 };
 
 struct RunConfig {

@@ -1,5 +1,7 @@
 #include "demix/io/snapshot_writer.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -8,6 +10,8 @@
 #include "demix/core/error.hpp"
 
 namespace demix {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -51,17 +55,11 @@ void write_string_attribute(hid_t obj, const char* name, const std::string& v) {
   H5Tclose(type);
 }
 
-}  // namespace
-
-SnapshotWriter::SnapshotWriter(const std::string& dir, const std::vector<std::string>& species_names) : dir_(dir) {
-  const std::string tmp = (std::filesystem::path(dir) / "snapshots.h5.tmp").string();
-  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError(fmt::format("cannot create '{}'", tmp));
-  file_ = f;
-  write_string_attribute(f, "format", "demix-snapshots");
+/// The file attributes and /species_names shared by the index and the segments.
+void write_header(hid_t f, const char* format, const std::vector<std::string>& species_names) {
+  write_string_attribute(f, "format", format);
   const int version = 1;
   write_attribute(f, "version", H5T_NATIVE_INT, &version);
-  // Species names as a fixed-length string dataset.
   std::size_t len = 1;
   for (const auto& s : species_names) len = std::max(len, s.size() + 1);
   std::vector<char> buf(species_names.size() * len, '\0');
@@ -74,13 +72,114 @@ SnapshotWriter::SnapshotWriter(const std::string& dir, const std::vector<std::st
   H5Gclose(g);
 }
 
+std::string frame_name(std::size_t k) { return fmt::format("{:06d}", k); }
+
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+  return 0;
+}
+
+/// Silences HDF5's error stack printing while a damaged file is probed.
+class QuietHdf5 {
+ public:
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
+  QuietHdf5(const QuietHdf5&) = delete;
+  QuietHdf5& operator=(const QuietHdf5&) = delete;
+
+ private:
+  H5E_auto2_t handler_;
+  void* data_;
+};
+
+}  // namespace
+
+SnapshotWriter::SnapshotWriter(const std::string& dir, const std::vector<std::string>& species_names)
+    : dir_(dir), species_(species_names) {
+  fs::create_directories(fs::path(dir_) / "snapshots");
+}
+
+SnapshotWriter::SnapshotWriter(SnapshotWriter&& o) noexcept
+    : dir_(std::move(o.dir_)), species_(std::move(o.species_)), file_(o.file_), segments_(o.segments_),
+      frames_(std::move(o.frames_)) {
+  o.file_ = -1;
+}
+
+SnapshotWriter SnapshotWriter::resume(const std::string& dir, const std::vector<std::string>& species_names,
+                                      int segments, int frames) {
+  SnapshotWriter w(dir, species_names);
+  // Later segments and temporary files hold frames after the checkpoint: they are written again.
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "snapshots")) {
+    const std::string name = e.path().filename().string();
+    int k = -1;
+    if (name.ends_with(".tmp") || std::sscanf(name.c_str(), "part-%d.h5", &k) != 1 || k >= segments) {
+      fs::remove(e.path());
+    }
+  }
+  QuietHdf5 quiet;
+  for (int k = 0; k < segments; ++k) {
+    const std::string path = (fs::path(dir) / w.segment_name(k)).string();
+    const hid_t f = fs::exists(path) ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+    if (f < 0) throw InputError(fmt::format("{}: snapshot segment missing or unreadable; cannot resume", path));
+    std::vector<std::string> names;
+    const hid_t g = H5Gopen2(f, "frames", H5P_DEFAULT);
+    hsize_t idx = 0;
+    if (g >= 0) H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_name, &names);
+    for (const std::string& n : names) {
+      const hid_t fg = H5Gopen2(g, n.c_str(), H5P_DEFAULT);
+      double time = 0.0;
+      const hid_t a = fg >= 0 ? H5Aopen(fg, "time", H5P_DEFAULT) : -1;
+      const bool ok_time = a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &time) >= 0;
+      if (a >= 0) H5Aclose(a);
+      const hid_t ds = fg >= 0 ? H5Dopen2(fg, "id", H5P_DEFAULT) : -1;
+      hssize_t count = -1;
+      if (ds >= 0) {
+        const hid_t space = H5Dget_space(ds);
+        count = H5Sget_simple_extent_npoints(space);
+        H5Sclose(space);
+        H5Dclose(ds);
+      }
+      if (fg >= 0) H5Gclose(fg);
+      if (!ok_time || count < 0 || n != frame_name(w.frames_.size())) {
+        if (g >= 0) H5Gclose(g);
+        H5Fclose(f);
+        throw InputError(fmt::format("{}: frame '{}' is damaged or out of order; cannot resume", path, n));
+      }
+      w.frames_.push_back({k, time, static_cast<std::size_t>(count)});
+    }
+    if (g >= 0) H5Gclose(g);
+    H5Fclose(f);
+  }
+  if (w.frames() != frames) {
+    throw InputError(fmt::format("{}: the snapshot segments hold {} frames, the checkpoint expects {}; cannot resume",
+                                 dir, w.frames(), frames));
+  }
+  w.segments_ = segments;
+  w.publish();
+  return w;
+}
+
 SnapshotWriter::~SnapshotWriter() {
-  if (file_ >= 0) H5Fclose(static_cast<hid_t>(file_));  // abandoned: leaves the .tmp file
+  if (file_ >= 0) H5Fclose(static_cast<hid_t>(file_));  // abandoned: leaves the .tmp segment
+}
+
+std::string SnapshotWriter::segment_name(int k) const { return fmt::format("snapshots/part-{:05d}.h5", k); }
+
+void SnapshotWriter::open_segment() {
+  const std::string tmp = (fs::path(dir_) / segment_name(segments_)).string() + ".tmp";
+  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw InputError(fmt::format("cannot create '{}'", tmp));
+  file_ = f;
+  write_header(f, "demix-snapshots-segment", species_);
 }
 
 void SnapshotWriter::write(const Particles& p, double time, long long step) {
+  if (file_ < 0) open_segment();
   const hid_t f = static_cast<hid_t>(file_);
-  const std::string name = fmt::format("frames/{:06d}", frames_);
+  const std::string name = "frames/" + frame_name(frames_.size());
   const hid_t g = H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   write_attribute(g, "time", H5T_NATIVE_DOUBLE, &time);
   const long long st = step;
@@ -95,10 +194,7 @@ void SnapshotWriter::write(const Particles& p, double time, long long step) {
   write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(p.vel.data()), n, 3);
   write_dataset(g, "omega", H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(p.omega.data()), n, 3);
   H5Gclose(g);
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
-  times_.push_back(time);
-  counts_.push_back(p.n_owned);
-  ++frames_;
+  frames_.push_back({segments_, time, p.n_owned});
 }
 
 void SnapshotWriter::write(const Simulation& sim, bool with_contacts) {
@@ -116,7 +212,7 @@ void SnapshotWriter::write(const Simulation& sim, bool with_contacts) {
     point.push_back(c.point);
   }
   const hid_t f = static_cast<hid_t>(file_);
-  const std::string name = fmt::format("frames/{:06d}/contacts", frames_ - 1);
+  const std::string name = "frames/" + frame_name(frames_.size() - 1) + "/contacts";
   const hid_t g = H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const hsize_t n = id_i.size();
   write_dataset(g, "id_i", H5T_NATIVE_INT64, id_i.data(), n, 1);
@@ -125,33 +221,50 @@ void SnapshotWriter::write(const Simulation& sim, bool with_contacts) {
   write_dataset(g, "branch", H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(branch.data()), n, 3);
   write_dataset(g, "point", H5T_NATIVE_DOUBLE, reinterpret_cast<const double*>(point.data()), n, 3);
   H5Gclose(g);
-  check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
 }
 
-void SnapshotWriter::close() {
-  if (file_ < 0) return;
-  H5Fclose(static_cast<hid_t>(file_));
-  file_ = -1;
-  namespace fs = std::filesystem;
-  fs::rename(fs::path(dir_) / "snapshots.h5.tmp", fs::path(dir_) / "snapshots.h5");
-  // XDMF: a temporal collection of polyvertex grids pointing into snapshots.h5.
-  const std::string tmp = (fs::path(dir_) / "snapshots.xdmf.tmp").string();
+void SnapshotWriter::publish() {
+  const fs::path dir(dir_);
+  if (file_ >= 0) {
+    check(H5Fclose(static_cast<hid_t>(file_)), "closing a snapshot segment");
+    file_ = -1;
+    const fs::path seg = dir / segment_name(segments_);
+    fs::rename(seg.string() + ".tmp", seg);
+    ++segments_;
+  }
+  // The index: external links into the published segments, in frame order.
+  const std::string tmp = (dir / "snapshots.h5.tmp").string();
+  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw InputError(fmt::format("cannot create '{}'", tmp));
+  write_header(f, "demix-snapshots", species_);
+  const hid_t g = H5Gopen2(f, "frames", H5P_DEFAULT);
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    const std::string target = "/frames/" + frame_name(k);
+    check(H5Lcreate_external(segment_name(frames_[k].segment).c_str(), target.c_str(), g, frame_name(k).c_str(),
+                             H5P_DEFAULT, H5P_DEFAULT),
+          "linking a frame");
+  }
+  H5Gclose(g);
+  check(H5Fclose(f), "closing snapshots.h5");
+  fs::rename(tmp, dir / "snapshots.h5");
+  // XDMF: a temporal collection of polyvertex grids pointing into the segment files.
+  const std::string xtmp = (dir / "snapshots.xdmf.tmp").string();
   {
-    auto x = fmt::output_file(tmp);
+    auto x = fmt::output_file(xtmp);
     x.print("<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
             "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
-    for (int k = 0; k < frames_; ++k) {
-      const std::size_t n = counts_[static_cast<std::size_t>(k)];
-      const std::string g = fmt::format("snapshots.h5:/frames/{:06d}", k);
+    for (std::size_t k = 0; k < frames_.size(); ++k) {
+      const std::size_t n = frames_[k].particles;
+      const std::string path = fmt::format("{}:/frames/{}", segment_name(frames_[k].segment), frame_name(k));
       x.print("   <Grid Name=\"frame{0}\" GridType=\"Uniform\">\n    <Time Value=\"{1:.17g}\"/>\n"
               "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{2}\"/>\n"
               "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"{2} 3\" NumberType=\"Float\" "
               "Precision=\"8\" Format=\"HDF\">{3}/position</DataItem></Geometry>\n",
-              k, times_[static_cast<std::size_t>(k)], n, g);
+              k, frames_[k].time, n, path);
       for (const char* v : {"velocity", "omega"}) {
         x.print("    <Attribute Name=\"{0}\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\"{1} 3\" "
                 "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}/{0}</DataItem></Attribute>\n",
-                v, n, g);
+                v, n, path);
       }
       x.print("    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
               "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{1}/radius</DataItem></Attribute>\n"
@@ -159,11 +272,11 @@ void SnapshotWriter::close() {
               "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{1}/species</DataItem></Attribute>\n"
               "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
               "NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{1}/id</DataItem></Attribute>\n   </Grid>\n",
-              n, g);
+              n, path);
     }
     x.print("  </Grid>\n </Domain>\n</Xdmf>\n");
   }
-  fs::rename(tmp, fs::path(dir_) / "snapshots.xdmf");
+  fs::rename(xtmp, dir / "snapshots.xdmf");
 }
 
 }  // namespace demix

@@ -1,16 +1,21 @@
 #include "demix/run/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
+#include <optional>
 #include <unistd.h>
 
 #include "demix/contact/presets.hpp"
 #include "demix/core/error.hpp"
+#include "demix/io/checkpoint.hpp"
 #include "demix/io/snapshot_writer.hpp"
+#include "demix/io/thermo_log.hpp"
 #include "demix/scenario/chute.hpp"
 #include "demix/scenario/filling.hpp"
 #include "demix/scenario/split_bottom.hpp"
@@ -57,6 +62,43 @@ void build_system(const RunConfig& c, Simulation& sim) {
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// ---- signals: SIGINT/SIGTERM ask the run to checkpoint and stop at the end of the current step ----
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// ---- measurements and health ----
+
+constexpr const char* kThermoHeader =
+    "time,step,kinetic_energy,rotational_energy,mean_vx,mean_vy,mean_vz,contacts,max_overlap,"
+    "max_overlap_over_radius,rebuilds,particle_steps_per_second";
+
 struct Thermo {
   double kinetic, rotational;
   Vec3 mean_velocity;
@@ -83,10 +125,22 @@ Thermo measure(const Simulation& sim) {
   return t;
 }
 
-/// NaN/Inf, runaway overlaps and particles outside the walls stop the run with a diagnosis.
+[[noreturn]] void escaped(const Simulation& sim, std::size_t i, const std::string& where) {
+  throw SimulationError(fmt::format(
+      "particle {} left the domain at t = {:.6g} s ({}); likely cause: it passed through a wall because the "
+      "time step is too large for its speed",
+      sim.particles.id[i], sim.time(), where));
+}
+
+/// NaN/Inf, runaway overlaps and particles far outside the walls stop the run with a diagnosis.
 void check_health(const Simulation& sim, const Thermo& th, double max_fraction) {
   const Particles& p = sim.particles;
   const Domain& d = sim.domain;
+  // A periodic sector about z: the box bounds r through its corners (its lo/hi span the cell).
+  double r_max = 0.0;
+  for (double x : {d.lo.x, d.hi.x}) {
+    for (double y : {d.lo.y, d.hi.y}) r_max = std::max(r_max, std::hypot(x, y));
+  }
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     const Vec3& x = p.pos[i];
     const Vec3& v = p.vel[i];
@@ -96,14 +150,15 @@ void check_health(const Simulation& sim, const Thermo& th, double max_fraction) 
           "step too large for the contact stiffness, or a wall placed inside the particles",
           p.id[i], sim.time()));
     }
+    if (d.has_sector()) {
+      const double r = std::hypot(x.x, x.y);
+      if (r > 1.5 * r_max) escaped(sim, i, fmt::format("r = {:.6g} m, outer bound {:.6g} m", r, r_max));
+    }
     for (int k = 0; k < 3; ++k) {
-      if (d.periodic[k] || d.has_sector()) continue;
+      if (d.periodic[k] || (d.has_sector() && k < 2)) continue;
       const double margin = 0.5 * (d.hi[k] - d.lo[k]);
       if (x[k] < d.lo[k] - margin || x[k] > d.hi[k] + margin) {
-        throw SimulationError(fmt::format(
-            "particle {} left the domain along {} at t = {:.6g} s (position {:.6g} m, box {:.6g}..{:.6g} m); "
-            "likely cause: it passed through a wall because the time step is too large for its speed",
-            p.id[i], "xyz"[k], sim.time(), x[k], d.lo[k], d.hi[k]));
+        escaped(sim, i, fmt::format("{} = {:.6g} m, box {:.6g}..{:.6g} m", "xyz"[k], x[k], d.lo[k], d.hi[k]));
       }
     }
   }
@@ -124,118 +179,324 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+std::vector<std::string> species_names(const Simulation& sim) {
+  std::vector<std::string> names;
+  for (const auto& s : sim.model.species) names.push_back(s.name);
+  return names;
+}
+
+/// Checkpoint files DIR/checkpoints/step-NNNNNNNNNNNN.h5, newest first.
+std::vector<fs::path> checkpoints_newest_first(const fs::path& dir) {
+  std::vector<fs::path> out;
+  if (!fs::is_directory(dir / "checkpoints")) return out;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with("step-") && name.ends_with(".h5")) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) { return a.filename() > b.filename(); });
+  return out;
+}
+
+// ---- one run (new or resumed): the step loop, its outputs and its checkpoints ----
+
+/// Phases of a run: a split-bottom fill settles with the motions at rest, then it is sheared for
+/// `duration`; a chute is sheared (flows) from the start.
+enum class Phase : std::int64_t { settling = 0, shearing = 1 };
+
+class RunSession {
+ public:
+  RunSession(RunConfig c, RunOptions o) : c_(std::move(c)), o_(std::move(o)), dir_(o_.out_dir) {}
+
+  /// A new run: everything that can be refused is checked before the run directory exists.
+  void start_new() {
+    build_system(c_, sim_);
+    attach_warnings();
+    sim_.setup();
+    if (fs::exists(dir_) && !fs::is_empty(dir_)) {
+      throw InputError(fmt::format("run directory '{}' exists and is not empty; choose another --out", dir_.string()));
+    }
+    fs::create_directories(dir_ / "checkpoints");
+    write_text_atomically(dir_ / "config.toml", resolved_toml(c_));
+    snaps_.emplace(dir_.string(), species_names(sim_));
+    thermo_.emplace((dir_ / "thermo.csv").string(), kThermoHeader);
+    derive_intervals();
+    announce("run");
+    phase_ = c_.has_filling() ? Phase::settling : Phase::shearing;
+    phase_start_ = 0;
+    check_health(sim_, write_row(), o_.max_overlap_fraction);
+    snaps_->write(sim_, c_.output.contacts);
+    if (phase_ == Phase::settling) begin_settling(sim_.time(), sim_.step_count());
+  }
+
+  /// A resumed run: the newest checkpoint that reads back (older ones when it is damaged).
+  void start_resumed(double duration) {
+    const fs::path cfg = dir_ / "config.toml";
+    if (!fs::exists(cfg)) {
+      throw InputError(fmt::format("'{}' is not a run directory (no config.toml); give the --out of a demix run",
+                                   dir_.string()));
+    }
+    c_ = load_run_config(cfg.string());
+    if (duration > 0.0) c_.duration = duration;
+    const std::vector<fs::path> candidates = checkpoints_newest_first(dir_);
+    std::string why;
+    for (const fs::path& path : candidates) {
+      Simulation sim;
+      RunConfig dry = c_;
+      dry.chute.place_particles = dry.parallel.place_particles = dry.circular.place_particles =
+          dry.experiment.place_particles = false;
+      build_system(dry, sim);
+      sim.particles = Particles{};
+      sim.warn = [](const std::string&) {};  // said when the run started
+      try {
+        meta_ = read_checkpoint(sim, path.string());
+      } catch (const InputError& e) {
+        why += fmt::format("\n  {}", e.what());
+        if (!o_.quiet) std::fprintf(stderr, "demix resume: skipping %s: %s\n", path.c_str(), e.what());
+        continue;
+      }
+      sim_ = std::move(sim);
+      checkpoint_path_ = path;
+      break;
+    }
+    if (checkpoint_path_.empty()) {
+      throw InputError(fmt::format("{}: no valid checkpoint to resume from{}; start the run again with demix run",
+                                   (dir_ / "checkpoints").string(), why.empty() ? " (there are none)" : why));
+    }
+    attach_warnings();
+    // Outputs after the checkpoint are dropped; the run writes them again, identically.
+    auto count = [&](const char* key) {
+      const auto it = meta_.ints.find(key);
+      if (it == meta_.ints.end()) {
+        throw InputError(fmt::format("{}: not a run checkpoint (run/{} missing)", checkpoint_path_.string(), key));
+      }
+      return it->second;
+    };
+    phase_ = static_cast<Phase>(count("phase"));
+    phase_start_ = count("phase_start_step");
+    last_row_step_ = count("last_row_step");
+    snaps_.emplace(SnapshotWriter::resume(dir_.string(), species_names(sim_), static_cast<int>(count("snapshot_segments")),
+                                          static_cast<int>(count("snapshot_frames"))));
+    thermo_.emplace(ThermoLog::resume((dir_ / "thermo.csv").string(), kThermoHeader, count("thermo_rows")));
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      if (e.path().extension() == ".tmp") fs::remove(e.path());
+    }
+    if (duration > 0.0) write_text_atomically(cfg, resolved_toml(c_));
+    derive_intervals();
+    if (phase_ == Phase::settling) {
+      begin_settling(meta_.reals.at("settle_start_time"), count("settle_start_step"));
+    } else if (c_.has_filling()) {
+      // The motions of a settled fill run from the settle time on.
+      Settler s(c_.settle, 0.0, 0, c_.dt);
+      s.hold(sim_);
+      s.release(sim_, meta_.reals.at("settle_time"));
+      settle_time_ = meta_.reals.at("settle_time");
+    }
+    if (phase_ == Phase::shearing && sim_.step_count() - phase_start_ > total_) {
+      throw InputError(fmt::format("{}: the run is already past the duration {} s (t = {} s); give a longer --duration",
+                                   dir_.string(), c_.duration, sim_.time()));
+    }
+    announce("resume");
+    if (!o_.quiet) {
+      std::fprintf(stderr, "demix resume: from %s (t = %.6g s, step %lld)\n", checkpoint_path_.filename().c_str(),
+                   sim_.time(), static_cast<long long>(sim_.step_count()));
+    }
+  }
+
+  int loop() {
+    const StopSignals signals;
+    start_ = last_print_ = last_checkpoint_ = last_thermo_publish_ = last_row_ = Clock::now();
+    start_step_ = sim_.step_count();
+    try {
+      while (!(phase_ == Phase::shearing && sheared_steps() >= total_)) {
+        if (g_signal != 0) {
+          const int sig = g_signal;
+          checkpoint();
+          if (!o_.quiet) {
+            std::fprintf(stderr, "\ndemix: stopped by %s at t = %.6g s; checkpoint written; continue with: demix "
+                         "resume %s\n", sig == SIGINT ? "SIGINT" : "SIGTERM", sim_.time(), dir_.c_str());
+          }
+          return 128 + sig;
+        }
+        if (o_.stop_at_step >= 0 && sim_.step_count() >= o_.stop_at_step) {
+          checkpoint();
+          if (!o_.quiet) {
+            std::fprintf(stderr, "\ndemix: stopped at step %lld as asked; continue with: demix resume %s\n",
+                         static_cast<long long>(sim_.step_count()), dir_.c_str());
+          }
+          return kRunStopped;
+        }
+        sim_.step();
+        if (phase_ == Phase::settling) {
+          after_settling_step();
+        } else {
+          after_shearing_step();
+        }
+        if (checkpoint_every_ > 0 && sim_.step_count() % checkpoint_every_ == 0) {
+          checkpoint();
+        } else if (c_.output.checkpoint_wall_interval > 0 &&
+                   seconds_since(last_checkpoint_) > c_.output.checkpoint_wall_interval) {
+          checkpoint();
+        } else if (seconds_since(last_thermo_publish_) > 30.0) {
+          thermo_->publish();  // thermo.csv may run ahead of the checkpoints: a resume trims it
+          last_thermo_publish_ = Clock::now();
+        }
+      }
+    } catch (const SimulationError&) {
+      snaps_->write(sim_, c_.output.contacts);  // the diagnostic frame
+      snaps_->publish();
+      thermo_->publish();
+      throw;
+    }
+    checkpoint();  // the final state: `demix resume DIR --duration T` extends the run from it
+    if (!o_.quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+    return 0;
+  }
+
+ private:
+  void attach_warnings() {
+    sim_.warn = [quiet = o_.quiet](const std::string& msg) {
+      if (!quiet) std::fprintf(stderr, "demix: %s\n", msg.c_str());
+    };
+  }
+
+  void derive_intervals() {
+    total_ = std::lround(c_.duration / c_.dt);
+    thermo_every_ = std::max(1L, std::lround(c_.output.thermo_interval / c_.dt));
+    snap_every_ = c_.output.snapshot_interval > 0 ? std::max(1L, std::lround(c_.output.snapshot_interval / c_.dt)) : 0;
+    checkpoint_every_ =
+        c_.output.checkpoint_interval > 0 ? std::max(1L, std::lround(c_.output.checkpoint_interval / c_.dt)) : 0;
+    flowing_ = 0;
+    for (std::size_t i = 0; i < sim_.particles.n_owned; ++i) flowing_ += sim_.particles.is_free(i);
+    tty_ = isatty(STDERR_FILENO);
+  }
+
+  void announce(const char* verb) {
+    if (o_.quiet) return;
+    std::fprintf(stderr, "demix %s: %s scenario, %zu particles (%zu flowing), %ld steps of %g s, %d thread(s)\n", verb,
+                 c_.scenario.c_str(), sim_.particles.n_owned, flowing_, total_, c_.dt, sim_.thread_count());
+  }
+
+  std::int64_t sheared_steps() const { return sim_.step_count() - phase_start_; }
+
+  void begin_settling(double start_time, std::int64_t start_step) {
+    settler_.emplace(c_.settle, start_time, start_step, c_.dt);
+    settler_->hold(sim_);
+  }
+
+  Thermo write_row() {
+    const Thermo th = measure(sim_);
+    const double secs = seconds_since(last_row_);
+    const std::int64_t steps = sim_.step_count() - last_row_step_;
+    const double rate = secs > 0 && steps > 0 ? static_cast<double>(flowing_) * static_cast<double>(steps) / secs : 0.0;
+    thermo_->add(fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},{},{:.6g}", sim_.time(),
+                             sim_.step_count(), th.kinetic, th.rotational, th.mean_velocity.x, th.mean_velocity.y,
+                             th.mean_velocity.z, th.contacts, th.max_overlap, th.max_overlap_rel, sim_.rebuild_count(),
+                             rate));
+    last_row_ = Clock::now();
+    last_row_step_ = sim_.step_count();
+    return th;
+  }
+
+  void after_settling_step() {
+    if (!settler_->due(sim_)) return;
+    SettleResult r;
+    const bool done = settler_->settled(sim_, r);
+    // A thermo row at the first test in each thermo interval (counted from the settle start).
+    const std::int64_t n = sim_.step_count() - settler_->start_step();
+    if (done || n / thermo_every_ != (n - settler_->check_steps()) / thermo_every_) {
+      check_health(sim_, write_row(), o_.max_overlap_fraction);
+    }
+    if (!done) {
+      if (!o_.quiet && seconds_since(last_print_) > (tty_ ? 0.5 : 10.0)) {
+        std::fprintf(stderr, "%ssettling: t = %.4f s  kinetic energy %.3g J per particle (criterion %.3g)%s",
+                     tty_ ? "\r" : "", sim_.time(), r.kinetic_energy_per_particle, c_.settle.kinetic_energy,
+                     tty_ ? "   " : "\n");
+        last_print_ = Clock::now();
+      }
+      return;
+    }
+    snaps_->write(sim_, c_.output.contacts);
+    settler_->release(sim_, r.time);
+    settle_time_ = r.time;
+    settler_.reset();
+    phase_ = Phase::shearing;
+    phase_start_ = sim_.step_count();
+    if (!o_.quiet) {
+      std::fprintf(stderr, "%sdemix run: fill settled at t = %.4g s (%lld steps, kinetic energy %.3g J per particle); "
+                   "boundary motion starts\n", tty_ ? "\n" : "", r.time, static_cast<long long>(r.steps),
+                   r.kinetic_energy_per_particle);
+    }
+    start_ = last_print_ = Clock::now();  // progress and ETA of the sheared run
+    start_step_ = sim_.step_count();
+  }
+
+  void after_shearing_step() {
+    const std::int64_t s = sheared_steps();
+    if (s % thermo_every_ == 0 || s == total_) check_health(sim_, write_row(), o_.max_overlap_fraction);
+    if ((snap_every_ > 0 && s % snap_every_ == 0) || s == total_) snaps_->write(sim_, c_.output.contacts);
+    const double since_print = seconds_since(last_print_);
+    if (!o_.quiet && (since_print > (tty_ ? 0.5 : 10.0) || s == total_)) {
+      const double elapsed = seconds_since(start_);
+      const std::int64_t done_here = sim_.step_count() - start_step_;
+      const double frac = static_cast<double>(s) / static_cast<double>(std::max<std::int64_t>(1, total_));
+      const double rate = elapsed > 0 ? static_cast<double>(done_here) / elapsed : 0.0;  // steps/s
+      const double eta = rate > 0 ? static_cast<double>(total_ - s) / rate : 0.0;
+      std::fprintf(stderr, "%st = %.4f s  %5.1f %%  ETA %.0f s  %.3g particle-steps/s%s", tty_ ? "\r" : "",
+                   sim_.time(), 100 * frac, eta, rate * static_cast<double>(flowing_), tty_ ? "   " : "\n");
+      last_print_ = Clock::now();
+    }
+  }
+
+  /// Publishes the outputs, then writes the checkpoint that matches them; keeps the newest few.
+  void checkpoint() {
+    snaps_->publish();
+    thermo_->publish();
+    CheckpointMeta meta;
+    meta.ints = {{"phase", static_cast<std::int64_t>(phase_)},
+                 {"phase_start_step", phase_start_},
+                 {"last_row_step", last_row_step_},
+                 {"snapshot_segments", snaps_->segments()},
+                 {"snapshot_frames", snaps_->frames()},
+                 {"thermo_rows", thermo_->rows()},
+                 {"settle_start_step", settler_ ? settler_->start_step() : 0}};
+    meta.reals = {{"settle_start_time", settler_ ? settler_->start_time() : 0.0}, {"settle_time", settle_time_}};
+    const fs::path path = dir_ / "checkpoints" / fmt::format("step-{:012d}.h5", sim_.step_count());
+    write_checkpoint(sim_, path.string(), meta);
+    const std::vector<fs::path> all = checkpoints_newest_first(dir_);
+    for (std::size_t k = static_cast<std::size_t>(c_.output.keep_checkpoints); k < all.size(); ++k) fs::remove(all[k]);
+    last_checkpoint_ = last_thermo_publish_ = Clock::now();
+  }
+
+  RunConfig c_;
+  RunOptions o_;
+  fs::path dir_;
+  Simulation sim_;
+  std::optional<SnapshotWriter> snaps_;
+  std::optional<ThermoLog> thermo_;
+  std::optional<Settler> settler_;
+  CheckpointMeta meta_;
+  fs::path checkpoint_path_;
+  Phase phase_ = Phase::shearing;
+  std::int64_t phase_start_ = 0, last_row_step_ = 0, start_step_ = 0;
+  double settle_time_ = 0.0;
+  long total_ = 0, thermo_every_ = 1, snap_every_ = 0, checkpoint_every_ = 0;
+  std::size_t flowing_ = 0;
+  bool tty_ = false;
+  Clock::time_point start_, last_print_, last_checkpoint_, last_thermo_publish_, last_row_;
+};
+
 }  // namespace
 
 int execute_run(const RunConfig& c, const RunOptions& o) {
-  // Everything that can be refused is checked before the run directory exists.
-  Simulation sim;
-  build_system(c, sim);
-  sim.warn = [&](const std::string& msg) {
-    if (!o.quiet) std::fprintf(stderr, "demix: %s\n", msg.c_str());
-  };
-  sim.setup();
-  const fs::path dir = o.out_dir;
-  if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw InputError(fmt::format("run directory '{}' exists and is not empty; choose another --out", dir.string()));
-  }
-  fs::create_directories(dir);
-  write_text_atomically(dir / "config.toml", resolved_toml(c));
+  RunSession run(c, o);
+  run.start_new();
+  return run.loop();
+}
 
-  std::vector<std::string> names;
-  for (const auto& s : sim.model.species) names.push_back(s.name);
-  SnapshotWriter snaps(dir.string(), names);
-  const fs::path thermo_tmp = dir / "thermo.csv.tmp";
-  std::FILE* thermo = std::fopen(thermo_tmp.c_str(), "w");
-  if (!thermo) throw InputError(fmt::format("cannot write '{}'", thermo_tmp.string()));
-  std::fprintf(thermo, "time,step,kinetic_energy,rotational_energy,mean_vx,mean_vy,mean_vz,contacts,"
-                       "max_overlap,max_overlap_over_radius,rebuilds,particle_steps_per_second\n");
-
-  const long total = std::lround(c.duration / c.dt);
-  const long thermo_every = std::max(1L, std::lround(c.output.thermo_interval / c.dt));
-  const long snap_every = c.output.snapshot_interval > 0 ? std::max(1L, std::lround(c.output.snapshot_interval / c.dt)) : 0;
-  const bool tty = isatty(STDERR_FILENO);
-  std::size_t flowing = 0;
-  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) flowing += sim.particles.is_free(i);
-  if (!o.quiet) {
-    std::fprintf(stderr, "demix run: %s scenario, %zu particles (%zu flowing), %ld steps of %g s, %d thread(s)\n",
-                 c.scenario.c_str(), sim.particles.n_owned, flowing, total, c.dt, sim.thread_count());
-  }
-  auto start = std::chrono::steady_clock::now();
-  auto last_row = start, last_print = start;
-  long last_row_step = 0;
-  auto write_row = [&]() {
-    const Thermo th = measure(sim);
-    const auto now = std::chrono::steady_clock::now();
-    const double secs = std::chrono::duration<double>(now - last_row).count();
-    const double rate = secs > 0 ? static_cast<double>(flowing) * static_cast<double>(sim.step_count() - last_row_step) / secs : 0.0;
-    std::fprintf(thermo, "%.17g,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g,%lld,%.6g\n", sim.time(),
-                 static_cast<long long>(sim.step_count()), th.kinetic, th.rotational, th.mean_velocity.x,
-                 th.mean_velocity.y, th.mean_velocity.z, th.contacts, th.max_overlap, th.max_overlap_rel,
-                 static_cast<long long>(sim.rebuild_count()), rate);
-    std::fflush(thermo);
-    last_row = now;
-    last_row_step = static_cast<long>(sim.step_count());
-    return th;
-  };
-  try {
-    check_health(sim, write_row(), o.max_overlap_fraction);
-    snaps.write(sim, c.output.contacts);
-    if (c.has_filling()) {
-      // Filling [§2.5]: settle with the motions at rest, then shear for `duration` from the settle time.
-      long since_row = 0;
-      const long check_steps = std::max(1L, std::lround(c.settle.check_interval / c.dt));
-      const SettleResult settled = settle(sim, c.settle, [&](const Simulation&) {
-        since_row += check_steps;
-        if (since_row >= thermo_every) {
-          check_health(sim, write_row(), o.max_overlap_fraction);
-          since_row = 0;
-        }
-        const auto now = std::chrono::steady_clock::now();
-        if (!o.quiet && std::chrono::duration<double>(now - last_print).count() > (tty ? 0.5 : 10.0)) {
-          std::fprintf(stderr, "%ssettling: t = %.4f s  kinetic energy %.3g J per particle (criterion %.3g)%s",
-                       tty ? "\r" : "", sim.time(), kinetic_energy_per_particle(sim), c.settle.kinetic_energy,
-                       tty ? "   " : "\n");
-          last_print = now;
-        }
-      });
-      if (!o.quiet && tty) std::fprintf(stderr, "\n");
-      if (last_row_step != sim.step_count()) check_health(sim, write_row(), o.max_overlap_fraction);
-      snaps.write(sim, c.output.contacts);
-      if (!o.quiet) {
-        std::fprintf(stderr, "demix run: fill settled at t = %.4g s (%lld steps, kinetic energy %.3g J per particle); "
-                     "boundary motion starts\n", settled.time, static_cast<long long>(settled.steps),
-                     settled.kinetic_energy_per_particle);
-      }
-      start = last_print = std::chrono::steady_clock::now();  // progress and ETA of the sheared run
-    }
-    for (long s = 1; s <= total; ++s) {
-      sim.step();
-      if (s % thermo_every == 0 || s == total) check_health(sim, write_row(), o.max_overlap_fraction);
-      if ((snap_every > 0 && s % snap_every == 0) || s == total) snaps.write(sim, c.output.contacts);
-      const auto now = std::chrono::steady_clock::now();
-      const double since_print = std::chrono::duration<double>(now - last_print).count();
-      if (!o.quiet && (since_print > (tty ? 0.5 : 10.0) || s == total)) {
-        const double elapsed = std::chrono::duration<double>(now - start).count();
-        const double frac = static_cast<double>(s) / static_cast<double>(total);
-        const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
-        const double rate = static_cast<double>(flowing) * static_cast<double>(s) / elapsed;
-        std::fprintf(stderr, "%st = %.4f s  %5.1f %%  ETA %.0f s  %.3g particle-steps/s%s", tty ? "\r" : "",
-                     sim.time(), 100 * frac, eta, rate, tty ? "   " : "\n");
-        last_print = now;
-      }
-    }
-  } catch (const SimulationError&) {
-    snaps.write(sim, c.output.contacts);  // the diagnostic frame
-    snaps.close();
-    std::fclose(thermo);
-    fs::rename(thermo_tmp, dir / "thermo.csv");
-    throw;
-  }
-  if (!o.quiet && tty) std::fprintf(stderr, "\n");
-  std::fclose(thermo);
-  fs::rename(thermo_tmp, dir / "thermo.csv");
-  snaps.close();
-  return 0;
+int resume_run(const RunOptions& o, double duration) {
+  RunSession run(RunConfig{}, o);
+  run.start_resumed(duration);
+  return run.loop();
 }
 
 }  // namespace demix
