@@ -24,7 +24,7 @@ struct AnalyzeOptions {
   int bins = 0;
   std::vector<double> range, box, center{0.0, 0.0};
   double from = -std::numeric_limits<double>::infinity(), to = std::numeric_limits<double>::infinity();
-  double density = 2520.0, dt = 0.0;
+  double density = 2520.0, dt = 0.0, window = 0.0;
   bool include_fixed = false, quiet = false;
 };
 
@@ -177,6 +177,17 @@ int run_analyze(const AnalyzeOptions& given) {
   } else {
     throw InputError(fmt::format("--stress '{}': allowed: branch, point", o.stress));
   }
+  if (o.window != 0.0) {
+    // Space–time map: one row per (window, bin), a leading column t (window centre).
+    if (!(o.window > 0.0)) throw InputError(fmt::format("--window {}: must be > 0", o.window));
+    const Table map = window_map(d, po, o.window, std::cerr);
+    write_csv(map, o.out);
+    if (!o.quiet) {
+      std::cerr << fmt::format("demix analyze: {} windows of {} s with frames, {} bins → {}\n",
+                               map.rows.size() / static_cast<std::size_t>(b.n), o.window, b.n, o.out);
+    }
+    return 0;
+  }
   const Profiles p = compute_profiles(d, po);
   write_profiles_csv(p, o.out);
   if (!o.quiet) {
@@ -199,6 +210,9 @@ void add_analyze_command(CLI::App& app, Action& action) {
   cmd->add_option("--range", o->range, "LO HI of the binned coordinate, m")->expected(2)->required();
   cmd->add_option("--from", o->from, "time window start, s (LAMMPS: step × --dt)");
   cmd->add_option("--to", o->to, "time window end, s");
+  cmd->add_option("--window", o->window,
+                  "DT: space-time map, consecutive windows of DT s over [from, to] (default: the data's span); "
+                  "one row per (window, bin), leading column t = window centre");
   cmd->add_option("--out", o->out, "profiles CSV to write")->required();
   cmd->add_option("--contacts", o->contacts, "LAMMPS/LIGGGHTS local contact dump of the same steps (SPEC §3.2a)");
   cmd->add_option("--contact-columns", o->contact_columns,

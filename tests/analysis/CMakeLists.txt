@@ -4,6 +4,7 @@ demix_test(test_analysis_bins SOURCES test_bins.cpp LABELS unit LIBS demix_analy
 demix_test(test_analysis_fields SOURCES test_fields.cpp LABELS unit LIBS demix_analysis)
 demix_test(test_analysis_stress SOURCES test_stress.cpp LABELS unit LIBS demix_analysis)
 demix_test(test_analysis_readers SOURCES test_readers.cpp LABELS unit LIBS demix_analysis)
+demix_test(test_analysis_windows SOURCES test_windows.cpp LABELS unit LIBS demix_analysis)
 # Test 4 of issue 4: a granular column settled by Debian's LAMMPS in the test itself.
 find_program(DEMIX_LMP lmp)
 if(DEMIX_LMP)
@@ -19,6 +20,9 @@ endif()
 demix_test(test_analysis_cli SOURCES test_cli.cpp LABELS unit)
 target_compile_definitions(test_analysis_cli PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_analysis_cli demix)
+demix_test(test_analysis_cli_fields SOURCES test_cli_fields.cpp LABELS unit)
+target_compile_definitions(test_analysis_cli_fields PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
+add_dependencies(test_analysis_cli_fields demix)
 # Derived results (SPEC §3.3-3.4): contact clusters, segregation index and its fits, shear-band
 # erf fit [2.1]/[2.2], kinetic-theory prediction [4.1]-[4.14], and the `demix analyze` subcommands.
 demix_test(test_analysis_clusters SOURCES test_clusters.cpp LABELS unit LIBS demix_analysis)

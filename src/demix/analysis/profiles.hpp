@@ -4,6 +4,7 @@
 // coefficients ψ and R (SPEC §3.1–3.2), averaged over the frames of a time window.
 #include <array>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct ProfileOptions {
   bool include_fixed = false;  ///< also average prescribed (rough wall, frozen) particles
   StressMethod method = StressMethod::branch;
   double density = 2520.0;     ///< ρ_m of the particle material, kg/m³ (kinetic stress)
+  bool t_to_exclusive = false; ///< frames with time < t_to only (consecutive time windows)
+  /// List every species that has counted particles in any frame of the data set, not only those
+  /// in the window (so that the windows of a space–time map share their columns).
+  bool all_species = false;
 };
 
 /// Symmetric tensor components in the order xx yy zz xy xz yz.
@@ -50,13 +55,43 @@ struct Profiles {
   std::vector<double> Z;                ///< contacts per particle
   int frames = 0, contact_frames = 0;
   bool have_contacts = false;
+  /// Further named columns (one value per bin), written after the standard ones.
+  std::vector<std::pair<std::string, std::vector<double>>> extra;
+};
+
+/// A table of named columns: the CSV of one window, or of a space–time map.
+struct Table {
+  std::vector<std::string> head;
+  std::vector<std::vector<double>> rows;
 };
 
 /// Averages over the frames with t_from ≤ time ≤ t_to. Throws InputError if there are none.
 Profiles compute_profiles(const Dataset& d, const ProfileOptions& o);
 
-/// Writes one row per bin with named columns (docs/analysis.md), via a temporary file renamed
-/// into place. NaN is written `nan`.
+/// One row per bin with the named columns of docs/analysis.md.
+Table profile_table(const Profiles& p);
+
+/// Writes a table as CSV via a temporary file renamed into place; NaN is written `nan`.
+void write_csv(const Table& t, const std::string& path);
+
+/// Writes one row per bin with named columns (docs/analysis.md): write_csv(profile_table(p)).
 void write_profiles_csv(const Profiles& p, const std::string& path);
+
+/// A time window of a space–time map: frames with from ≤ t < to (≤ to for the last window).
+struct TimeWindow {
+  double from = 0.0, to = 0.0, centre = 0.0;
+  bool last = false;
+};
+
+/// Splits [t_from, t_to] (infinite ends: the first or last frame time of the data) into
+/// consecutive windows of length dt, the last one reaching or passing the end. The edges are
+/// moved down by 1e-9 dt so that a frame at an edge (up to rounding) opens the later window.
+std::vector<TimeWindow> time_windows(const Dataset& d, double t_from, double t_to, double dt);
+
+/// Space–time map: profiles of each window of `time_windows(d, o.t_from, o.t_to, dt)`, one row
+/// per (window, bin) with a leading column `t` (window centre, s) and then the columns of
+/// profile_table. A window without frames is skipped with a line on `notes`. Throws InputError
+/// if no window has frames, or if the windows' columns differ (contacts in some frames only).
+Table window_map(const Dataset& d, const ProfileOptions& o, double dt, std::ostream& notes);
 
 }  // namespace demix::analysis
