@@ -8,6 +8,7 @@
 
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <limits>
@@ -32,6 +33,13 @@ namespace {
 namespace dc = demix::continuum;
 
 // ---- --config FILE.toml for solve and fit -----------------------------------------------------
+
+/// Parses a configuration file; a missing one is named as such.
+toml::table read_toml(const std::string& file) {
+  if (!std::filesystem::is_regular_file(file))
+    throw InputError(fmt::format("--config '{}': no such file", file));
+  return parse_toml_file(file);
+}
 
 /// Throws for the first key of `t` not in `allowed`: "FILE:LINE: unknown key 'k'; allowed: …".
 void check_keys(const toml::table& t, const std::string& file, const std::string& path,
@@ -76,7 +84,7 @@ class ConfigKeys {
   void apply(const std::string& file) {
     if (file.empty()) return;
     file_ = file;
-    const toml::table t = parse_toml_file(file);
+    const toml::table t = read_toml(file);
     std::vector<std::string> allowed;
     for (const Entry& e : entries_) allowed.push_back(e.key);
     check_keys(t, file, "", allowed);
@@ -328,6 +336,8 @@ int run_fit(const FitOptions& o) {
   out["residual_rms"] = r.residual_rms;
   out["points"] = r.points;
   out["missing_cells"] = r.missing;
+  out["residual_autocorrelation"] = r.residual_autocorrelation;
+  out["std_error_inflation"] = r.std_error_inflation;
   out["dof"] = r.dof;
   out["converged"] = r.converged;
   out["model_evaluations"] = r.evaluations;
@@ -377,7 +387,7 @@ std::pair<double, double> need_range(TomlTable& t, const std::string& key, const
 
 int run_solve2d(const Solve2dOptions& o) {
   const std::string& f = o.config;
-  const toml::table t = parse_toml_file(f);
+  const toml::table t = read_toml(f);
   check_keys(t, f, "", {"grid", "model", "gravity", "fields", "time", "output"});
   TomlTable top(t, f, "");
   constexpr double big = std::numeric_limits<double>::max();

@@ -13,3 +13,7 @@ add_test(NAME continuum_cli_missing_t_end
           --out ${CMAKE_CURRENT_BINARY_DIR}/bad.csv)
 set_tests_properties(continuum_cli_missing_t_end PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "--t-end is required")
+# The command end to end: fit from an analyze --window map, the TOML form of solve/fit/solve2d.
+demix_test(test_continuum_cli SOURCES test_cli.cpp LABELS unit LIBS demix_continuum nlohmann_json::nlohmann_json)
+target_compile_definitions(test_continuum_cli PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
+add_dependencies(test_continuum_cli demix)

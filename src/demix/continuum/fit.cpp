@@ -194,12 +194,16 @@ StressProfile profile_from_map(const std::string& path, const MapColumns& column
   std::vector<double> f_sum(y.size(), 0.0), s_sum(y.size(), 0.0);
   std::vector<int> f_n(y.size(), 0), s_n(y.size(), 0);
   for (std::size_t r = 0; r < t.rows(); ++r) {
+    // A window in which the bin holds no particles (f_mix = 0) contributes 0 to both means (its
+    // sigma_k_yy, nan or 0, counts as 0): the time means of ρ and σ^k are those of the momentum
+    // balance. Other nan cells are skipped.
     const std::size_t j = index_of(y, yc[r]);
-    if (std::isfinite(fc[r])) {
-      f_sum[j] += fc[r];
-      ++f_n[j];
-    }
-    if (std::isfinite(sc[r])) {
+    if (!std::isfinite(fc[r])) continue;
+    f_sum[j] += fc[r];
+    ++f_n[j];
+    if (fc[r] == 0.0) {
+      ++s_n[j];
+    } else if (std::isfinite(sc[r])) {
       s_sum[j] += sc[r];
       ++s_n[j];
     }
@@ -358,6 +362,18 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   for (std::size_t k = 0; k < map.times.size(); ++k)
     for (std::size_t j = 0; j < map.y.size(); ++j)
       r.residual.phi[k][j] = map.phi[k][j] - r.model.phi[k][j];
+  double lag = 0, sum2 = 0;
+  for (std::size_t k = 0; k < map.times.size(); ++k)
+    for (std::size_t j = 0; j < map.y.size(); ++j) {
+      const double e = r.residual.phi[k][j];
+      if (std::isnan(e)) continue;
+      sum2 += e * e;
+      if (k + 1 < map.times.size() && !std::isnan(r.residual.phi[k + 1][j]))
+        lag += e * r.residual.phi[k + 1][j];
+    }
+  r.residual_autocorrelation = sum2 > 0.0 ? lag / sum2 : 0.0;
+  const double rho = std::min(r.residual_autocorrelation, 0.999);
+  r.std_error_inflation = rho > 0.0 ? std::sqrt((1.0 + rho) / (1.0 - rho)) : 1.0;
   return r;
 }
 

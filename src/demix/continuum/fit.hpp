@@ -29,8 +29,9 @@ struct MapColumns {
 ConcentrationMap read_map(const std::string& path, const MapColumns& columns = {});
 
 /// ρ(y) = ρ_m ⟨f_mix⟩ and σ^k_yy(y) = ⟨sigma_k_yy⟩ from the columns f_mix and sigma_k_yy of an
-/// `analyze --window` map, each averaged over the windows where it is defined (NaN skipped), at the
-/// bin centres. Throws InputError if a bin holds no particles in any window (ρ = 0).
+/// `analyze --window` map, averaged over the windows at the bin centres: a window in which the bin
+/// is empty (f_mix = 0) counts 0 for both, other NaN cells are skipped. Throws InputError if a bin
+/// holds no particles in any window (ρ = 0).
 StressProfile profile_from_map(const std::string& path, const MapColumns& columns,
                                double rho_material);
 
@@ -60,6 +61,10 @@ struct FitResult {
   double residual_rms = 0;           ///< sqrt(RSS/points)
   int points = 0, dof = 0, evaluations = 0;
   int missing = 0;  ///< cells of the map without data (NaN), left out of the residual
+  /// Lag-1 autocorrelation r of the residuals between consecutive frames of the same cell, and
+  /// sqrt((1 + r)/(1 − r)) (1 for r ≤ 0): the factor by which correlated residuals (an AR(1)
+  /// model) widen the standard errors, which assume independent ones.
+  double residual_autocorrelation = 0, std_error_inflation = 1;
   bool converged = false;
   double phi0 = 0, width = 0;
   ConcentrationMap model, residual;  ///< best-fit model and data − model (NaN where no data)

@@ -1,0 +1,245 @@
+// The `demix continuum` command end to end: the fit of q and D from a space-time map in the format
+// of `demix analyze --window` (synthetic: the solver plus noise, with bins without data), and the
+// TOML form of `solve`/`fit`/`solve2d` (strict keys: exit code 2, message names file and line).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "demix/continuum/csv.hpp"
+#include "demix/continuum/fit.hpp"
+
+namespace dc = demix::continuum;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / "demix_continuum_cli_test";
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs `demix ARGS` in kDir; returns the exit code and the two streams.
+Result run_demix(const std::string& args) {
+  const std::string cmd = "cd '" + kDir.string() + "' && '" + std::string(DEMIX_BIN) + "' " + args +
+                          " >stdout.txt 2>stderr.txt";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(kDir / "stdout.txt");
+  r.err = slurp(kDir / "stderr.txt");
+  return r;
+}
+
+void write(const std::string& name, const std::string& text) { std::ofstream(kDir / name) << text; }
+
+class ContinuumCli : public ::testing::Test {
+ protected:
+  void SetUp() override { fs::create_directories(kDir); }
+};
+
+// Truth of the synthetic map: the chute-like profile σ^k_yy = A e^{B|y|}, f_mix = 0.6 (ρ = 2520 f).
+constexpr double kWidth = 0.06, kA = 5.0, kB = 60.0, kF = 0.6, kQ = 4.5e-3, kD = 1e-5, kNoise = 0.02;
+constexpr int kCells = 30, kWindows = 15;
+constexpr double kWindow = 0.4;  // s: window centres 0.2, 0.6, …, 5.8
+
+/// Whether bin j is empty in window k: the two outermost bins in the first two windows, and a
+/// few inside.
+bool empty_cell(int k, int j) {
+  return ((j == 0 || j == kCells - 1) && k < 2) || (k == 6 && j == 11) || (k == 9 && (j == 3 || j == 20));
+}
+
+/// Writes an analyze-format map (t, bin_lo, bin_hi, bin_center, f_mix, f_<s>, phi_<s>,
+/// sigma_k_yy, sigma_k_yy_<s> for s = small, large): φ^large from the solver plus Gaussian noise;
+/// empty cells as analyze writes them (f = 0, φ and σ^k nan). The truth is solved with the profile
+/// the map implies: its time means, where an empty window counts 0 (as `fit` averages).
+/// Returns the number of empty cells.
+int write_analyze_map(const std::string& name) {
+  dc::ConcentrationMap grid;
+  for (int k = 0; k < kWindows; ++k) grid.times.push_back((k + 0.5) * kWindow);
+  const double h = kWidth / kCells;
+  std::vector<double> sigma, rho;
+  for (int j = 0; j < kCells; ++j) {
+    const double y = -0.5 * kWidth + (j + 0.5) * h;
+    int full = 0;
+    for (int k = 0; k < kWindows; ++k) full += empty_cell(k, j) ? 0 : 1;
+    const double share = static_cast<double>(full) / kWindows;
+    grid.y.push_back(y);
+    sigma.push_back(share * kA * std::exp(kB * std::abs(y)));
+    rho.push_back(share * 2520.0 * kF);
+  }
+  dc::IntegratorOptions opt;
+  opt.dt_max = kWindow / 20.0;
+  const dc::ConcentrationMap m =
+      dc::model_map(grid, dc::StressProfile::table(grid.y, sigma, rho, "truth"), kWidth, 0.5, kQ, kD, opt);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, kNoise);
+  std::ostringstream csv;
+  csv << "t,bin_lo,bin_hi,bin_center,f_mix,f_small,f_large,phi_small,phi_large,sigma_k_yy,"
+         "sigma_k_yy_small,sigma_k_yy_large\n";
+  int missing = 0;
+  for (int k = 0; k < kWindows; ++k)
+    for (int j = 0; j < kCells; ++j) {
+      const double y = grid.y[static_cast<std::size_t>(j)];
+      const double sk = kA * std::exp(kB * std::abs(y));
+      csv << dc::format17(grid.times[static_cast<std::size_t>(k)]) << ',' << dc::format17(y - 0.5 * h)
+          << ',' << dc::format17(y + 0.5 * h) << ',' << dc::format17(y) << ',';
+      if (empty_cell(k, j)) {
+        ++missing;
+        csv << "0,0,0,nan,nan,nan,nan,nan\n";
+        continue;
+      }
+      const double phi = std::clamp(m.phi[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] +
+                                        normal(rng),
+                                    0.0, 1.0);
+      csv << dc::format17(kF) << ',' << dc::format17(kF * (1 - phi)) << ',' << dc::format17(kF * phi)
+          << ',' << dc::format17(1 - phi) << ',' << dc::format17(phi) << ',' << dc::format17(sk) << ','
+          << dc::format17(0.6 * sk) << ',' << dc::format17(0.4 * sk) << '\n';
+    }
+  write(name, csv.str());
+  return missing;
+}
+
+}  // namespace
+
+TEST_F(ContinuumCli, FitsAnAnalyzeMapWithEmptyBinsWithinTheReportedErrors) {
+  const int missing = write_analyze_map("map.csv");
+  // Start a factor 2 away; rho and sigma_k_yy come from the map's own time averages.
+  const Result r = run_demix("continuum fit --map map.csv --species large --q0 2.25e-3 --D0 2e-5 --residuals res.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::printf("q = %.5e ± %.2e (truth %.2e), D = %.5e ± %.2e (truth %.1e), residual_std %.4f\n",
+              j["q"].get<double>(), j["q_std_error"].get<double>(), kQ, j["D"].get<double>(),
+              j["D_std_error"].get<double>(), kD, j["residual_std"].get<double>());
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["profile_source"], "map");
+  EXPECT_EQ(j["missing_cells"].get<int>(), missing);
+  EXPECT_EQ(j["points"].get<int>(), kCells * kWindows - missing);
+  EXPECT_NEAR(j["width"].get<double>(), kWidth, 1e-12);  // from the bins: N × spacing
+  const double q = j["q"], sq = j["q_std_error"], d = j["D"], sd = j["D_std_error"];
+  EXPECT_LT(std::abs(q - kQ), 3.0 * sq);
+  EXPECT_LT(std::abs(d - kD), 3.0 * sd);
+  EXPECT_LT(sq / kQ, 0.1);
+  EXPECT_LT(sd / kD, 0.1);
+  EXPECT_NEAR(j["residual_std"].get<double>(), kNoise, 0.15 * kNoise);
+  // The residual map keeps the empty cells as nan.
+  const dc::CsvTable res = dc::CsvTable::read((kDir / "res.csv").string());
+  int nan_rows = 0;
+  for (const double v : res.column("residual")) nan_rows += std::isnan(v) ? 1 : 0;
+  EXPECT_EQ(nan_rows, missing);
+
+  // The same fit from a TOML file gives the same numbers; a command-line option overrides it.
+  write("fit.toml", "map = \"map.csv\"\nspecies = \"large\"\nq0 = 2.25e-3\nD0 = 2e-5\n");
+  const Result c = run_demix("continuum fit --config fit.toml");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json jc = nlohmann::json::parse(c.out);
+  EXPECT_EQ(jc["q"].get<double>(), q);
+  EXPECT_EQ(jc["D"].get<double>(), d);
+}
+
+TEST_F(ContinuumCli, AnalyzeMapNeedsTheSpecies) {
+  write_analyze_map("map.csv");
+  const Result r = run_demix("continuum fit --map map.csv --q0 1e-3 --D0 1e-5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("give --species NAME (species in the map: small, large)"), std::string::npos) << r.err;
+  const Result s = run_demix("continuum fit --map map.csv --species medium --q0 1e-3 --D0 1e-5");
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("no column 'phi_medium'"), std::string::npos) << s.err;
+}
+
+TEST_F(ContinuumCli, SolveFromTomlEqualsTheCommandLine) {
+  write("solve.toml",
+        "# the options of `continuum solve` as keys\nwidth = 0.06\ncells = 20\nrho = 1500.0\n"
+        "sigma_k_exp = [5.0, 60.0]\nq = 4.5e-3\nD = 1e-5\nt_end = 2.0\nt_out = 0.5\nscheme = \"bdf2\"\n"
+        "out = \"from_toml.csv\"\n");
+  ASSERT_EQ(run_demix("continuum solve --config solve.toml").code, 0);
+  ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 20 --rho 1500 --sigma-k-exp 5 60 --q 4.5e-3 --D 1e-5 "
+                  "--t-end 2 --t-out 0.5 --out from_cli.csv")
+                .code,
+            0);
+  EXPECT_EQ(slurp(kDir / "from_toml.csv"), slurp(kDir / "from_cli.csv"));
+  // The command line wins over the file.
+  ASSERT_EQ(run_demix("continuum solve --config solve.toml --q 0 --out override.csv").code, 0);
+  ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 20 --rho 1500 --sigma-k-exp 5 60 --q 0 --D 1e-5 "
+                  "--t-end 2 --t-out 0.5 --out override_cli.csv")
+                .code,
+            0);
+  EXPECT_EQ(slurp(kDir / "override.csv"), slurp(kDir / "override_cli.csv"));
+}
+
+TEST_F(ContinuumCli, TomlBadKeyOrTypeExitsTwoNamingFileAndLine) {
+  write("bad_key.toml", "width = 0.06\ncells = 20\nwidht = 0.05\n");
+  Result r = run_demix("continuum solve --config bad_key.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad_key.toml:3: unknown key 'widht'; allowed: width, cells,"), std::string::npos) << r.err;
+
+  write("bad_type.toml", "width = 0.06\ncells = \"twenty\"\n");
+  r = run_demix("continuum solve --config bad_type.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad_type.toml:2: cells: expected an integer"), std::string::npos) << r.err;
+
+  write("bad_value.toml", "width = -0.06\ncells = 20\nrho = 1500.0\nsigma_k_exp = [5.0, 60.0]\nq = 0.0\n"
+                          "D = 1e-5\nsteady = true\nout = \"x.csv\"\n");
+  r = run_demix("continuum solve --config bad_value.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad_value.toml:1: --width -0.06: must be > 0"), std::string::npos) << r.err;
+
+  write("bad_fit.toml", "map = \"map.csv\"\nq0 = 1e-3\nD0 = [1e-5]\n");
+  r = run_demix("continuum fit --config bad_fit.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad_fit.toml:3: D0: expected a number"), std::string::npos) << r.err;
+
+  write("bad_2d.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 8\nz = [0.0, 0.04]\nnz = 4\nnzz = 5\n");
+  r = run_demix("continuum solve2d --config bad_2d.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad_2d.toml:6: unknown key 'grid.nzz'; allowed: geometry, x, nx, z, nz"), std::string::npos)
+      << r.err;
+}
+
+TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeProfile) {
+  // A DEM-style profile along y (the chute's), uniform in z: the 2-D model equals the 1-D one.
+  std::ostringstream prof;
+  prof << "bin_center,f_mix,sigma_k_yy\n";
+  for (int j = 0; j < 12; ++j) {
+    const double y = -0.03 + (j + 0.5) * 0.005;
+    prof << dc::format17(y) << ",0.6," << dc::format17(kA * std::exp(kB * std::abs(y))) << '\n';
+  }
+  write("profile.csv", prof.str());
+  write("s2.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.02]\nnz = 2\n[model]\nq = 4.5e-3\nD = 1e-5\n"
+                   "[fields]\nprofile = \"profile.csv\"\n[time]\nt_end = 2.0\nt_out = 1.0\n"
+                   "[output]\nfile = \"map2d.csv\"\n");
+  const Result r = run_demix("continuum solve2d --config s2.toml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 12 --profile profile.csv --q 4.5e-3 --D 1e-5 "
+                  "--t-end 2 --t-out 1 --dt 0.1 --out map1d.csv")
+                .code,
+            0);
+  const dc::CsvTable two = dc::CsvTable::read((kDir / "map2d.csv").string());
+  const dc::CsvTable one = dc::CsvTable::read((kDir / "map1d.csv").string());
+  ASSERT_EQ(two.rows(), 2 * one.rows());
+  // Rows: frame, then z, then x; the 1-D rows: frame, then y.
+  for (std::size_t r2 = 0; r2 < two.rows(); ++r2) {
+    const std::size_t frame = r2 / 24, i = r2 % 12;
+    EXPECT_NEAR(two.column("phi_l")[r2], one.column("phi_l")[frame * 12 + i], 1e-12);
+  }
+}
