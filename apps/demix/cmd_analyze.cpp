@@ -71,6 +71,13 @@ analysis::Box box_from_run_dir(const std::string& snapshots) {
 int run_analyze(const AnalyzeOptions& given) {
   using namespace analysis;
   AnalyzeOptions o = given;
+  // Required unless a subcommand (clusters, index, erf, kinetic) was given, so checked here.
+  if (o.input.empty()) {
+    throw InputError("analyze: INPUT is required (a run directory, its snapshots.h5, or a LAMMPS/LIGGGHTS dump), "
+                     "or a subcommand: clusters, index, erf, kinetic");
+  }
+  if (o.out.empty()) throw InputError("analyze: --out FILE is required (the profiles CSV to write)");
+  if (o.range.empty()) throw InputError("analyze: --range LO HI is required");
   // A run directory stands for its snapshots.h5.
   if (std::filesystem::is_directory(o.input)) {
     const std::filesystem::path h5 = std::filesystem::path(o.input) / "snapshots.h5";
@@ -82,7 +89,7 @@ int run_analyze(const AnalyzeOptions& given) {
   }
   std::string format = o.format;
   if (format.empty()) format = std::filesystem::path(o.input).extension() == ".h5" ? "ours" : "lammps";
-  if (o.bins < 1) throw InputError(fmt::format("--bins {}: must be >= 1", o.bins));
+  if (o.bins < 1) throw InputError(fmt::format("--bins {}: must be >= 1 (--bins N is required)", o.bins));
   if (o.range.size() != 2 || !(o.range[1] > o.range[0]))
     throw InputError("--range LO HI: needs two numbers with LO < HI");
   if (!(o.density > 0)) throw InputError(fmt::format("--density {}: must be > 0", o.density));
@@ -202,18 +209,18 @@ int run_analyze(const AnalyzeOptions& given) {
 void add_analyze_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<AnalyzeOptions>();
   CLI::App* cmd = app.add_subcommand("analyze", "Bin profiles (fields, stresses, Z) of a run: ours, LAMMPS or LIGGGHTS");
-  cmd->add_option("input", o->input, "a run directory or its snapshots.h5, or a LAMMPS/LIGGGHTS 'dump custom' text file")->required();
+  cmd->add_option("input", o->input, "a run directory or its snapshots.h5, or a LAMMPS/LIGGGHTS 'dump custom' text file");
   cmd->add_option("--format", o->format, "ours | lammps | liggghts (default: ours for .h5, else lammps)")
       ->check(CLI::IsMember({"ours", "lammps", "liggghts"}));
   cmd->add_option("--axis", o->axis, "x | y | z (slabs) or r (cylindrical shells about z)");
-  cmd->add_option("--bins", o->bins, "number of bins")->required();
-  cmd->add_option("--range", o->range, "LO HI of the binned coordinate, m")->expected(2)->required();
+  cmd->add_option("--bins", o->bins, "number of bins");
+  cmd->add_option("--range", o->range, "LO HI of the binned coordinate, m")->expected(2);
   cmd->add_option("--from", o->from, "time window start, s (LAMMPS: step × --dt)");
   cmd->add_option("--to", o->to, "time window end, s");
   cmd->add_option("--window", o->window,
                   "DT: space-time map, consecutive windows of DT s over [from, to] (default: the data's span); "
                   "one row per (window, bin), leading column t = window centre");
-  cmd->add_option("--out", o->out, "profiles CSV to write")->required();
+  cmd->add_option("--out", o->out, "profiles CSV to write");
   cmd->add_option("--contacts", o->contacts, "LAMMPS/LIGGGHTS local contact dump of the same steps (SPEC §3.2a)");
   cmd->add_option("--contact-columns", o->contact_columns,
                   "column map of the contact dump, e.g. id_i=1,id_j=2,fn=3,ft=6,dx=9 (the default)");
@@ -228,7 +235,11 @@ void add_analyze_command(CLI::App& app, Action& action) {
   cmd->add_option("--periodic", o->periodic, "periodic axes, e.g. x,z (default: from the dump or config.toml)");
   cmd->add_option("--center", o->center, "CX CY of the r axis (default 0 0)")->expected(2);
   cmd->add_flag("--quiet", o->quiet, "no summary line");
-  cmd->callback([o, &action] { action = [o] { return run_analyze(*o); }; });
+  add_analyze_derived_commands(*cmd, action);
+  // A subcommand's callback runs first and sets the action; the profiles then do not run.
+  cmd->callback([o, &action, cmd] {
+    if (cmd->get_subcommands().empty()) action = [o] { return run_analyze(*o); };
+  });
 }
 
 }  // namespace demix::app

@@ -16,5 +16,7 @@ void add_bench_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);
 void add_continuum_command(CLI::App& app, Action& action);
 void add_analyze_command(CLI::App& app, Action& action);
+/// `analyze clusters|index|erf|kinetic`: derived results (SPEC §3.3–3.4), registered on `analyze`.
+void add_analyze_derived_commands(CLI::App& analyze, Action& action);
 
 }  // namespace demix::app

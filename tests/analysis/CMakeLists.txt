@@ -29,3 +29,6 @@ demix_test(test_analysis_clusters SOURCES test_clusters.cpp LABELS unit LIBS dem
 demix_test(test_analysis_segregation_index SOURCES test_segregation_index.cpp LABELS unit LIBS demix_analysis)
 demix_test(test_analysis_shear_band SOURCES test_shear_band.cpp LABELS unit LIBS demix_analysis)
 demix_test(test_analysis_kinetic_theory SOURCES test_kinetic_theory.cpp LABELS unit LIBS demix_analysis)
+demix_test(test_analysis_cli_derived SOURCES test_cli_derived.cpp LABELS unit LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_analysis_cli_derived PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
+add_dependencies(test_analysis_cli_derived demix)

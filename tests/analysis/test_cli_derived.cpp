@@ -1,0 +1,311 @@
+// `demix analyze clusters|index|erf|kinetic` on small LAMMPS dumps written here: the CSV columns
+// and values, the fit JSON, and bad input (exit code 2 with the option, the value and what is
+// allowed, no output written).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / ("demix_test_analyze_derived_" + std::to_string(getpid()));
+
+/// Single-quoted for the shell (built by appending: GCC 12 warns falsely on "'" + s + "'").
+std::string q(const fs::path& p) {
+  std::string s(1, '\'');
+  s.append(p.string());
+  s.push_back('\'');
+  return s;
+}
+
+int run(const std::string& args, std::string& err) {
+  const fs::path log = kDir / "stderr.txt";
+  const int rc = std::system(("'" DEMIX_BIN "' analyze " + args + " 2> '" + log.string() + "'").c_str());
+  std::ifstream in(log);
+  std::stringstream s;
+  s << in.rdbuf();
+  err = s.str();
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/// A CSV as header names → columns.
+std::map<std::string, std::vector<double>> read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string c; std::getline(ls, c, ','); ++k)
+      cols[head.at(k)].push_back(c == "nan" ? std::nan("") : std::stod(c));
+  }
+  return cols;
+}
+
+struct Atom {
+  int id, type;
+  double r, x, y, z, vx, vy, vz;
+};
+
+void write_dump(const fs::path& p, const std::vector<std::pair<long, std::vector<Atom>>>& frames, double lo,
+                double hi) {
+  std::ofstream out(p);
+  out.precision(17);
+  for (const auto& [step, atoms] : frames) {
+    out << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << atoms.size() << "\nITEM: BOX BOUNDS pp pp ff\n";
+    for (int k = 0; k < 3; ++k) out << lo << ' ' << hi << '\n';
+    out << "ITEM: ATOMS id type radius x y z vx vy vz\n";
+    for (const Atom& a : atoms)
+      out << a.id << ' ' << a.type << ' ' << a.r << ' ' << a.x << ' ' << a.y << ' ' << a.z << ' ' << a.vx << ' ' << a.vy
+          << ' ' << a.vz << '\n';
+  }
+}
+
+class AnalyzeDerived : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    fs::remove_all(kDir);
+    fs::create_directories(kDir);
+  }
+  void TearDown() override { fs::remove_all(kDir); }
+};
+
+}  // namespace
+
+// Six particles; contacts 1-2, 2-3 (a chain of 3), 4-5, and 6 alone at step 0; everything joined
+// at step 10 (a chain of 6).
+TEST_F(AnalyzeDerived, Clusters) {
+  std::vector<Atom> atoms;
+  for (int i = 1; i <= 6; ++i) atoms.push_back({i, 1, 0.001, 0.002 * i, 0.5, 0.5, 0, 0, 0});
+  write_dump(kDir / "a.dump", {{0, atoms}, {10, atoms}}, 0, 1);
+  std::ofstream c(kDir / "c.dump");
+  const auto frame = [&](long step, const std::vector<std::pair<int, int>>& pairs) {
+    c << "ITEM: TIMESTEP\n"
+      << step << "\nITEM: NUMBER OF ENTRIES\n"
+      << pairs.size()
+      << "\nITEM: BOX BOUNDS pp pp ff\n0 1\n0 1\n0 1\n"
+         "ITEM: ENTRIES c_cid[1] c_cid[2] c_cf[1] c_cf[2] c_cf[3] c_cf[4] c_cf[5] c_cf[6] c_cf[7] c_cf[8] c_cf[9]\n";
+    for (const auto& [a, b] : pairs) c << a << ' ' << b << " 1 0 0 0 0 0 -0.002 0 0\n";
+  };
+  frame(0, {{1, 2}, {2, 3}, {4, 5}});
+  frame(10, {{1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}});
+  c.close();
+  std::string err;
+  const fs::path out = kDir / "clusters.csv", sizes = kDir / "sizes.csv";
+  ASSERT_EQ(run("clusters " + q(kDir / "a.dump") + " --contacts " + q(kDir / "c.dump") + " --dt 0.1 --out " + q(out) +
+                    " --sizes " + q(sizes),
+                err),
+            0)
+      << err;
+  auto t = read_csv(out);
+  ASSERT_EQ(t["time"].size(), 2u);
+  EXPECT_DOUBLE_EQ(t["time"][1], 1.0);
+  EXPECT_EQ(t["particles"], (std::vector<double>{6, 6}));
+  EXPECT_EQ(t["contacts"], (std::vector<double>{3, 5}));
+  EXPECT_EQ(t["clusters"], (std::vector<double>{3, 1}));
+  EXPECT_EQ(t["largest"], (std::vector<double>{3, 6}));
+  EXPECT_DOUBLE_EQ(t["largest_fraction"][0], 0.5);
+  EXPECT_NEAR(t["mean_size_weighted"][0], (9.0 + 4.0 + 1.0) / 6.0, 1e-9);  // CSV: 10 significant digits
+  auto s = read_csv(sizes);
+  EXPECT_EQ(s["size"], (std::vector<double>{1, 2, 3, 6}));
+  EXPECT_EQ(s["clusters"], (std::vector<double>{1, 1, 1, 1}));
+  EXPECT_DOUBLE_EQ(s["particle_fraction"][3], 0.5);
+  // Without contact data: exit code 2, saying what to give.
+  EXPECT_EQ(run("clusters " + q(kDir / "a.dump") + " --out " + q(kDir / "x.csv"), err), 2);
+  EXPECT_NE(err.find("--contacts"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(kDir / "x.csv"));
+}
+
+// Two species along y; species 1 drifts from mixed to fully at y < 0.5 as 1 − e^{−t/τ}: σ̄ rises
+// to its final value, and the one-stage fit finds τ.
+TEST_F(AnalyzeDerived, IndexAndFit) {
+  std::vector<std::pair<long, std::vector<Atom>>> frames;
+  const double tau = 3.0;
+  for (int f = 0; f <= 30; ++f) {
+    const double t = 0.5 * f, a = 1.0 - std::exp(-t / tau);
+    std::vector<Atom> atoms;
+    int id = 1;
+    // Ten columns in y; in each, 10 small spheres of either type; the fraction of type 1 in the
+    // lower half y < 0.5 is (1 + a)/2, in the upper half (1 − a)/2 (a whole number of particles,
+    // rounded).
+    for (int j = 0; j < 10; ++j) {
+      const double frac = j < 5 ? 0.5 * (1 + a) : 0.5 * (1 - a);
+      const int n1 = static_cast<int>(std::lround(frac * 20));
+      for (int k = 0; k < 20; ++k)
+        atoms.push_back({id++, k < n1 ? 1 : 2, 0.004, 0.05 * k + 0.025, 0.1 * j + 0.05, 0.5, 0, 0, 0});
+    }
+    frames.push_back({f * 5, atoms});
+  }
+  write_dump(kDir / "a.dump", frames, 0, 1);
+  std::string err;
+  const fs::path out = kDir / "index.csv", json = kDir / "fit.json";
+  ASSERT_EQ(run("index " + q(kDir / "a.dump") +
+                    " --dt 0.1 --type-names 1=small,2=large --axis y --bins 10 --range 0 1 "
+                    "--species small --fit one --json " +
+                    q(json) + " --out " + q(out),
+                err),
+            0)
+      << err;
+  auto t = read_csv(out);
+  ASSERT_EQ(t["sigma"].size(), 31u);
+  EXPECT_NEAR(t["sigma"][0], 0.0, 1e-12);  // mixed: φ = 1/2 everywhere
+  // Fully segregated: φ = 1 in five bins, 0 in five: σ̄ = sqrt(10 · 0.25 / 9).
+  EXPECT_NEAR(t["sigma"].back(), std::sqrt(2.5 / 9.0), 0.02);
+  EXPECT_EQ(t["bins_used"][3], 10);
+  ASSERT_EQ(t["sigma_fit"].size(), 31u);
+  std::ifstream jin(json);
+  const nlohmann::json j = nlohmann::json::parse(jin);
+  EXPECT_EQ(j["model"], "one_stage");
+  const double fitted_tau = j["parameters"]["tau"]["value"], tau_err = j["parameters"]["tau"]["error"];
+  std::printf("CLI index fit: tau = %.3f +- %.3f s (3, particle counts rounded)\n", fitted_tau, tau_err);
+  EXPECT_NEAR(fitted_tau, tau, 0.3);
+  EXPECT_NEAR(j["parameters"]["sigma_F"]["value"].get<double>(), std::sqrt(2.5 / 9.0), 0.02);
+  EXPECT_EQ(j["covariance"].size(), 3u);
+  // Bad input: an unknown species and an unknown fit form exit with 2 and say what is allowed.
+  EXPECT_EQ(run("index " + q(kDir / "a.dump") +
+                    " --type-names 1=small,2=large --bins 10 --range 0 1 --species big "
+                    "--out " +
+                    q(kDir / "x.csv"),
+                err),
+            2);
+  EXPECT_NE(err.find("--species 'big'"), std::string::npos) << err;
+  EXPECT_NE(err.find("allowed: small, large"), std::string::npos) << err;
+  EXPECT_EQ(
+      run("index " + q(kDir / "a.dump") + " --bins 10 --range 0 1 --species 1 --fit three --out " + q(kDir / "x.csv"),
+          err),
+      2);
+  EXPECT_NE(err.find("--fit 'three': allowed: one, two"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(kDir / "x.csv"));
+}
+
+// Particles in a ring 0.06 < r < 0.14 rotating with the erf law of centre 0.10 (lower slice) and
+// 0.11 (upper slice): the fitted R_c of each slice, and the prediction column.
+TEST_F(AnalyzeDerived, ErfFit) {
+  const double Om = 0.5, W = 0.008;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> ur(0.06, 0.14), uth(0, 2 * std::numbers::pi), uz(0.0, 0.02);
+  std::vector<Atom> atoms;
+  for (int i = 1; i <= 6000; ++i) {
+    const double r = ur(rng), th = uth(rng), z = uz(rng), rc = z < 0.01 ? 0.10 : 0.11;
+    const double w = Om * (0.5 - 0.5 * std::erf((r - rc) / W));
+    atoms.push_back({i, 1, 0.0005, 0.2 + r * std::cos(th), 0.2 + r * std::sin(th), z, -w * r * std::sin(th),
+                     w * r * std::cos(th), 0});
+  }
+  write_dump(kDir / "a.dump", {{0, atoms}}, 0, 0.4);
+  std::string err;
+  const fs::path out = kDir / "erf.csv", grid = kDir / "grid.csv";
+  ASSERT_EQ(run("erf " + q(kDir / "a.dump") +
+                    " --center 0.2 0.2 --r-bins 32 --r-range 0.06 0.14 --z-bins 2 "
+                    "--z-range 0 0.02 --omega 0.5 --fill-height 0.02 --split 0.121 --grid " +
+                    q(grid) + " --out " + q(out),
+                err),
+            0)
+      << err;
+  auto t = read_csv(out);
+  ASSERT_EQ(t["R_c"].size(), 2u);
+  std::printf("CLI erf: R_c = %.5f +- %.5f (0.10), %.5f +- %.5f (0.11); W = %.5f, %.5f (0.008)\n", t["R_c"][0],
+              t["R_c_err"][0], t["R_c"][1], t["R_c_err"][1], t["W"][0], t["W"][1]);
+  EXPECT_NEAR(t["R_c"][0], 0.10, 0.001);
+  EXPECT_NEAR(t["R_c"][1], 0.11, 0.001);
+  EXPECT_NEAR(t["W"][0], W, 0.001);
+  EXPECT_GT(t["R_c_err"][0], 0.0);
+  EXPECT_EQ(t["points"][0], 32);
+  EXPECT_LT(t["R_c_pred"][0], 0.121);  // [2.2] at z = 5 mm of a 20 mm fill
+  EXPECT_GT(t["R_c_pred"][0], t["R_c_pred"][1]);
+  auto g = read_csv(grid);
+  EXPECT_EQ(g["omega"].size(), 64u);
+  EXPECT_NEAR(g["omega_ratio"][0], 1.0, 0.01);  // r ≈ 0.06: rotating with the inner part
+  // Bad input: no Ω.
+  EXPECT_EQ(run("erf " + q(kDir / "a.dump") + " --r-bins 4 --r-range 0.06 0.14 --z-bins 1 --z-range 0 0.02 --out " +
+                    q(kDir / "x.csv"),
+                err),
+            2);
+  EXPECT_NE(err.find("--omega"), std::string::npos) << err;
+  EXPECT_EQ(run("erf " + q(kDir / "a.dump") +
+                    " --omega 1 --r-bins 4 --r-range 0.14 0.06 --z-bins 1 --z-range 0 0.02 "
+                    "--out " +
+                    q(kDir / "x.csv"),
+                err),
+            2);
+  EXPECT_NE(err.find("--r-range 0.14 0.06: needs 0 <= LO < HI"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(kDir / "x.csv"));
+}
+
+// Two species in a box, both at rest on average with a velocity spread that differs by species
+// and grows with y: the prediction columns are there and defined, the temperatures are the known
+// ones, and the measured relative velocity is 0.
+TEST_F(AnalyzeDerived, Kinetic) {
+  std::vector<std::pair<long, std::vector<Atom>>> frames;
+  for (int f = 0; f < 3; ++f) {
+    std::vector<Atom> atoms;
+    int id = 1;
+    // A cubic lattice of spacing 0.1 (10 × 10 × 10): type 1 (r = 0.02) and type 2 (r = 0.03)
+    // alternate; velocities ±s(y) in x so that every bin's mean is 0 exactly.
+    for (int i = 0; i < 10; ++i)
+      for (int j = 0; j < 10; ++j)
+        for (int k = 0; k < 10; ++k) {
+          const int type = (i + j + k) % 2 ? 2 : 1;
+          const double y = 0.1 * j + 0.05, s = (type == 1 ? 0.2 : 0.1) * (1 + y), sign = (i + f) % 2 ? 1.0 : -1.0;
+          atoms.push_back({id++, type, type == 1 ? 0.02 : 0.03, 0.1 * i + 0.05, y, 0.1 * k + 0.05, sign * s, 0, 0});
+        }
+    frames.push_back({f, atoms});
+  }
+  write_dump(kDir / "a.dump", frames, 0, 1);
+  std::string err;
+  const fs::path out = kDir / "kt.csv";
+  ASSERT_EQ(run("kinetic " + q(kDir / "a.dump") +
+                    " --type-names 1=small,2=large --axis y --bins 10 --range 0 1 --out " + q(out),
+                err),
+            0)
+      << err;
+  EXPECT_NE(err.find("small 'small' (r = 0.02 m)"), std::string::npos) << err;
+  auto t = read_csv(out);
+  ASSERT_EQ(t["v_rel_pred"].size(), 10u);
+  for (std::size_t k = 0; k < 10; ++k) {
+    EXPECT_NEAR(t["v_rel_meas"][k], 0.0, 1e-12);
+    EXPECT_TRUE(std::isfinite(t["v_rel_pred"][k])) << k;
+    // T = u'u'/3 with u' = ±s: T_s = (0.2 (1 + y))²/3.
+    EXPECT_NEAR(t["T_s"][k], std::pow(0.2 * (1 + t["bin_center"][k]), 2) / 3.0, 1e-9);
+  }
+  EXPECT_GT(t["P_s"][5], 0.0);
+  EXPECT_GT(t["g_ll"][5], t["g_ss"][5]);  // larger spheres: larger contact value
+  // Bad input: an unknown pressure form.
+  EXPECT_EQ(
+      run("kinetic " + q(kDir / "a.dump") + " --bins 10 --range 0 1 --pressure species --out " + q(kDir / "x.csv"),
+          err),
+      2);
+  EXPECT_NE(err.find("--pressure 'species': allowed: mixture, literal"), std::string::npos) << err;
+  EXPECT_EQ(run("kinetic " + q(kDir / "a.dump") + " --axis r --bins 10 --range 0 1 --out " + q(kDir / "x.csv"), err),
+            2);
+  EXPECT_NE(err.find("--axis 'r': allowed: x, y, z"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(kDir / "x.csv"));
+}
+
+// The profiles command still needs its options when no subcommand is given.
+TEST_F(AnalyzeDerived, ProfilesWithoutSubcommandStillCheckTheirOptions) {
+  write_dump(kDir / "a.dump", {{0, {{1, 1, 0.001, 0.5, 0.5, 0.5, 0, 0, 0}}}}, 0, 1);
+  std::string err;
+  EXPECT_EQ(run(q(kDir / "a.dump") + " --bins 2 --range 0 1", err), 2);
+  EXPECT_NE(err.find("--out FILE is required"), std::string::npos) << err;
+  EXPECT_EQ(run(q(kDir / "a.dump") + " --range 0 1 --out " + q(kDir / "p.csv"), err), 2);
+  EXPECT_NE(err.find("--bins 0: must be >= 1"), std::string::npos) << err;
+  EXPECT_EQ(run("--bins 2 --range 0 1 --out " + q(kDir / "p.csv"), err), 2);
+  EXPECT_NE(err.find("INPUT is required"), std::string::npos) << err;
+  EXPECT_EQ(run(q(kDir / "a.dump") + " --bins 2 --range 0 1 --out " + q(kDir / "p.csv"), err), 0) << err;
+  EXPECT_TRUE(fs::exists(kDir / "p.csv"));
+}
