@@ -14,3 +14,7 @@ demix_test(test_lammps_dump SOURCES test_lammps_dump.cpp LABELS unit LIBS demix_
 # Test 3 of the scenarios issue: stop + resume equals one run, bit for bit, for every scenario.
 demix_test(test_restart_runs SOURCES test_restart_runs.cpp LABELS validation LIBS demix_io demix_analysis)
 target_compile_definitions(test_restart_runs PRIVATE DEMIX_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# Test 4: SIGKILL at random moments, SIGTERM; drives the binary.
+demix_test(test_kill_resume SOURCES test_kill_resume.cpp LABELS validation LIBS demix_io demix_analysis)
+target_compile_definitions(test_kill_resume PRIVATE DEMIX_BINARY="$<TARGET_FILE:demix>")
+add_dependencies(test_kill_resume demix)
