@@ -1,7 +1,9 @@
 // `demix bench chute`: the reference workload of shared/bench/WORKLOAD.md, timed.
 #include <chrono>
 #include <filesystem>
+#include <cmath>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -35,66 +37,103 @@ double mean_fall_velocity(const Simulation& sim) {
   return n ? v / static_cast<double>(n) : 0.0;
 }
 
+constexpr long kBoxParticles = 8080;  // the thesis box (40 mm deep)
+
 int run_bench(const BenchOptions& o) {
   if (o.particles < 100) throw InputError("--particles must be at least 100");
   if (o.steps < 1) throw InputError("--steps must be at least 1");
   if (o.threads < 1) throw InputError("--threads must be at least 1");
-  Simulation sim;
+  // From twice the thesis box on, the warmed-up thesis box is tiled along x (a replicated chute):
+  // every copy starts from the flowed state, and no warm-up of the large system is needed.
+  const int copies = o.particles >= 2 * kBoxParticles
+                         ? static_cast<int>(std::lround(static_cast<double>(o.particles) / kBoxParticles))
+                         : 1;
+  const long per_box = copies > 1 ? kBoxParticles : o.particles;
+  Simulation box;
   const bool cached = !o.state.empty() && std::filesystem::exists(o.state);
-  ReferenceChute ref = build_reference_chute(sim, o.particles, o.seed, !cached);
+  ReferenceChute ref = build_reference_chute(box, per_box, o.seed, !cached);
   double warm_seconds = 0.0, start_time = 0.0;
   long warm_steps = 0;
   if (cached) {
     // A state saved by an earlier run of the same workload: flowed already.
-    start_time = load_particle_state(sim.particles, o.state);
-    ref.info.rough = ref.info.flowing = 0;
-    for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
-      ++(sim.particles.is_free(i) ? ref.info.flowing : ref.info.rough);
-    }
+    start_time = load_particle_state(box.particles, o.state);
   }
-  sim.threads = o.threads;
-  sim.skin = o.skin;
-  sim.warn = [](const std::string&) {};  // dt = 1e-5 s is the workload's definition
-  sim.setup();
+  box.threads = o.threads;
+  box.skin = o.skin;
+  box.warn = [](const std::string&) {};  // dt = 1e-5 s is the workload's definition
   if (!cached) {
+    box.setup();
     const auto w0 = std::chrono::steady_clock::now();
-    warm_steps = std::lround(o.warmup_time / sim.dt);
-    sim.run(warm_steps);
+    warm_steps = std::lround(o.warmup_time / box.dt);
+    box.run(warm_steps);
     warm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    start_time = sim.time();
-    if (!o.state.empty()) save_particle_state(sim.particles, start_time, o.state);
+    start_time = box.time();
+    if (!o.state.empty()) save_particle_state(box.particles, start_time, o.state);
   }
-  if (!o.lammps_dir.empty()) write_lammps_workload(sim, ref.info.rough_species, o.lammps_dir, o.steps, o.skin);
+  std::unique_ptr<Simulation> tiled;
+  Simulation* sim = &box;
+  if (copies > 1) {
+    tiled = std::make_unique<Simulation>();
+    build_reference_chute(*tiled, per_box * copies, o.seed, false);
+    const Particles& b = box.particles;
+    tiled->particles.reserve(b.n_owned * static_cast<std::size_t>(copies));
+    for (std::size_t i = 0; i < b.n_owned; ++i) {
+      tiled->particles.add(b.id[i], b.species[i], b.radius[i], b.mass[i], b.pos[i], b.vel[i], b.omega[i], b.motion[i]);
+    }
+    replicate_along_x(tiled->particles, box.domain.length(0), copies);
+    tiled->threads = o.threads;
+    tiled->skin = o.skin;
+    tiled->warn = box.warn;
+    tiled->setup();
+    box = Simulation{};  // the box's memory is not the tiled system's
+    sim = tiled.get();
+  } else if (cached) {
+    box.setup();
+  }
+  ref.info.rough = ref.info.flowing = 0;
+  for (std::size_t i = 0; i < sim->particles.n_owned; ++i) {
+    ++(sim->particles.is_free(i) ? ref.info.flowing : ref.info.rough);
+  }
+  if (!o.lammps_dir.empty()) write_lammps_workload(*sim, ref.info.rough_species, o.lammps_dir, o.steps, o.skin);
 
-  const std::int64_t rebuilds0 = sim.rebuild_count();
+  const std::int64_t rebuilds0 = sim->rebuild_count();
   const auto t0 = std::chrono::steady_clock::now();
-  sim.run(o.steps);
+  sim->run(o.steps);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double flowing = static_cast<double>(ref.info.flowing);
   const double rate = flowing * static_cast<double>(o.steps) / seconds;
+  const double all = static_cast<double>(sim->particles.n_owned);
+  const long rss = peak_rss_bytes();
+  const std::size_t engine = sim->memory_bytes();
   const nlohmann::json out = {
       {"particles", ref.info.flowing},
       {"fixed_particles", ref.info.rough},
+      {"copies", copies},
       {"steps", o.steps},
       {"threads", o.threads},
       {"seconds", seconds},
       {"particle_steps_per_second", rate},
-      {"peak_rss_bytes", peak_rss_bytes()},
-      {"rebuilds", sim.rebuild_count() - rebuilds0},
-      {"mean_fall_velocity", mean_fall_velocity(sim)},
+      {"ns_per_particle_step", 1e9 / rate},
+      {"peak_rss_bytes", rss},
+      {"peak_rss_bytes_per_particle", static_cast<double>(rss) / all},
+      {"engine_bytes", engine},
+      {"engine_bytes_per_particle", static_cast<double>(engine) / all},
+      {"rebuilds", sim->rebuild_count() - rebuilds0},
+      {"mean_fall_velocity", mean_fall_velocity(*sim)},
       {"solids_fraction", ref.info.solids_fraction},
-      {"warmup_simulated_seconds", static_cast<double>(warm_steps) * sim.dt},
+      {"warmup_simulated_seconds", static_cast<double>(warm_steps) * box.dt},
       {"flowed_time_at_start", start_time},
       {"warmup_wall_seconds", warm_seconds},
-      {"skin", sim.interaction_skin()},
+      {"skin", sim->interaction_skin()},
       {"projected_thesis_chute_hours", 8080.0 * 1e8 / rate / 3600.0}};
   if (o.json) {
     std::cout << out.dump(2) << '\n';
   } else {
     std::cout << "chute workload: " << ref.info.flowing << " flowing (+" << ref.info.rough << " fixed), "
-              << o.threads << " thread(s): " << rate << " particle-steps/s, " << sim.rebuild_count() - rebuilds0
-              << " rebuilds in " << o.steps << " steps, mean fall velocity " << mean_fall_velocity(sim)
-              << " m/s\n";
+              << o.threads << " thread(s): " << rate << " particle-steps/s, " << sim->rebuild_count() - rebuilds0
+              << " rebuilds in " << o.steps << " steps, mean fall velocity " << mean_fall_velocity(*sim)
+              << " m/s; projected thesis chute (8080 particles, 1000 s): " << 8080.0 * 1e8 / rate / 3600.0
+              << " h\n";
   }
   return 0;
 }
@@ -106,7 +145,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
   bench->require_subcommand(1);
   CLI::App* cmd = bench->add_subcommand("chute", "The reference chute workload (shared/bench/WORKLOAD.md)");
-  cmd->add_option("--particles", o->particles, "Flowing particles (8080 = the thesis box; more replicate along x)");
+  cmd->add_option("--particles", o->particles, "Flowing particles (8080 = the thesis box; from 16160 on the warmed-up box is tiled along x)");
   cmd->add_option("--steps", o->steps, "Timed steps");
   cmd->add_option("--threads", o->threads, "OpenMP threads");
   cmd->add_option("--warmup-time", o->warmup_time, "Simulated seconds of flow before timing (default 0.4)");
@@ -114,7 +153,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   cmd->add_option("--seed", o->seed, "Random seed of the placement");
   cmd->add_option("--write-lammps", o->lammps_dir, "Also write the warmed-up state and a LAMMPS input here");
   cmd->add_option("--state", o->state,
-                  "Cache of the warmed-up state: loaded if the file exists (no warm-up), else written");
+                  "Cache of the warmed-up state (of the thesis box when tiling): loaded if the file exists (no warm-up), else written");
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->callback([o, &action] { action = [o] { return run_bench(*o); }; });
 }

@@ -71,28 +71,34 @@ void Particles::reserve(std::size_t n) {
 
 namespace {
 template <class T>
-void apply_order(std::vector<T>& a, const std::vector<std::size_t>& order, std::vector<T>& tmp) {
+void apply_order(std::vector<T>& a, const std::vector<std::size_t>& order, std::vector<T>& tmp, int threads) {
   if (tmp.capacity() < a.capacity()) tmp.reserve(a.capacity());  // both halves keep room for ghosts
   tmp.resize(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
+  T* out = tmp.data();
+  const T* in = a.data();
+  const std::size_t* o = order.data();
+  const std::size_t n = order.size();
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (std::size_t k = 0; k < n; ++k) out[k] = in[o[k]];
   a.swap(tmp);
 }
 }  // namespace
 
-void Particles::permute(const std::vector<std::size_t>& order) {
+void Particles::permute(const std::vector<std::size_t>& order, int threads) {
+  threads = threads > 1 ? threads : 1;
   assert(size() == n_owned && order.size() == n_owned);
-  apply_order(id, order, scratch.i64);
-  apply_order(species, order, scratch.i32);
-  apply_order(motion, order, scratch.i32);
-  apply_order(radius, order, scratch.f64);
-  apply_order(mass, order, scratch.f64);
-  apply_order(inv_mass, order, scratch.f64);
-  apply_order(inv_inertia, order, scratch.f64);
-  apply_order(pos, order, scratch.v3);
-  apply_order(vel, order, scratch.v3);
-  apply_order(omega, order, scratch.v3);
-  apply_order(force, order, scratch.v3);
-  apply_order(torque, order, scratch.v3);
+  apply_order(id, order, scratch.i64, threads);
+  apply_order(species, order, scratch.i32, threads);
+  apply_order(motion, order, scratch.i32, threads);
+  apply_order(radius, order, scratch.f64, threads);
+  apply_order(mass, order, scratch.f64, threads);
+  apply_order(inv_mass, order, scratch.f64, threads);
+  apply_order(inv_inertia, order, scratch.f64, threads);
+  apply_order(pos, order, scratch.v3, threads);
+  apply_order(vel, order, scratch.v3, threads);
+  apply_order(omega, order, scratch.v3, threads);
+  apply_order(force, order, scratch.v3, threads);
+  apply_order(torque, order, scratch.v3, threads);
 }
 
 }  // namespace demix

@@ -57,7 +57,8 @@ struct Particles {
   void reserve(std::size_t n);
 
   /// Reorders the owned particles: new index k holds old particle order[k]. Ghosts must be dropped.
-  void permute(const std::vector<std::size_t>& order);
+  /// The copies run on `threads` OpenMP threads.
+  void permute(const std::vector<std::size_t>& order, int threads = 1);
 };
 
 }  // namespace demix

@@ -165,7 +165,7 @@ void Simulation::resume(const EngineState& s) {
   const std::vector<Vec3> now(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
   std::copy(s.x_at_build.begin(), s.x_at_build.end(), P.pos.begin());
   make_ghosts(P, domain, cutoff_, ghosts_);
-  build_neighbor_list(P, skin_, list_);
+  build_neighbor_list(P, skin_, list_, threads_);
   std::copy(now.begin(), now.end(), P.pos.begin());
   refresh_ghosts(P, ghosts_);
   x_at_build_ = s.x_at_build;
@@ -452,7 +452,7 @@ void Simulation::step_velocity_verlet() {
   if (needs_rebuild()) {
     rebuild();
   } else {
-    refresh_ghosts(P, ghosts_);
+    refresh_ghost_copies();
   }
   force_time_ = time_;
   compute_forces(VerletSprings{spring_.data(), dt}, VerletSprings{wall_spring_.data(), dt});
@@ -500,7 +500,7 @@ void Simulation::step_rk4() {
       }
       move_prescribed(t0, h, &x0_);
       move_walls(t0, h);
-      refresh_ghosts(P, ghosts_);
+      refresh_ghost_copies();
       pair_stage_.slope.swap(pair_stage_.rate);
       wall_stage_.slope.swap(wall_stage_.rate);
     }
@@ -537,7 +537,7 @@ void Simulation::step_rk4() {
   if (needs_rebuild()) {
     rebuild();
   } else {
-    refresh_ghosts(P, ghosts_);
+    refresh_ghost_copies();
   }
 }
 
@@ -545,23 +545,48 @@ void Simulation::step_rk4() {
 // Neighbour list and contact-history maintenance
 
 bool Simulation::needs_rebuild() const {
-  const Particles& P = particles;
+  // A reduction over all particles (no early exit: the loop vectorises and splits over threads).
   const double limit2 = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < P.n_owned; ++i) {
-    if (norm2(P.pos[i] - x_at_build_[i]) > limit2) return true;
+  const Vec3* x = particles.pos.data();
+  const Vec3* x0 = x_at_build_.data();
+  const std::size_t n = particles.n_owned;
+  int moved = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved) if (threads_ > 1)
+  for (std::size_t i = 0; i < n; ++i) moved |= static_cast<int>(norm2(x[i] - x0[i]) > limit2);
+  return moved != 0;
+}
+
+void Simulation::refresh_ghost_copies() {
+  // refresh_ghosts, split over the engine's threads (each ghost is written once).
+  Particles& P = particles;
+  const std::size_t n0 = P.n_owned, ng = ghosts_.size();
+  const GhostLink* links = ghosts_.data();
+  Vec3* pos = P.pos.data();
+  Vec3* vel = P.vel.data();
+  Vec3* omg = P.omega.data();
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+  for (std::size_t g = 0; g < ng; ++g) {
+    const GhostLink& l = links[g];
+    pos[n0 + g] = l.transform.point(pos[l.owner]);
+    vel[n0 + g] = l.transform.vector(vel[l.owner]);
+    omg[n0 + g] = l.transform.vector(omg[l.owner]);
   }
-  return false;
 }
 
 void Simulation::rebuild() {
+  // Every pass is split over the engine's threads, and each gives the same result for every
+  // thread count (no reductions in floating point): lists and springs do not depend on threads.
   Particles& P = particles;
   const std::size_t n = P.n_owned;
   const std::size_t nw = walls.size();
+  const int T = threads_;
   const bool have_list = list_.first.size() == n + 1;
+  constexpr std::uint32_t kNoSpring = 0xFFFFFFFFu;
 
   // 1. Wrap owned particles into the primary cell. A rotated particle (sector) carries its own
   //    springs along: they are stored in its frame.
   if (domain.has_periodicity()) {
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
     for (std::size_t i = 0; i < n; ++i) {
       const ImageTransform t = domain.wrap(P.pos[i]);
       if (t.c == 1.0 && t.s == 0.0 && t.shift == Vec3{}) continue;
@@ -577,62 +602,105 @@ void Simulation::rebuild() {
     }
   }
 
-  // 2. Remember the active springs by the pair's global ids (directed: from i's view).
-  old_springs_.clear();
-  if (old_springs_.capacity() < spring_.size()) old_springs_.reserve(spring_.size() + spring_.size() / 4 + 16);
+  // 2. Keep the previous list for the spring hand-over: its offsets, the global id of each
+  //    entry's partner (kNoSpring where the spring is not loaded) and its springs.
   if (have_list) {
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
-        if (spring_[k] == Vec3{}) continue;
-        old_springs_.emplace_back(pair_key(P.id[i], P.id[list_.other[k]]), spring_[k]);
-      }
+    const std::size_t m = list_.size();
+    old_partner_.resize(m);
+    reserve_with_headroom(old_first_, n + 1);
+    old_first_.assign(list_.first.begin(), list_.first.end());
+    const std::uint32_t* other = list_.other.data();
+    const std::int64_t* id = P.id.data();
+    const Vec3* spr = spring_.data();
+    std::uint32_t* partner = old_partner_.data();
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+    for (std::size_t k = 0; k < m; ++k) {
+      partner[k] = spr[k] == Vec3{} ? kNoSpring : static_cast<std::uint32_t>(id[other[k]]);
     }
-    std::sort(old_springs_.begin(), old_springs_.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+    old_spring_.swap(spring_);
   }
 
   // 3. Reorder in space (locality of the force loop), then ghosts and the new list.
   P.drop_ghosts();
-  if (sort_every > 0 && rebuilds_ % sort_every == 0) {
-    spatial_order(P, cutoff_, order_, sort_cell_, sort_start_);
-    P.permute(order_);
+  const bool reorder = sort_every > 0 && rebuilds_ % sort_every == 0;
+  if (reorder) {
+    spatial_order(P, cutoff_, order_, list_.scratch, T);
+    P.permute(order_, T);
     if (nw > 0) {
       scratch_springs_.resize(n * nw);
+      Vec3* dst = scratch_springs_.data();
+      const Vec3* src = wall_spring_.data();
+      const std::size_t* order = order_.data();
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
       for (std::size_t k = 0; k < n; ++k) {
-        for (std::size_t w = 0; w < nw; ++w) scratch_springs_[k * nw + w] = wall_spring_[order_[k] * nw + w];
+        for (std::size_t w = 0; w < nw; ++w) dst[k * nw + w] = src[order[k] * nw + w];
       }
       wall_spring_.swap(scratch_springs_);
     }
   }
+  if (have_list) {
+    reserve_with_headroom(old_index_, n);
+    old_index_.resize(n);
+    std::uint32_t* oi = old_index_.data();
+    const std::size_t* order = order_.data();
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+    for (std::size_t k = 0; k < n; ++k) oi[k] = static_cast<std::uint32_t>(reorder ? order[k] : k);
+  }
   make_ghosts(P, domain, cutoff_, ghosts_);
-  build_neighbor_list(P, skin_, list_);
+  build_neighbor_list(P, skin_, list_, T);
 
-  // 4. Springs of pairs that persist: same direction, or the reverse pair negated.
-  if (spring_.capacity() < list_.size()) spring_.reserve(list_.other.capacity());
-  spring_.assign(list_.size(), {});
-  if (!old_springs_.empty()) {
-    auto find = [&](std::uint64_t key) -> const Vec3* {
-      auto it = std::lower_bound(old_springs_.begin(), old_springs_.end(), key,
-                                 [](const auto& e, std::uint64_t k) { return e.first < k; });
-      return it != old_springs_.end() && it->first == key ? &it->second : nullptr;
+  // 4. Springs of pairs that persist: the previous entry (id_i, id_j) of i, or the reverse entry
+  //    (id_j, id_i) of j's owner negated. A pair that does not overlap now would have its spring
+  //    reset by this step's force evaluation anyway: only overlapping pairs need their history.
+  // The buffers that alternate with the list grow with it at once (no allocation one rebuild later).
+  const std::size_t cap = list_.other.capacity();
+  if (spring_.capacity() < cap) spring_.reserve(cap);
+  if (old_spring_.capacity() < cap) old_spring_.reserve(cap);
+  if (old_partner_.capacity() < cap) old_partner_.reserve(cap);
+  spring_.resize(list_.size());
+  {
+    const std::uint32_t* first = list_.first.data();
+    const std::uint32_t* other = list_.other.data();
+    const std::uint32_t* ofirst = old_first_.data();
+    const std::uint32_t* partner = old_partner_.data();
+    const Vec3* ospring = old_spring_.data();
+    const std::uint32_t* oi = old_index_.data();
+    const GhostLink* links = ghosts_.data();
+    const Vec3* pos = P.pos.data();
+    const double* rad = P.radius.data();
+    const std::int64_t* id = P.id.data();
+    Vec3* spr = spring_.data();
+    auto find = [&](std::uint32_t owner_old, std::uint32_t partner_id) -> const Vec3* {
+      for (std::uint32_t e = ofirst[owner_old]; e < ofirst[owner_old + 1]; ++e) {
+        if (partner[e] == partner_id) return &ospring[e];
+      }
+      return nullptr;
     };
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
-        const std::size_t j = list_.other[k];
-        // A pair that does not overlap now would have its spring reset by this step's force
-        // evaluation anyway: only overlapping pairs need their history.
-        const double rs = P.radius[i] + P.radius[j];
-        if (norm2(P.pos[j] - P.pos[i]) >= rs * rs) continue;
-        const std::int64_t a = P.id[i], b = P.id[j];
-        if (const Vec3* s = find(pair_key(a, b))) {
-          spring_[k] = *s;
-        } else if (const Vec3* r = find(pair_key(b, a))) {
-          spring_[k] = -*r;
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+        Vec3 s{};
+        const std::size_t j = other[k];
+        const double rs = rad[i] + rad[j];
+        if (have_list && norm2(pos[j] - pos[i]) < rs * rs) {
+          const auto a = static_cast<std::uint32_t>(id[i]), b = static_cast<std::uint32_t>(id[j]);
+          if (const Vec3* f = find(oi[i], b)) {
+            s = *f;
+          } else if (const Vec3* r = find(oi[j < n ? j : links[j - n].owner], a)) {
+            s = -*r;
+          }
         }
+        spr[k] = s;
       }
     }
   }
-  x_at_build_.assign(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
+  x_at_build_.resize(n);
+  {
+    Vec3* dst = x_at_build_.data();
+    const Vec3* src = P.pos.data();
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+    for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
+  }
   ++rebuilds_;
 }
 
@@ -756,6 +824,31 @@ Vec3 Simulation::spring_between(std::int64_t id_a, std::int64_t id_b) const {
     }
   }
   return {};
+}
+
+namespace {
+template <class T>
+std::size_t held(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t Simulation::memory_bytes() const {
+  const Particles& P = particles;
+  std::size_t b = held(P.id) + held(P.species) + held(P.motion) + held(P.radius) + held(P.mass) + held(P.inv_mass) +
+                  held(P.inv_inertia) + held(P.pos) + held(P.vel) + held(P.omega) + held(P.force) + held(P.torque) +
+                  held(P.scratch.i64) + held(P.scratch.i32) + held(P.scratch.f64) + held(P.scratch.v3);
+  const NeighborList::Scratch& L = list_.scratch;
+  b += held(list_.first) + held(list_.other) + held(L.cell_of) + held(L.cell_start) + held(L.sorted) + held(L.hist) +
+       held(L.block);
+  for (const auto& seg : L.segment) b += held(seg);
+  b += held(ghosts_) + held(spring_) + held(wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
+       held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_) + held(scratch_springs_);
+  for (const auto& f : thread_force_) b += held(f);
+  for (const auto& m : thread_torque_) b += held(m);
+  b += held(x0_) + held(v0_) + held(w0_) + held(sum_x_) + held(sum_v_) + held(sum_w_);
+  for (const StageArrays* s : {&pair_stage_, &wall_stage_}) b += held(s->slope) + held(s->rate) + held(s->sum);
+  return b;
 }
 
 long Simulation::local_index(std::int64_t id) const {

@@ -80,6 +80,9 @@ class Simulation {
   double interaction_skin() const { return skin_; }
   int thread_count() const { return threads_; }
   const NeighborList& neighbor_list() const { return list_; }
+  /// Bytes held by the particle arrays and the engine's working arrays (capacities, scratch
+  /// included): the engine's own memory, without code and libraries.
+  std::size_t memory_bytes() const;
 
   // ---- diagnostics (owned particles) ----
   double kinetic_energy() const;      ///< translational, free particles, J
@@ -108,6 +111,7 @@ class Simulation {
   void move_walls(double t, double h);
   bool needs_rebuild() const;
   void rebuild();
+  void refresh_ghost_copies();  ///< refresh_ghosts on the engine's threads
   void check_time_step();
   void prepare();
   PairParams params(std::size_t i, std::size_t j) const;
@@ -131,8 +135,11 @@ class Simulation {
   std::vector<int> wall_slot_;      ///< material slot of each wall
   std::vector<Vec3> x_at_build_;
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
-  std::vector<std::pair<std::uint64_t, Vec3>> old_springs_;
-  std::vector<std::size_t> order_, sort_cell_, sort_start_;
+  // Spring hand-over at a rebuild: the previous list (by partner id) and its springs, and the
+  // previous local index of each particle.
+  std::vector<std::uint32_t> old_first_, old_partner_, old_index_;
+  std::vector<Vec3> old_spring_;
+  std::vector<std::size_t> order_;
   std::vector<Vec3> scratch_springs_;
   // RK4 work arrays
   struct StageArrays {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 
 namespace demix {
 
@@ -12,6 +13,14 @@ double max_radius(const Particles& p) {
   double r = 0.0;
   for (double ri : p.radius) r = std::max(r, ri);
   return r;
+}
+
+std::array<int, 3> grid_axes(const double extent[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    if (extent[k] > 2.0 * extent[a] && extent[k] > 2.0 * extent[b]) return {std::min(a, b), std::max(a, b), k};
+  }
+  return {0, 1, 2};
 }
 
 namespace {
@@ -24,6 +33,86 @@ inline bool listed(const Particles& p, std::size_t i, std::size_t j, double skin
   const Vec3 d = p.pos[j] - p.pos[i];
   const double reach = p.radius[i] + p.radius[j] + skin;
   return norm2(d) < reach * reach;
+}
+
+/// First index of thread t's static range of [0, n) over T threads.
+inline std::size_t chunk(std::size_t n, int t, int T) {
+  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+}
+
+/// Stable counting sort of the indices [0, n) by key[i] < n_keys: start[c] (n_keys + 1 entries) is
+/// the first slot of key c, out[slot] the index. With T > 1 threads each thread counts its static
+/// range into its own histogram; slots are handed out cell by cell, thread by thread, which is
+/// exactly the serial order.
+/// The histograms are reserved once for the grid's bound of `max_keys` cells per thread, so that
+/// the grid's changes from rebuild to rebuild never allocate.
+template <class Idx, class Out>
+void counting_sort(const Idx* key, std::size_t n, std::size_t n_keys, std::size_t max_keys, Idx* start, Out* out,
+                   std::vector<Idx>& hist, std::vector<Idx>& block, int T) {
+  const std::size_t slots = static_cast<std::size_t>(std::max(1, T)) * n_keys;
+  reserve_with_headroom(hist, static_cast<std::size_t>(std::max(1, T)) * std::max(n_keys, max_keys));
+  if (T <= 1) {
+    std::fill(start, start + n_keys + 1, Idx{0});
+    for (std::size_t i = 0; i < n; ++i) ++start[key[i] + 1];
+    for (std::size_t c = 0; c < n_keys; ++c) start[c + 1] += start[c];
+    hist.assign(start, start + n_keys);
+    for (std::size_t i = 0; i < n; ++i) out[hist[key[i]]++] = static_cast<Out>(i);
+    return;
+  }
+  hist.resize(slots);
+  reserve_with_headroom(block, static_cast<std::size_t>(T) + 1);
+  block.resize(static_cast<std::size_t>(T) + 1);
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::size_t b = chunk(n, t, nt), e = chunk(n, t + 1, nt);
+    Idx* h = hist.data() + static_cast<std::size_t>(t) * n_keys;
+    std::fill(h, h + n_keys, Idx{0});
+    for (std::size_t i = b; i < e; ++i) ++h[key[i]];
+#pragma omp barrier
+    const std::size_t cb = chunk(n_keys, t, nt), ce = chunk(n_keys, t + 1, nt);
+    Idx sum = 0;
+    for (std::size_t c = cb; c < ce; ++c) {
+      for (int u = 0; u < nt; ++u) sum += hist[static_cast<std::size_t>(u) * n_keys + c];
+    }
+    block[static_cast<std::size_t>(t) + 1] = sum;
+#pragma omp barrier
+#pragma omp single
+    {
+      block[0] = 0;
+      for (int u = 1; u <= nt; ++u) block[static_cast<std::size_t>(u)] += block[static_cast<std::size_t>(u) - 1];
+    }
+    Idx run = block[static_cast<std::size_t>(t)];
+    for (std::size_t c = cb; c < ce; ++c) {
+      start[c] = run;
+      for (int u = 0; u < nt; ++u) {
+        Idx& slot = hist[static_cast<std::size_t>(u) * n_keys + c];
+        const Idx count = slot;
+        slot = run;
+        run += count;
+      }
+    }
+    if (t == nt - 1) start[n_keys] = run;
+#pragma omp barrier
+    for (std::size_t i = b; i < e; ++i) out[h[key[i]]++] = static_cast<Out>(i);
+  }
+}
+
+/// Bounding box of positions [0, n), reduced over T threads (min/max: exact in any order).
+void bounds(const Vec3* x, std::size_t n, int T, Vec3& lo, Vec3& hi) {
+  double lx = std::numeric_limits<double>::max(), ly = lx, lz = lx;
+  double hx = -lx, hy = -lx, hz = -lx;
+#pragma omp parallel for num_threads(T) schedule(static) reduction(min : lx, ly, lz) reduction(max : hx, hy, hz)
+  for (std::size_t i = 0; i < n; ++i) {
+    lx = std::min(lx, x[i].x);
+    ly = std::min(ly, x[i].y);
+    lz = std::min(lz, x[i].z);
+    hx = std::max(hx, x[i].x);
+    hy = std::max(hy, x[i].y);
+    hz = std::max(hz, x[i].z);
+  }
+  lo = {lx, ly, lz};
+  hi = {hx, hy, hz};
 }
 
 }  // namespace
@@ -40,55 +129,51 @@ void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& ou
   out.first[p.n_owned] = static_cast<std::uint32_t>(out.other.size());
 }
 
-void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order,
-                   std::vector<std::size_t>& cell, std::vector<std::size_t>& start) {
+void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order, NeighborList::Scratch& s,
+                   int threads) {
+  const int T = std::max(1, threads);
   const std::size_t n = p.n_owned;
   order.resize(n);
   if (n == 0) return;
-  Vec3 lo = p.pos[0], hi = p.pos[0];
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], p.pos[i][k]);
-      hi[k] = std::max(hi[k], p.pos[i][k]);
-    }
-  }
+  Vec3 lo, hi;
+  bounds(p.pos.data(), n, T, lo, hi);
   std::size_t dim[3];
   for (int k = 0; k < 3; ++k) dim[k] = static_cast<std::size_t>((hi[k] - lo[k]) / edge) + 1;
   while (dim[0] * dim[1] * dim[2] > 4 * n + 64) {  // a stray particle must not blow up the grid
     edge *= 1.25;
     for (int k = 0; k < 3; ++k) dim[k] = static_cast<std::size_t>((hi[k] - lo[k]) / edge) + 1;
   }
-  reserve_with_headroom(cell, n);
-  reserve_with_headroom(start, 4 * n + 65);
-  cell.resize(n);
-  start.assign(dim[0] * dim[1] * dim[2] + 1, 0);
+  const double extent[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
+  const std::array<int, 3> a = grid_axes(extent);
+  const std::size_t n_cells = dim[0] * dim[1] * dim[2];
+  reserve_with_headroom(s.cell_of, n);
+  reserve_with_headroom(s.cell_start, 4 * n + 65);
+  s.cell_of.resize(n);
+  s.cell_start.resize(n_cells + 1);
+  std::uint32_t* cell = s.cell_of.data();
+  const Vec3* x = p.pos.data();
+#pragma omp parallel for num_threads(T) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t c[3];
-    for (int k = 0; k < 3; ++k) c[k] = std::min(dim[k] - 1, static_cast<std::size_t>((p.pos[i][k] - lo[k]) / edge));
-    cell[i] = (c[2] * dim[1] + c[1]) * dim[0] + c[0];
-    ++start[cell[i] + 1];
+    for (int k = 0; k < 3; ++k) c[k] = std::min(dim[k] - 1, static_cast<std::size_t>((x[i][k] - lo[k]) / edge));
+    cell[i] = static_cast<std::uint32_t>((c[a[2]] * dim[a[1]] + c[a[1]]) * dim[a[0]] + c[a[0]]);
   }
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  for (std::size_t i = 0; i < n; ++i) order[start[cell[i]]++] = i;  // counting sort: stable
+  counting_sort(cell, n, n_cells, 4 * n + 65, s.cell_start.data(), order.data(), s.hist, s.block, T);
 }
 
-void build_neighbor_list(const Particles& p, double skin, NeighborList& out) {
+void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int threads) {
+  const int T = std::max(1, threads);
   const std::size_t n = p.size();
-  reserve_with_headroom(out.first, p.n_owned + 1);
-  out.first.assign(p.n_owned + 1, 0);
-  reserve_with_headroom(out.other, out.other.size());
-  out.other.clear();
-  if (n == 0) return;
-
-  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-          std::numeric_limits<double>::max()};
-  Vec3 hi = -lo;
-  for (const Vec3& x : p.pos) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], x[k]);
-      hi[k] = std::max(hi[k], x[k]);
-    }
+  const std::size_t n_owned = p.n_owned;
+  reserve_with_headroom(out.first, n_owned + 1);
+  out.first.assign(n_owned + 1, 0);
+  if (n == 0) {
+    out.other.clear();
+    return;
   }
+
+  Vec3 lo, hi;
+  bounds(p.pos.data(), n, T, lo, hi);
   double edge = 2.0 * max_radius(p) + skin;
   // Keep the grid at most a few cells per particle, even if one particle strayed far away.
   auto cells_for = [&](double e) {
@@ -100,60 +185,105 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out) {
   int dim[3];
   for (int k = 0; k < 3; ++k) dim[k] = static_cast<int>(std::floor((hi[k] - lo[k]) / edge)) + 1;
   const std::size_t n_cells = static_cast<std::size_t>(dim[0]) * dim[1] * dim[2];
+  const double extent[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
+  const std::array<int, 3> ax = grid_axes(extent);  // ax[0]: along the contiguous rows
+  const int a0 = ax[0], a1 = ax[1], a2 = ax[2];
 
   // Counting sort of particles into cells.
   auto& cell_of = out.scratch.cell_of;
   auto& cell_start = out.scratch.cell_start;
   auto& sorted = out.scratch.sorted;
-  auto& fill = out.scratch.fill;
   reserve_with_headroom(cell_of, n);
   reserve_with_headroom(sorted, n);
   // The grid never has more than 4 n + 64 cells (see above): reserve that once.
   reserve_with_headroom(cell_start, 4 * n + 65);
-  reserve_with_headroom(fill, 4 * n + 65);
   cell_of.resize(n);
   sorted.resize(n);
-  cell_start.assign(n_cells + 1, 0);
+  cell_start.resize(n_cells + 1);
+  const Vec3* pos = p.pos.data();
+  const double* rad = p.radius.data();
+  const int* mot = p.motion.data();
   auto coord = [&](const Vec3& x, int k) {
     return std::min(dim[k] - 1, static_cast<int>((x[k] - lo[k]) / edge));
   };
+  std::uint32_t* cell = cell_of.data();
+#pragma omp parallel for num_threads(T) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = p.pos[i];
-    const std::size_t c = (static_cast<std::size_t>(coord(x, 2)) * dim[1] + coord(x, 1)) * dim[0] +
-                          coord(x, 0);
-    cell_of[i] = static_cast<std::uint32_t>(c);
-    ++cell_start[c + 1];
+    const Vec3& x = pos[i];
+    const std::size_t c = (static_cast<std::size_t>(coord(x, a2)) * dim[a1] + coord(x, a1)) * dim[a0] + coord(x, a0);
+    cell[i] = static_cast<std::uint32_t>(c);
   }
-  for (std::size_t c = 0; c < n_cells; ++c) cell_start[c + 1] += cell_start[c];
-  fill.assign(cell_start.begin(), cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  counting_sort(cell, n, n_cells, 4 * n + 65, cell_start.data(), sorted.data(), out.scratch.hist, out.scratch.block, T);
+  const std::uint32_t* start = cell_start.data();
+  const std::uint32_t* srt = sorted.data();
 
-  // For each owned particle, scan the 3 × 3 rows of cells around it; along x the three cells of
-  // a row are contiguous in `sorted`, so each row is one range.
-  const std::size_t n_owned = p.n_owned;
-  for (std::size_t i = 0; i < n_owned; ++i) {
-    out.first[i] = static_cast<std::uint32_t>(out.other.size());
-    const Vec3 x = p.pos[i];
-    const double ri = p.radius[i] + skin;
-    const bool free_i = p.is_free(i);
-    const int cx = coord(x, 0), cy = coord(x, 1), cz = coord(x, 2);
-    const int x0 = std::max(0, cx - 1), x1 = std::min(dim[0] - 1, cx + 1);
-    for (int z = std::max(0, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z) {
-      for (int y = std::max(0, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y) {
-        const std::size_t row = (static_cast<std::size_t>(z) * dim[1] + y) * dim[0];
-        const std::uint32_t s_end = cell_start[row + x1 + 1];
-        for (std::uint32_t s = cell_start[row + x0]; s < s_end; ++s) {
-          const std::uint32_t j = sorted[s];
+  // For each owned particle, scan the 3 × 3 rows of cells around it; along the fastest axis the
+  // three cells of a row are contiguous in `sorted`, so each row is one range.
+  auto scan = [&](std::size_t i, auto&& emit) {
+    const Vec3 x = pos[i];
+    const double ri = rad[i] + skin;
+    const bool free_i = mot[i] == kFreeParticle;
+    const int c0 = coord(x, a0), c1 = coord(x, a1), c2 = coord(x, a2);
+    const int x0 = std::max(0, c0 - 1), x1 = std::min(dim[a0] - 1, c0 + 1);
+    for (int u = std::max(0, c2 - 1); u <= std::min(dim[a2] - 1, c2 + 1); ++u) {
+      for (int v = std::max(0, c1 - 1); v <= std::min(dim[a1] - 1, c1 + 1); ++v) {
+        const std::size_t row = (static_cast<std::size_t>(u) * dim[a1] + v) * dim[a0];
+        const std::uint32_t s_end = start[row + x1 + 1];
+        for (std::uint32_t s = start[row + x0]; s < s_end; ++s) {
+          const std::uint32_t j = srt[s];
           if (j < n_owned && j <= i) continue;  // owned pairs once (half list)
-          if (!free_i && !p.is_free(j)) continue;
-          const Vec3 d = p.pos[j] - x;
-          const double reach = ri + p.radius[j];
-          if (norm2(d) < reach * reach) out.other.push_back(j);
+          if (!free_i && mot[j] != kFreeParticle) continue;
+          const Vec3 d = pos[j] - x;
+          const double reach = ri + rad[j];
+          if (norm2(d) < reach * reach) emit(j);
         }
       }
     }
+  };
+
+  std::uint32_t* first = out.first.data();
+  if (T == 1) {
+    reserve_with_headroom(out.other, out.other.size());
+    out.other.clear();
+    for (std::size_t i = 0; i < n_owned; ++i) {
+      first[i] = static_cast<std::uint32_t>(out.other.size());
+      scan(i, [&](std::uint32_t j) { out.other.push_back(j); });
+    }
+    first[n_owned] = static_cast<std::uint32_t>(out.other.size());
+    return;
   }
-  out.first[p.n_owned] = static_cast<std::uint32_t>(out.other.size());
+  // Per-thread segments over static ranges of i, concatenated in thread order.
+  auto& segment = out.scratch.segment;
+  if (segment.size() < static_cast<std::size_t>(T)) segment.resize(static_cast<std::size_t>(T));
+  auto& block = out.scratch.block;
+  reserve_with_headroom(block, static_cast<std::size_t>(T) + 1);
+  block.resize(static_cast<std::size_t>(T) + 1);
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::size_t b = chunk(n_owned, t, nt), e = chunk(n_owned, t + 1, nt);
+    std::vector<std::uint32_t>& seg = segment[static_cast<std::size_t>(t)];
+    seg.clear();
+    for (std::size_t i = b; i < e; ++i) {
+      first[i] = static_cast<std::uint32_t>(seg.size());
+      scan(i, [&](std::uint32_t j) { seg.push_back(j); });
+    }
+    block[static_cast<std::size_t>(t) + 1] = static_cast<std::uint32_t>(seg.size());
+    // Headroom now, so that the segment does not reallocate when the list grows a little.
+    if (seg.capacity() < seg.size() + seg.size() / 8 + 64) seg.reserve(seg.size() + seg.size() / 4 + 256);
+#pragma omp barrier
+#pragma omp single
+    {
+      block[0] = 0;
+      for (int u = 1; u <= nt; ++u) block[static_cast<std::size_t>(u)] += block[static_cast<std::size_t>(u) - 1];
+      reserve_with_headroom(out.other, block[static_cast<std::size_t>(nt)]);
+      out.other.resize(block[static_cast<std::size_t>(nt)]);
+      first[n_owned] = block[static_cast<std::size_t>(nt)];
+    }
+    const std::uint32_t off = block[static_cast<std::size_t>(t)];
+    for (std::size_t i = b; i < e; ++i) first[i] += off;
+    std::copy(seg.begin(), seg.end(), out.other.begin() + off);
+  }
 }
 
 }  // namespace demix

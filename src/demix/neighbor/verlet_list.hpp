@@ -6,6 +6,11 @@
 // and for every ghost j (one-sided: the ghost's owner lists its own copy of the pair). Pairs of
 // two prescribed-motion particles are never listed. The list stays valid while no particle has
 // moved more than half the skin since it was built.
+//
+// Threads: binning is a counting sort with per-thread histograms, and the list is built in
+// per-thread segments (static ranges of i) concatenated by a prefix sum. Both give exactly the
+// order of the serial build, so the list is the same for every thread count.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -21,22 +26,29 @@ struct NeighborList {
 
   /// Scratch arrays of the cell grid, kept so that rebuilds do not allocate in steady state.
   struct Scratch {
-    std::vector<std::uint32_t> cell_of, cell_start, sorted, fill;
+    std::vector<std::uint32_t> cell_of, cell_start, sorted, hist, block;
+    std::vector<std::vector<std::uint32_t>> segment;  ///< per-thread list segments
   } scratch;
 };
 
-/// Builds the list with a cell grid whose cell edge is at least 2 R_max + skin.
-void build_neighbor_list(const Particles& p, double skin, NeighborList& out);
+/// Builds the list with a cell grid whose cell edge is at least 2 R_max + skin, on `threads`
+/// OpenMP threads (the result does not depend on the thread count).
+void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int threads = 1);
 
 /// O(N²) reference: the same pairs, found by testing every pair. Used by tests.
 void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& out);
 
-/// An order of the owned particles by the cell (edge `edge`) that holds them, x fastest, so that
-/// particles close in space are close in memory. Stable: equal cells keep their order, and an
-/// already sorted system maps to the identity.
-/// `cell` and `start` are scratch arrays (kept by the caller to avoid allocation).
-void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order,
-                   std::vector<std::size_t>& cell, std::vector<std::size_t>& start);
+/// An order of the owned particles by the cell (edge `edge`) that holds them, so that particles
+/// close in space are close in memory: x fastest, unless one axis is more than twice as long as
+/// the others (a replicated box), which then varies slowest. Stable: equal cells keep their
+/// order, and an already sorted system maps to the identity. Same result for every thread count.
+/// `scratch` is a list's scratch (shared: the list build overwrites it).
+void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order, NeighborList::Scratch& scratch,
+                   int threads = 1);
+
+/// Axes of a cell grid from fastest to slowest varying index for a box of these extents: x, y, z,
+/// unless one axis is more than twice as long as each other one, which then goes last.
+std::array<int, 3> grid_axes(const double extent[3]);
 
 /// Largest radius over owned and ghost particles.
 double max_radius(const Particles& p);

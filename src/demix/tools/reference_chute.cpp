@@ -73,6 +73,20 @@ void write_lammps_workload(const Simulation& sim, int rough_species, const std::
       model, skin, model, d.lo.y, d.hi.y, sim.dt, std::max(1L, steps / 4), steps);
 }
 
+void replicate_along_x(Particles& p, double length_x, int copies) {
+  const std::size_t n0 = p.n_owned;
+  std::int64_t stride = 0;
+  for (std::size_t i = 0; i < n0; ++i) stride = std::max(stride, p.id[i] + 1);
+  p.reserve(n0 * static_cast<std::size_t>(std::max(1, copies)));
+  for (int c = 1; c < copies; ++c) {
+    const Vec3 shift{c * length_x, 0.0, 0.0};
+    for (std::size_t i = 0; i < n0; ++i) {
+      p.add(p.id[i] + c * stride, p.species[i], p.radius[i], p.mass[i], p.pos[i] + shift, p.vel[i], p.omega[i],
+            p.motion[i]);
+    }
+  }
+}
+
 long peak_rss_bytes() {
   std::ifstream f("/proc/self/status");
   std::string line;

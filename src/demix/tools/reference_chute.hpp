@@ -24,6 +24,10 @@ ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_
 void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps,
                            double skin);
 
+/// Tiles the owned particles `copies` times along x with period `length_x` (a replicated chute):
+/// copy c is shifted by c × length_x and its ids by c × (largest id + 1).
+void replicate_along_x(Particles& p, double length_x, int copies);
+
 /// Peak resident set size of this process, bytes (Linux VmHWM), or 0 if unknown.
 long peak_rss_bytes();
 
