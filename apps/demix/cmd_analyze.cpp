@@ -19,10 +19,11 @@ namespace demix::app {
 namespace {
 
 struct AnalyzeOptions {
-  std::string input, format, axis = "y", out, contacts, contact_columns, stress = "branch", species, fixed_types,
+  std::string input, format, axis, grid, out, contacts, contact_columns, stress = "branch", species, fixed_types,
       periodic;
   int bins = 0;
-  std::vector<double> range, box, center{0.0, 0.0};
+  std::vector<double> range, box, center{0.0, 0.0}, z_range, range2, annulus;
+  int bins2 = 0;
   double from = -std::numeric_limits<double>::infinity(), to = std::numeric_limits<double>::infinity();
   double density = 2520.0, dt = 0.0, window = 0.0;
   bool include_fixed = false, quiet = false;
@@ -50,13 +51,15 @@ int parse_int(const std::string& s, const char* opt) {
   throw InputError(fmt::format("{} '{}': not an integer", opt, s));
 }
 
-/// The box of a run of ours: from config.toml in the run directory (the scenario's domain).
-analysis::Box box_from_run_dir(const std::string& snapshots) {
+/// The box of a run of ours: from config.toml in the run directory (the scenario's domain); for
+/// the circular split-bottom cell also R_i and R_o of its annulus into `annulus`.
+analysis::Box box_from_run_dir(const std::string& snapshots, std::vector<double>& annulus) {
   namespace fs = std::filesystem;
   analysis::Box b;
   const fs::path cfg = fs::path(snapshots).parent_path() / "config.toml";
   if (!fs::exists(cfg)) return b;
   RunConfig c = load_run_config(cfg.string());
+  if (c.scenario == "circular_split_bottom" && annulus.empty()) annulus = {c.circular.r_inner, c.circular.r_outer};
   c.chute.place_particles = false;
   Simulation sim;
   build_system(c, sim);
@@ -101,7 +104,7 @@ int run_analyze(const AnalyzeOptions& given) {
     d = read_snapshots(o.input);
     if (!o.species.empty() || !o.fixed_types.empty())
       throw InputError("--species and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and mark prescribed particles)");
-    if (o.box.empty()) d.box = box_from_run_dir(o.input);
+    if (o.box.empty()) d.box = box_from_run_dir(o.input, o.annulus);
   } else {
     DumpOptions dopt;
     dopt.dt = o.dt;
@@ -139,19 +142,62 @@ int run_analyze(const AnalyzeOptions& given) {
   }
   ProfileOptions po;
   Bins& b = po.bins;
-  if (o.axis == "x" || o.axis == "y" || o.axis == "z") {
-    b.axis = static_cast<Axis>(o.axis[0] - 'x');
-  } else if (o.axis == "r") {
-    b.axis = Axis::r;
-  } else {
-    throw InputError(fmt::format("--axis '{}': allowed: x, y, z, r", o.axis));
+  auto axis_of = [](const std::string& a, const char* opt) {
+    if (a == "x" || a == "y" || a == "z") return static_cast<Axis>(a[0] - 'x');
+    if (a == "r") return Axis::r;
+    throw InputError(fmt::format("{} '{}': allowed: x, y, z, r", opt, a));
+  };
+  // --grid A1,A2: 2-D cells, the first axis with --bins/--range, the second with --bins2/--range2.
+  std::string axis = o.axis.empty() ? "y" : o.axis;
+  Axis axis2 = Axis::z;
+  const bool grid = !o.grid.empty();
+  if (grid) {
+    const std::vector<std::string> g = split_list(o.grid);
+    if (g.size() != 2) throw InputError(fmt::format("--grid '{}': expected two axes A1,A2, e.g. r,z or y,z", o.grid));
+    if (!o.axis.empty() && o.axis != g[0])
+      throw InputError(fmt::format("--axis {} and --grid {}: the grid's first axis is the binned axis", o.axis, o.grid));
+    axis = g[0];
+    axis2 = axis_of(g[1], "--grid");
+    if (axis2 == Axis::r) throw InputError(fmt::format("--grid '{}': r can only be the first axis (r,z)", o.grid));
+    if (g[0] == g[1]) throw InputError(fmt::format("--grid '{}': the two axes must differ", o.grid));
+    if (g[0] == "r" && axis2 != Axis::z) throw InputError(fmt::format("--grid '{}': shells (r) pair with z only", o.grid));
+    if (o.bins2 < 1) throw InputError(fmt::format("--grid: --bins2 {}: must be >= 1 (the second axis's bins)", o.bins2));
+    if (o.range2.size() != 2 || !(o.range2[1] > o.range2[0]))
+      throw InputError("--grid: --range2 LO HI: needs two numbers with LO < HI (the second axis's range)");
+    if (!o.z_range.empty()) throw InputError("--z-range is for 1-D bins; with --grid use --range2");
+  } else if (o.bins2 != 0 || !o.range2.empty()) {
+    throw InputError("--bins2/--range2 need --grid A1,A2");
   }
+  b.axis = axis_of(axis, "--axis");
   b.n = o.bins;
   b.lo = o.range[0];
   b.hi = o.range[1];
   if (!d.box.known)
     throw InputError(fmt::format("{}: the box is not known (no config.toml beside it): give --box XLO XHI YLO YHI ZLO ZHI",
                                  o.input));
+  const bool sector = d.box.sector_angle > 0.0;
+  // The second axis (a grid's, or the z slab of --z-range).
+  if (!o.z_range.empty()) {
+    if (o.z_range.size() != 2 || !(o.z_range[1] > o.z_range[0]))
+      throw InputError("--z-range LO HI: needs two numbers with LO < HI");
+    if (b.axis == Axis::z) throw InputError("--z-range: the bins are along z already; use --range");
+    b.n2 = 1;
+    b.lo2 = o.z_range[0];
+    b.hi2 = o.z_range[1];
+    b.restrict_only = true;
+  } else if (grid) {
+    b.n2 = o.bins2;
+    b.lo2 = o.range2[0];
+    b.hi2 = o.range2[1];
+  }
+  b.axis2 = b.n2 > 0 ? (grid ? axis2 : Axis::z) : Axis::z;
+  if (b.n2 > 0) {
+    const int a2 = static_cast<int>(b.axis2);
+    if (d.box.periodic[static_cast<std::size_t>(a2)]) {
+      b.periodic2 = true;
+      b.period2 = d.box.length(a2);
+    }
+  }
   if (b.axis == Axis::r) {
     if (b.lo < 0) throw InputError("--range: r must be >= 0");
     if (o.center.size() != 2) throw InputError("--center: needs two numbers CX CY");
@@ -159,14 +205,26 @@ int run_analyze(const AnalyzeOptions& given) {
     b.cy = o.center[1];
     b.extent = d.box.length(2);
     // A periodic sector holds Θ/2π of every shell (the particles across a face are images).
-    if (d.box.sector_angle > 0.0) b.turn_fraction = d.box.sector_angle / (2.0 * std::numbers::pi);
+    if (sector) b.turn_fraction = d.box.sector_angle / (2.0 * std::numbers::pi);
   } else {
-    if (d.box.sector_angle > 0.0) {
-      throw InputError(fmt::format("{}: the run is a periodic sector; slab bins (--axis x, y, z) would need the "
-                                   "sector's cross-section; use --axis r (shells) for sector runs", o.input));
-    }
     const int a = static_cast<int>(b.axis);
-    b.extent = d.box.length((a + 1) % 3) * d.box.length((a + 2) % 3);
+    if (sector && (b.axis != Axis::z || b.n2 > 0)) {
+      throw InputError(fmt::format("{}: the run is a periodic sector about z; slabs normal to x or y (also in a grid "
+                                   "or with --z-range) would cut the sector's faces; use --axis r (shells), --axis z "
+                                   "(levels) or --grid r,z", o.input));
+    }
+    if (b.n2 > 0) {
+      // Slab × slab: V = w1 w2 × the box length along the third axis.
+      b.extent = d.box.length(3 - a - static_cast<int>(b.axis2));
+    } else if (sector) {
+      // A z slab of the sector R_i < r < R_o, 0 ≤ θ < Θ: cross-section Θ/2 (R_o² − R_i²).
+      if (o.annulus.size() != 2 || !(o.annulus[1] > o.annulus[0]) || o.annulus[0] < 0)
+        throw InputError(fmt::format("{}: a sector run binned along z needs the annulus R_i R_o (from config.toml of a "
+                                     "circular split-bottom run, or --annulus RI RO)", o.input));
+      b.extent = 0.5 * d.box.sector_angle * (o.annulus[1] * o.annulus[1] - o.annulus[0] * o.annulus[0]);
+    } else {
+      b.extent = d.box.length((a + 1) % 3) * d.box.length((a + 2) % 3);
+    }
     if (d.box.periodic[static_cast<std::size_t>(a)]) {
       b.periodic = true;
       b.period_lo = d.box.lo[a];
@@ -191,7 +249,7 @@ int run_analyze(const AnalyzeOptions& given) {
     write_csv(map, o.out);
     if (!o.quiet) {
       std::cerr << fmt::format("demix analyze: {} windows of {} s with frames, {} bins → {}\n",
-                               map.rows.size() / static_cast<std::size_t>(b.n), o.window, b.n, o.out);
+                               map.rows.size() / static_cast<std::size_t>(b.count()), o.window, b.count(), o.out);
     }
     return 0;
   }
@@ -199,7 +257,7 @@ int run_analyze(const AnalyzeOptions& given) {
   write_profiles_csv(p, o.out);
   if (!o.quiet) {
     std::cerr << fmt::format("demix analyze: {} frames ({} with contacts), {} species, {} bins → {}\n", p.frames,
-                             p.contact_frames, p.species.size(), b.n, o.out);
+                             p.contact_frames, p.species.size(), b.count(), o.out);
   }
   return 0;
 }
@@ -212,7 +270,14 @@ void add_analyze_command(CLI::App& app, Action& action) {
   cmd->add_option("input", o->input, "a run directory or its snapshots.h5, or a LAMMPS/LIGGGHTS 'dump custom' text file");
   cmd->add_option("--format", o->format, "ours | lammps | liggghts (default: ours for .h5, else lammps)")
       ->check(CLI::IsMember({"ours", "lammps", "liggghts"}));
-  cmd->add_option("--axis", o->axis, "x | y | z (slabs) or r (cylindrical shells about z)");
+  cmd->add_option("--axis", o->axis, "x | y | z (slabs) or r (cylindrical shells about z); default y");
+  cmd->add_option("--grid", o->grid, "A1,A2: 2-D cells, e.g. r,z or y,z (A1 binned by --bins/--range, A2 by --bins2/--range2)");
+  cmd->add_option("--bins2", o->bins2, "--grid: number of bins of the second axis");
+  cmd->add_option("--range2", o->range2, "--grid: LO HI of the second axis, m")->expected(2);
+  cmd->add_option("--z-range", o->z_range, "LO HI: count only the parts of the particles with LO < z < HI (axis r, x, y)")
+      ->expected(2);
+  cmd->add_option("--annulus", o->annulus, "RI RO of a sector run's annulus, for --axis z (default: from config.toml)")
+      ->expected(2);
   cmd->add_option("--bins", o->bins, "number of bins");
   cmd->add_option("--range", o->range, "LO HI of the binned coordinate, m")->expected(2);
   cmd->add_option("--from", o->from, "time window start, s (LAMMPS: step × --dt)");

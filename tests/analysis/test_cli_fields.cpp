@@ -3,7 +3,10 @@
 // written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,6 +35,25 @@ int run(const std::string& args, std::string& err) {
   s << in.rdbuf();
   err = s.str();
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/// Column `name` of a CSV as numbers.
+std::vector<double> column(const fs::path& p, const std::string& name) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
+  const auto c = static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  std::vector<double> v;
+  if (c == head.size()) return v;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= c; ++i) std::getline(ss, cell, ',');
+    v.push_back(std::stod(cell));
+  }
+  return v;
 }
 
 std::vector<std::string> lines(const fs::path& p) {
@@ -93,5 +115,48 @@ TEST(AnalyzeFields, WindowMapRowsEqualSingleWindowRuns) {
   EXPECT_NE(err.find("--window -0.1: must be > 0"), std::string::npos) << err;
   EXPECT_EQ(run(common + "--window 0.1 --from 2 --to 3 --out " + q(bad), err), 2);
   EXPECT_NE(err.find("no window of 0.1 s has a frame"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST(AnalyzeFields, GridAndZRange) {
+  fs::create_directories(kDir);
+  const std::string dump = q(write_dump(2));
+  const double ball = 4.0 / 3.0 * std::numbers::pi * 0.04 * 0.04 * 0.04;
+  std::string err;
+  // y–z cells of 0.25 × 0.5 × 1 (the box's x length): Σ f_mix V = the 8 spheres' volume; the
+  // plane z = 0.5 through their centres splits each in half between the two rows.
+  const fs::path grid = kDir / "grid.csv";
+  ASSERT_EQ(run(dump + " --grid y,z --bins 4 --range 0 1 --bins2 2 --range2 0 1 --out " + q(grid), err), 0) << err;
+  EXPECT_EQ(lines(grid)[0].rfind("y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,", 0), 0u) << lines(grid)[0];
+  const auto f = column(grid, "f_mix"), zc = column(grid, "z_center");
+  ASSERT_EQ(f.size(), 8u);
+  double lower = 0.0, upper = 0.0;
+  for (std::size_t k = 0; k < 8; ++k) (zc[k] < 0.5 ? lower : upper) += f[k] * 0.125;
+  EXPECT_NEAR(lower, 4 * ball, 1e-9 * ball);
+  EXPECT_NEAR(upper, 4 * ball, 1e-9 * ball);
+  // Shells about (0.5, 0.5) restricted to 0.45 < z < 0.5: half of every sphere, over the shells.
+  const fs::path zr = kDir / "zr.csv";
+  ASSERT_EQ(run(dump + " --axis r --bins 7 --range 0 0.7 --center 0.5 0.5 --z-range 0.45 0.5 --out " + q(zr), err), 0)
+      << err;
+  EXPECT_EQ(lines(zr)[0].rfind("bin_lo,bin_hi,bin_center,f_mix,", 0), 0u);
+  const auto fr = column(zr, "f_mix"), lo = column(zr, "bin_lo"), hi = column(zr, "bin_hi");
+  double vr = 0.0;
+  for (std::size_t k = 0; k < fr.size(); ++k) vr += fr[k] * std::numbers::pi * (hi[k] * hi[k] - lo[k] * lo[k]) * 0.05;
+  EXPECT_NEAR(vr, 4 * ball, 1e-8 * ball);
+  // Bad input: exit code 2 and nothing written.
+  const fs::path bad = kDir / "bad.csv";
+  const std::string b = " --bins 4 --range 0 1 --out " + q(bad);
+  EXPECT_EQ(run(dump + " --grid r,y --bins2 2 --range2 0 1" + b, err), 2);
+  EXPECT_NE(err.find("shells (r) pair with z only"), std::string::npos) << err;
+  EXPECT_EQ(run(dump + " --grid z,r --bins2 2 --range2 0 1" + b, err), 2);
+  EXPECT_NE(err.find("r can only be the first axis"), std::string::npos) << err;
+  EXPECT_EQ(run(dump + " --grid y,z" + b, err), 2);
+  EXPECT_NE(err.find("--bins2 0: must be >= 1"), std::string::npos) << err;
+  EXPECT_EQ(run(dump + " --grid y,z --bins2 2 --range2 1 0" + b, err), 2);
+  EXPECT_EQ(run(dump + " --axis y --bins2 2" + b, err), 2);
+  EXPECT_NE(err.find("need --grid"), std::string::npos) << err;
+  EXPECT_EQ(run(dump + " --axis z --z-range 0 1" + b, err), 2);
+  EXPECT_NE(err.find("along z already"), std::string::npos) << err;
+  EXPECT_EQ(run(dump + " --axis x --grid y,z --bins2 2 --range2 0 1" + b, err), 2);
   EXPECT_FALSE(fs::exists(bad));
 }

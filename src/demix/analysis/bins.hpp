@@ -1,9 +1,13 @@
 #pragma once
 // Bins for coarse-graining [3.16]: slabs normal to x, y or z, or cylindrical shells in r about an
-// axis parallel to z. A sphere contributes the exact part of its volume inside each bin (sphere–
-// slab in closed form, sphere–shell by tanh–sinh quadrature of the exact disc–disc overlap area
-// over the sphere's slices, to better than 1e-12 relative); periodic images along a periodic slab
-// axis are included, so a sphere straddling a periodic face adds to the bins on both sides.
+// axis parallel to z, and 2-D cells of two such cuts (SPEC §3.1: r–z, y–z grids; a single row of
+// them restricts slabs or shells to a slab of a second axis, `--z-range`). A sphere contributes
+// the exact part of its volume inside each bin (sphere–slab in closed form, sphere–shell by
+// tanh–sinh quadrature of the exact disc–disc overlap area over the sphere's slices, to better
+// than 1e-12 relative; 2-D cells by the same quadrature over slices normal to the second axis of
+// the exact area of the slice disc in the strip or annulus of the first); periodic images along
+// periodic slab axes are included, so a sphere straddling a periodic face adds to the bins on
+// both sides.
 #include <utility>
 #include <vector>
 
@@ -23,6 +27,13 @@ double sphere_in_cylinder(double R, double d, double rho);
 /// Area of the intersection of two discs of radii a and b whose centres are d apart.
 double disc_overlap_area(double a, double b, double d);
 
+/// Volume of the part of a sphere (radius R, centre at the origin) with y < e and z0 < z < z1.
+double sphere_below_in_slab(double R, double e, double z0, double z1);
+
+/// Volume of the part of a sphere (radius R, centre at distance d from a z-parallel axis, at
+/// height 0) inside the cylinder of radius rho about that axis and with z0 < z < z1.
+double sphere_in_cylinder_slab(double R, double d, double rho, double z0, double z1);
+
 struct Bins {
   Axis axis = Axis::y;
   int n = 1;
@@ -35,8 +46,24 @@ struct Bins {
   /// Shells: the fraction of the full turn the data cover (a periodic sector of angle Θ: Θ/2π).
   double turn_fraction = 1.0;
 
+  /// 2-D cells: n2 > 0 slabs of a second axis (x, y or z, not `axis`; z when `axis` is r) over
+  /// [lo2, hi2]; cell (k1, k2) has index k1·n2 + k2. Then `extent` is, for slab × slab cells, the
+  /// box length along the third axis (V = w1 w2 extent) and is unused for shell × z cells
+  /// (V = turn_fraction π (r2² − r1²) w2). n2 = 0: 1-D bins.
+  int n2 = 0;
+  Axis axis2 = Axis::z;
+  double lo2 = 0.0, hi2 = 1.0;
+  bool periodic2 = false;
+  double period2 = 0.0;
+  /// n2 = 1 that only restricts the bins to lo2 < s2 < hi2 (`--z-range`): written as 1-D bins.
+  bool restrict_only = false;
+
+  int count() const { return n2 > 0 ? n * n2 : n; }
   double edge(int k) const { return k == n ? hi : lo + (hi - lo) * k / n; }
   double center(int k) const { return 0.5 * (edge(k) + edge(k + 1)); }
+  double edge2(int k) const { return k == n2 ? hi2 : lo2 + (hi2 - lo2) * k / n2; }
+  double center2(int k) const { return 0.5 * (edge2(k) + edge2(k + 1)); }
+  /// Volume of bin (or cell) k.
   double volume(int k) const;
 
   /// Appends (bin, volume inside it) for the sphere of radius R at c, periodic images included.

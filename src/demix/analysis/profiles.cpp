@@ -49,7 +49,7 @@ void init(SpeciesProfile& s, const std::string& name, std::size_t n) {
 
 Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
   const Bins& bins = o.bins;
-  const auto nb = static_cast<std::size_t>(bins.n);
+  const auto nb = static_cast<std::size_t>(bins.count());
   const std::size_t S = d.species_names.size();
   std::vector<const Frame*> frames;
   for (const Frame& f : d.frames) {
@@ -192,10 +192,23 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
   p.lo.resize(nb);
   p.hi.resize(nb);
   p.center.resize(nb);
+  const int n2 = std::max(bins.n2, 1);
   for (std::size_t k = 0; k < nb; ++k) {
-    p.lo[k] = bins.edge(static_cast<int>(k));
-    p.hi[k] = bins.edge(static_cast<int>(k) + 1);
-    p.center[k] = bins.center(static_cast<int>(k));
+    const int k1 = static_cast<int>(k) / n2;
+    p.lo[k] = bins.edge(k1);
+    p.hi[k] = bins.edge(k1 + 1);
+    p.center[k] = bins.center(k1);
+  }
+  p.grid = bins.n2 > 0 && !bins.restrict_only;
+  if (p.grid) {
+    p.axis1_name = std::string(1, "xyzr"[static_cast<int>(bins.axis)]);
+    p.axis2_name = std::string(1, "xyzr"[static_cast<int>(bins.axis2)]);
+    for (std::size_t k = 0; k < nb; ++k) {
+      const int k2 = static_cast<int>(k) % n2;
+      p.lo2.push_back(bins.edge2(k2));
+      p.hi2.push_back(bins.edge2(k2 + 1));
+      p.center2.push_back(bins.center2(k2));
+    }
   }
   init(p.mix, "mix", nb);
   std::vector<std::size_t> which;
@@ -261,7 +274,13 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
 Table profile_table(const Profiles& p) {
   Table t;
   std::vector<std::string>& head = t.head;
-  head = {"bin_lo", "bin_hi", "bin_center", "f_mix"};
+  if (p.grid) {
+    for (const std::string& a : {p.axis1_name, p.axis2_name})
+      for (const char* c : {"_lo", "_hi", "_center"}) head.push_back(a + c);
+    head.push_back("f_mix");
+  } else {
+    head = {"bin_lo", "bin_hi", "bin_center", "f_mix"};
+  }
   for (const auto& s : p.species) head.push_back("f_" + s.name);
   for (const auto& s : p.species) head.push_back("phi_" + s.name);
   for (const char* c : {"u", "v", "w"}) head.push_back(std::string(c) + "_mix");
@@ -287,7 +306,13 @@ Table profile_table(const Profiles& p) {
   }
   for (const auto& [name, col] : p.extra) head.push_back(name);
   for (std::size_t k = 0; k < p.center.size(); ++k) {
-    std::vector<double> row{p.lo[k], p.hi[k], p.center[k], p.mix.f[k]};
+    std::vector<double> row{p.lo[k], p.hi[k], p.center[k]};
+    if (p.grid) {
+      row.push_back(p.lo2[k]);
+      row.push_back(p.hi2[k]);
+      row.push_back(p.center2[k]);
+    }
+    row.push_back(p.mix.f[k]);
     for (const auto& s : p.species) row.push_back(s.f[k]);
     for (const auto& s : p.species) row.push_back(s.phi[k]);
     for (double v : p.mix.vel[k]) row.push_back(v);

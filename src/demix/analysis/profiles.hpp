@@ -49,7 +49,12 @@ struct SpeciesProfile {
 };
 
 struct Profiles {
-  std::vector<double> lo, hi, center;
+  std::vector<double> lo, hi, center;   ///< per bin (2-D cells: of the first axis)
+  /// 2-D cells (Bins::n2 > 0, not restrict_only): the second axis's edges and centre per cell,
+  /// and the axes' names (x, y, z, r) for the columns <a>_lo, <a>_hi, <a>_center.
+  bool grid = false;
+  std::vector<double> lo2, hi2, center2;
+  std::string axis1_name, axis2_name;
   std::vector<SpeciesProfile> species;  ///< the species that have counted particles
   SpeciesProfile mix;
   std::vector<double> Z;                ///< contacts per particle
