@@ -81,6 +81,13 @@ TEST(ShearBand, ErfFitRecoversCentreAndWidthWithinErrors) {
   EXPECT_LT(inside_w, 0.86 * seeds);
   // Too few points: no fit.
   EXPECT_FALSE(fit_shear_band({0.1, 0.11}, {1.0, 0.0}).ok);
+  // ω̄ rising with r is no band of the form [2.1]: no fit, NaN values.
+  std::vector<double> rising;
+  for (double x : r) rising.push_back(1.0 - shear_band_profile(x, Rc, W));
+  const ShearBandFit bad = fit_shear_band(r, rising);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_TRUE(std::isnan(bad.Rc));
+  EXPECT_TRUE(std::isnan(bad.W));
 }
 
 // Rigid rotation at Ω about (cx, cy): every occupied cell has ω̄ = Ω exactly (the mean of the

@@ -160,6 +160,9 @@ ShearBandFit fit_shear_band(const std::vector<double>& r, const std::vector<doub
   out.W_err = fit.errors[1];
   out.residual_std = fit.residual_std;
   out.ok = fit.covariance_ok && out.W > 0;
+  if (!out.ok) {  // no band of the form [2.1] (ω rising with r, or flat): nothing to report
+    out.Rc = out.W = out.Rc_err = out.W_err = std::numeric_limits<double>::quiet_NaN();
+  }
   return out;
 }
 

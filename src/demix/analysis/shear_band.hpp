@@ -56,7 +56,8 @@ struct ShearBandFit {
 
 /// Fits [2.1] to y = ω̄/Ω at radii r (non-finite points skipped): R_c and W from the best of a grid
 /// (R_c over the radii, W log-spaced), refined by Levenberg–Marquardt; standard errors from
-/// s² (JᵀJ)⁻¹. With fewer than 3 points the result has ok = false and NaN values.
+/// s² (JᵀJ)⁻¹. With fewer than 3 points, when the best fit has W ≤ 0 (ω̄ rising with r), or when
+/// its covariance is singular (no band inside the range), the result has ok = false and NaN values.
 ShearBandFit fit_shear_band(const std::vector<double>& r, const std::vector<double>& y);
 
 }  // namespace demix::analysis
