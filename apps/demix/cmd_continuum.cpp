@@ -287,7 +287,7 @@ struct FitOptions {
   ProfileOptions prof;
   std::string map, residuals, species, config;
   double width = 0, q0 = 0, d0 = 0, phi0 = -1, dt = 0;
-  bool fit_b = false;
+  bool fit_b = false, first_frame = false;
   ConfigKeys keys;
 };
 
@@ -315,6 +315,9 @@ int run_fit(const FitOptions& o) {
   s.q0 = o.q0;
   s.d0 = o.d0;
   s.fit_b = o.fit_b;
+  if (o.first_frame && o.phi0 >= 0.0)
+    throw InputError("--phi0 and --start-from-first-frame exclude each other (the first frame is the start)");
+  s.from_first_frame = o.first_frame;
   if (o.dt < 0.0) throw InputError(fmt::format("--dt {}: must be > 0 (s)", o.dt));
   s.integrator.dt_max = o.dt;
   const dc::FitResult r = dc::fit_map(map, s);
@@ -342,6 +345,8 @@ int run_fit(const FitOptions& o) {
   out["converged"] = r.converged;
   out["model_evaluations"] = r.evaluations;
   out["phi0"] = r.phi0;
+  out["start"] = o.first_frame ? "first_frame" : "uniform";
+  out["fitted_frames"] = r.fitted_frames;
   out["width"] = r.width;
   out["cells"] = map.y.size();
   out["frames"] = map.times.size();
@@ -546,6 +551,8 @@ void add_continuum_command(CLI::App& app, Action& action) {
   fk.add(fit, "--D0", fo->d0, "Starting D, m^2/s", "m^2/s");
   fk.flag(fit, "--fit-B", fo->fit_b, "Also fit the exponent B of --sigma-k-exp");
   fk.add(fit, "--phi0", fo->phi0, "Uniform initial phi_l (default: the map's mean)");
+  fk.flag(fit, "--start-from-first-frame", fo->first_frame,
+          "Start the model from the map's first frame at its time and fit the later frames");
   fk.add(fit, "--dt", fo->dt, "Largest time step, s (default: 1/20 of the frame interval)", "s");
   fk.add(fit, "--residuals", fo->residuals, "Write the residual map CSV");
   fit->callback([fo, &action] {

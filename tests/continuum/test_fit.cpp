@@ -105,3 +105,33 @@ TEST(ContinuumFit, NoiseFreeMapGivesTheTruth) {
   EXPECT_NEAR(r.values[1], 1e-5, 1e-11);
   EXPECT_LT(r.residual_std, 1e-9);
 }
+
+TEST(ContinuumFit, StartsFromTheFirstFrame) {
+  // A map whose first frame (at t = 0.5 s) is not uniform: started from that frame, the fit
+  // recovers q and D exactly and leaves the first frame out of the residual.
+  dc::ConcentrationMap grid;
+  for (int k = 0; k < 10; ++k) grid.times.push_back(0.5 + 0.5 * k);
+  const int cells = 20;
+  for (int j = 0; j < cells; ++j) grid.y.push_back(-0.5 * kWidth + (j + 0.5) * kWidth / cells);
+  std::vector<double> start(cells);
+  for (int j = 0; j < cells; ++j) start[static_cast<std::size_t>(j)] = 0.5 + 0.1 * std::sin(1.7 * j);
+  dc::IntegratorOptions opt;
+  opt.dt_max = 0.5 / 20.0;
+  const auto profile = dc::StressProfile::exponential(kA, kB, kRho);
+  const dc::ConcentrationMap data = dc::model_map(grid, profile, kWidth, start, 0.5, 4.5e-3, 1e-5, opt);
+  for (int j = 0; j < cells; ++j) EXPECT_EQ(data.phi[0][static_cast<std::size_t>(j)], start[static_cast<std::size_t>(j)]);
+  dc::FitSetup setup;
+  setup.profile = profile;
+  setup.q0 = 3e-3;
+  setup.d0 = 2e-5;
+  setup.from_first_frame = true;
+  const dc::FitResult r = dc::fit_map(data, setup);
+  EXPECT_NEAR(r.values[0], 4.5e-3, 1e-9);
+  EXPECT_NEAR(r.values[1], 1e-5, 1e-11);
+  EXPECT_EQ(r.fitted_frames, 9);
+  EXPECT_EQ(r.points, 9 * cells);
+  EXPECT_TRUE(std::isnan(r.residual.phi[0][3]));
+  // From a uniform start the same map cannot be matched.
+  setup.from_first_frame = false;
+  EXPECT_GT(dc::fit_map(data, setup).residual_std, 1e-3);
+}

@@ -62,11 +62,19 @@ struct Residuals {
   using Scalar = double;
   const ConcentrationMap* map;
   const FitSetup* setup;
-  double width, phi0;
+  double width;
+  std::vector<double> initial;  // φ^l at t_start
+  double t_start;
+  std::size_t first;            // first frame in the residual
   mutable int evaluations = 0;
 
   int inputs() const { return setup->fit_b ? 3 : 2; }
-  int values() const { return defined_cells(*map); }
+  int values() const {
+    int n = 0;
+    for (std::size_t k = first; k < map->times.size(); ++k)
+      for (const double v : map->phi[k]) n += std::isnan(v) ? 0 : 1;
+    return n;
+  }
 
   /// x = (q/q_s, ln D[, B/B_s]) with scales from the starting values.
   void unpack(const Eigen::VectorXd& x, double& q, double& d, double& b) const {
@@ -85,9 +93,9 @@ struct Residuals {
   void residual(double q, double d, double b, Eigen::VectorXd& f) const {
     ++evaluations;
     const ConcentrationMap m =
-        model_map(*map, profile_for(b), width, phi0, q, d, setup->integrator);
+        model_map(*map, profile_for(b), width, initial, t_start, q, d, setup->integrator);
     Eigen::Index i = 0;
-    for (std::size_t k = 0; k < map->times.size(); ++k)
+    for (std::size_t k = first; k < map->times.size(); ++k)
       for (std::size_t j = 0; j < map->y.size(); ++j)
         if (!std::isnan(map->phi[k][j])) f[i++] = m.phi[k][j] - map->phi[k][j];
   }
@@ -252,13 +260,21 @@ std::string residual_csv(const ConcentrationMap& data, const ConcentrationMap& m
 
 ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
                            double phi0, double q, double d, const IntegratorOptions& opt) {
+  return model_map(grid, profile, width, std::vector<double>(grid.y.size(), phi0), 0.0, q, d, opt);
+}
+
+ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
+                           const std::vector<double>& initial, double t_start, double q, double d,
+                           const IntegratorOptions& opt) {
   Model1DParams p;
   p.width = width;
   p.cells = static_cast<int>(grid.y.size());
   p.q = q;
   p.diffusivity = d;
   const Model1D model(p, profile);
-  const Solution1D s = solve(model, std::vector<double>(grid.y.size(), phi0), grid.times, opt);
+  std::vector<double> times = grid.times;
+  for (double& t : times) t = std::max(0.0, t - t_start);
+  const Solution1D s = solve(model, initial, times, opt);
   ConcentrationMap out;
   out.times = grid.times;
   out.y = model.centres();
@@ -273,7 +289,25 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
     throw InputError("--fit-B needs the analytic profile --sigma-k-exp A B, not a profile table");
   FitResult r;
   r.width = grid_width(map.y, setup.width, "fit map");
-  if (setup.phi0 >= 0.0) {
+  std::vector<double> initial;
+  double t_start = 0.0;
+  if (setup.from_first_frame) {
+    if (map.times.size() < 2)
+      throw InputError("fit map: starting from the first frame needs at least 2 frames");
+    double s = 0;
+    int n = 0;
+    for (const double v : map.phi.front())
+      if (!std::isnan(v)) {
+        s += v;
+        ++n;
+      }
+    if (n == 0) throw InputError("fit map: the first frame has no data (every cell nan)");
+    r.phi0 = s / n;
+    initial = map.phi.front();
+    for (double& v : initial)
+      if (std::isnan(v)) v = r.phi0;
+    t_start = map.times.front();
+  } else if (setup.phi0 >= 0.0) {
     if (!(setup.phi0 <= 1.0))
       throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", setup.phi0));
     r.phi0 = setup.phi0;
@@ -289,18 +323,19 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
     if (n == 0) throw InputError("fit map: every cell is nan (no data)");
     r.phi0 = s / n;
   }
+  if (initial.empty()) initial.assign(map.y.size(), r.phi0);
   IntegratorOptions opt = setup.integrator;
   if (!(opt.dt_max > 0.0)) {
     // Default step: 1/20 of the smallest frame interval (BDF2, second order in time).
-    double gap =
-        map.times.front() > 0.0 ? map.times.front() : std::numeric_limits<double>::infinity();
+    double gap = map.times.front() > t_start ? map.times.front() - t_start
+                                             : std::numeric_limits<double>::infinity();
     for (std::size_t k = 1; k < map.times.size(); ++k)
       gap = std::min(gap, map.times[k] - map.times[k - 1]);
     opt.dt_max = std::isfinite(gap) ? gap / 20.0 : 1.0;
   }
   FitSetup s = setup;
   s.integrator = opt;
-  Residuals f{&map, &s, r.width, r.phi0};
+  Residuals f{&map, &s, r.width, initial, t_start, setup.from_first_frame ? 1U : 0U};
   const int p = f.inputs();
   const int m = f.values();
   if (m <= p)
@@ -338,7 +373,8 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   }
   r.points = m;
   r.dof = m - p;
-  r.missing = static_cast<int>(map.times.size() * map.y.size()) - m;
+  r.fitted_frames = static_cast<int>(map.times.size() - f.first);
+  r.missing = r.fitted_frames * static_cast<int>(map.y.size()) - m;
   r.rss = f0.squaredNorm();
   r.residual_std = std::sqrt(r.rss / r.dof);
   r.residual_rms = std::sqrt(r.rss / m);
@@ -357,11 +393,12 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
     }
   }
   r.evaluations = f.evaluations;
-  r.model = model_map(map, f.profile_for(b), r.width, r.phi0, q, d, opt);
+  r.model = model_map(map, f.profile_for(b), r.width, initial, t_start, q, d, opt);
   r.residual = map;
   for (std::size_t k = 0; k < map.times.size(); ++k)
     for (std::size_t j = 0; j < map.y.size(); ++j)
-      r.residual.phi[k][j] = map.phi[k][j] - r.model.phi[k][j];
+      r.residual.phi[k][j] = k < f.first ? std::numeric_limits<double>::quiet_NaN()
+                                         : map.phi[k][j] - r.model.phi[k][j];
   double lag = 0, sum2 = 0;
   for (std::size_t k = 0; k < map.times.size(); ++k)
     for (std::size_t j = 0; j < map.y.size(); ++j) {

@@ -48,6 +48,9 @@ struct FitSetup {
   StressProfile profile = StressProfile::exponential(1.0, 0.0, 1.0);
   double width = 0.0;       ///< W; 0: inferred from the map's cell centres
   double phi0 = -1.0;       ///< uniform initial φ^l; < 0: the mean of the map over all frames
+  /// Start the model from the map's first frame at its time (empty cells: the frame's mean) and fit
+  /// the later frames, instead of a uniform φ0 at t = 0.
+  bool from_first_frame = false;
   double q0 = 0.0, d0 = 0;  ///< starting values (D0 > 0)
   bool fit_b = false;       ///< also fit B (needs an analytic profile)
   IntegratorOptions integrator;
@@ -66,7 +69,8 @@ struct FitResult {
   /// model) widen the standard errors, which assume independent ones.
   double residual_autocorrelation = 0, std_error_inflation = 1;
   bool converged = false;
-  double phi0 = 0, width = 0;
+  double phi0 = 0, width = 0;  ///< mean initial φ^l, W
+  int fitted_frames = 0;       ///< frames in the residual (all, or all but the first)
   ConcentrationMap model, residual;  ///< best-fit model and data − model (NaN where no data)
 };
 
@@ -75,5 +79,9 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup);
 /// The model map for given parameters on the map's grid (the forward problem of the fit).
 ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
                            double phi0, double q, double d, const IntegratorOptions& opt);
+/// The same from the cell values `initial` at time `t_start` (≤ the map's first time).
+ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
+                           const std::vector<double>& initial, double t_start, double q, double d,
+                           const IntegratorOptions& opt);
 
 }  // namespace demix::continuum
