@@ -19,11 +19,13 @@ namespace demix::app {
 namespace {
 
 struct AnalyzeOptions {
-  std::string input, format, axis, grid, out, contacts, contact_columns, stress = "branch", species, fixed_types,
+  std::string input, format, axis, grid, flow, out, contacts, contact_columns, stress = "branch", species, fixed_types,
       periodic;
   int bins = 0;
   std::vector<double> range, box, center{0.0, 0.0}, z_range, range2, annulus;
   int bins2 = 0;
+  double kernel_width = 0.0;
+  bool check_balance = false;
   double from = -std::numeric_limits<double>::infinity(), to = std::numeric_limits<double>::infinity();
   double density = 2520.0, dt = 0.0, window = 0.0;
   bool include_fixed = false, quiet = false;
@@ -239,9 +241,21 @@ int run_analyze(const AnalyzeOptions& given) {
     po.method = StressMethod::branch;
   } else if (o.stress == "point") {
     po.method = StressMethod::point;
+  } else if (o.stress == "kernel") {
+    po.method = StressMethod::kernel;
+    if (!(o.kernel_width > 0.0))
+      throw InputError(fmt::format("--stress kernel needs --kernel-width W > 0 (m), got {}", o.kernel_width));
   } else {
-    throw InputError(fmt::format("--stress '{}': allowed: branch, point", o.stress));
+    throw InputError(fmt::format("--stress '{}': allowed: branch, point, kernel", o.stress));
   }
+  if (o.kernel_width != 0.0 && po.method != StressMethod::kernel)
+    throw InputError("--kernel-width is for --stress kernel");
+  po.kernel_width = o.kernel_width;
+  if (!o.flow.empty()) {
+    if (o.flow != "x" && o.flow != "y" && o.flow != "z") throw InputError(fmt::format("--flow '{}': allowed: x, y, z", o.flow));
+    po.flow_axis = o.flow[0] - 'x';
+  }
+  po.balance = o.check_balance;
   if (o.window != 0.0) {
     // Space–time map: one row per (window, bin), a leading column t (window centre).
     if (!(o.window > 0.0)) throw InputError(fmt::format("--window {}: must be > 0", o.window));
@@ -289,7 +303,12 @@ void add_analyze_command(CLI::App& app, Action& action) {
   cmd->add_option("--contacts", o->contacts, "LAMMPS/LIGGGHTS local contact dump of the same steps (SPEC §3.2a)");
   cmd->add_option("--contact-columns", o->contact_columns,
                   "column map of the contact dump, e.g. id_i=1,id_j=2,fn=3,ft=6,dx=9 (the default)");
-  cmd->add_option("--stress", o->stress, "branch (spread along the branch vector, default) | point (contact point)");
+  cmd->add_option("--stress", o->stress,
+                  "branch (spread along the branch vector, default) | point (contact point) | kernel (Gaussian)");
+  cmd->add_option("--kernel-width", o->kernel_width, "--stress kernel: standard deviation W of the Gaussian, m");
+  cmd->add_option("--flow", o->flow, "x | y | z: streamwise direction; adds shear_rate, pressure, tau, mu, I, d_mean");
+  cmd->add_flag("--check-balance", o->check_balance,
+                "adds dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of sigma_c + sigma_k along the axis a");
   cmd->add_option("--density", o->density, "particle material density for the kinetic stress, kg/m3 (2520)");
   cmd->add_flag("--include-fixed", o->include_fixed, "average prescribed (rough-wall, frozen) particles too");
   cmd->add_option("--species", o->species, "LAMMPS: names of atom types, e.g. 1=small,2=large");

@@ -160,3 +160,48 @@ TEST(AnalyzeFields, GridAndZRange) {
   EXPECT_EQ(run(dump + " --axis x --grid y,z --bins2 2 --range2 0 1" + b, err), 2);
   EXPECT_FALSE(fs::exists(bad));
 }
+
+TEST(AnalyzeFields, KernelRheologyBalanceOptions) {
+  fs::create_directories(kDir);
+  const std::string dump = q(write_dump(2));
+  // One contact per step between atoms 1 and 2: F on 1 = (0.2, −0.5, 0) N, l = x_2 − x_1 = (0, 0.1, 0) m.
+  const fs::path cdump = kDir / "contacts.dump";
+  {
+    std::ofstream out(cdump);
+    for (int f = 0; f < 2; ++f)
+      out << "ITEM: TIMESTEP\n" << 100 * f << "\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+          << "ITEM: ENTRIES c_cid[1] c_cid[2] c_cf[1] c_cf[2] c_cf[3] c_cf[4] c_cf[5] c_cf[6] c_cf[7] c_cf[8] c_cf[9]\n"
+          << "1 2 0 -0.5 0 0.2 0 0 0 -0.1 0\n";
+  }
+  const std::string with_contacts = dump + " --contacts " + q(cdump) + " --axis y --bins 4 --range 0 1 ";
+  std::string err;
+  const fs::path out = kDir / "k.csv";
+  ASSERT_EQ(run(with_contacts + "--stress kernel --kernel-width 0.05 --flow x --check-balance --out " + q(out), err), 0)
+      << err;
+  const std::string head = lines(out)[0];
+  for (const char* c : {",shear_rate,", ",pressure,", ",tau,", ",mu,", ",I,", ",d_mean,", ",dsigma_yx_dy,",
+                        ",dsigma_yy_dy,", ",dsigma_yz_dy"})
+    EXPECT_NE(head.find(c), std::string::npos) << c << " in " << head;
+  // Periodic in y, one whole period: the kernel's Σ σ_yy V_bin is the contact's −F_y l_y = 0.05 N m.
+  double yy = 0.0;
+  for (double v : column(out, "sigma_c_yy")) yy += v * 0.25;
+  EXPECT_NEAR(yy, 0.05, 1e-10);
+  // Bad input: exit code 2 with what is wrong.
+  const fs::path bad = kDir / "bad.csv";
+  const std::string o = " --out " + q(bad);
+  EXPECT_EQ(run(with_contacts + "--stress kernel" + o, err), 2);
+  EXPECT_NE(err.find("--kernel-width"), std::string::npos) << err;
+  EXPECT_EQ(run(with_contacts + "--kernel-width 0.01" + o, err), 2);
+  EXPECT_NE(err.find("--kernel-width is for --stress kernel"), std::string::npos) << err;
+  EXPECT_EQ(run(with_contacts + "--stress gauss" + o, err), 2);
+  EXPECT_NE(err.find("allowed: branch, point, kernel"), std::string::npos) << err;
+  EXPECT_EQ(run(with_contacts + "--flow q" + o, err), 2);
+  EXPECT_NE(err.find("--flow 'q': allowed: x, y, z"), std::string::npos) << err;
+  EXPECT_EQ(run(with_contacts + "--flow y" + o, err), 2);
+  EXPECT_NE(err.find("must differ from the binned axis"), std::string::npos) << err;
+  EXPECT_EQ(run(dump + " --axis y --bins 4 --range 0 1 --flow x" + o, err), 2);
+  EXPECT_NE(err.find("needs the contact stress"), std::string::npos) << err;
+  EXPECT_EQ(run(dump + " --axis r --bins 4 --range 0 1 --center 0.5 0.5 --check-balance" + o, err), 2);
+  EXPECT_NE(err.find("--check-balance: slab bins"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(bad));
+}

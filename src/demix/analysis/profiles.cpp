@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -45,11 +46,77 @@ void init(SpeciesProfile& s, const std::string& name, std::size_t n) {
   s.R_k.assign(n, kNaN);
 }
 
+double Phi(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
+
+/// (bin, weight) of a contact's branch segment from a to a + b smeared by the Gaussian kernel of
+/// standard deviation W along the binned (slab) axis; periodic images included. The weights of
+/// all bins of an unbounded (or periodic, whole-period) range sum to 1 (to Φ(−8) ≈ 6e-16).
+void kernel_parts(const Bins& bins, const Vec3& a, const Vec3& b, double W, std::vector<std::pair<int, double>>& out) {
+  const int ax = static_cast<int>(bins.axis);
+  const double s0 = a[ax], ds = b[ax], w = (bins.hi - bins.lo) / bins.n;
+  const double smin = std::min(s0, s0 + ds) - 8.0 * W, smax = std::max(s0, s0 + ds) + 8.0 * W;
+  std::vector<double> shifts{0.0};
+  if (bins.periodic && bins.period > 0.0) {
+    shifts.clear();
+    const double m0 = std::floor((bins.lo - smax) / bins.period), m1 = std::ceil((bins.hi - smin) / bins.period);
+    for (double m = m0; m <= m1; m += 1.0) shifts.push_back(m * bins.period);
+  }
+  for (double sh : shifts) {
+    const int k0 = std::max(0, static_cast<int>(std::floor((smin + sh - bins.lo) / w)));
+    const int k1 = std::min(bins.n - 1, static_cast<int>(std::floor((smax + sh - bins.lo) / w)));
+    if (k0 > k1) continue;
+    double below = kernel_below(bins.edge(k0), s0 + sh, ds, W);
+    for (int k = k0; k <= k1; ++k) {
+      const double above = kernel_below(bins.edge(k + 1), s0 + sh, ds, W);
+      if (above > below) out.emplace_back(k, above - below);
+      below = above;
+    }
+  }
+}
+
+/// Central differences of q over the bin centres c (one-sided at the ends); NaN where a
+/// neighbour is NaN.
+std::vector<double> gradient(const std::vector<double>& q, const std::vector<double>& c) {
+  const std::size_t n = q.size();
+  std::vector<double> g(n, kNaN);
+  if (n < 2) return g;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == n ? n - 1 : k + 1;
+    g[k] = (q[b] - q[a]) / (c[b] - c[a]);
+  }
+  return g;
+}
+
 }  // namespace
+
+double kernel_below(double e, double s0, double ds, double W) {
+  const double x1 = (e - s0) / W;
+  if (std::fabs(ds) < 1e-7 * W) return Phi(x1 - 0.5 * ds / W);
+  // Mostly above the segment: 1 − the mirror image, where G is small and exact (no cancellation).
+  if (x1 - 0.5 * ds / W > 0.0) return 1.0 - kernel_below(-e, -s0, -ds, W);
+  // ∫₀¹ Φ(x1 − t ds/W) dt = (W/ds) [G(x1) − G(x1 − ds/W)], G(x) = x Φ(x) + φ(x), G' = Φ.
+  auto G = [](double x) { return x * Phi(x) + std::exp(-0.5 * x * x) / std::sqrt(2.0 * std::numbers::pi); };
+  const double x0 = x1 - ds / W;
+  return (G(x1) - G(x0)) * W / ds;
+}
 
 Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
   const Bins& bins = o.bins;
   const auto nb = static_cast<std::size_t>(bins.count());
+  const bool slabs_1d = bins.axis != Axis::r && bins.n2 == 0;
+  if (o.method == StressMethod::kernel) {
+    if (!(o.kernel_width > 0.0))
+      throw InputError(fmt::format("--stress kernel: --kernel-width {}: must be > 0", o.kernel_width));
+    if (!slabs_1d) throw InputError("--stress kernel: slab bins (--axis x, y or z) without --grid or --z-range only");
+  }
+  if (o.flow_axis >= 0 || o.balance) {
+    const char* what = o.flow_axis >= 0 ? "--flow" : "--check-balance";
+    if (!slabs_1d) throw InputError(fmt::format("{}: slab bins (--axis x, y or z) without --grid or --z-range only", what));
+    if (o.flow_axis > 2) throw InputError(fmt::format("--flow {}: allowed: x, y, z", o.flow_axis));
+    if (o.flow_axis == static_cast<int>(bins.axis))
+      throw InputError(fmt::format("--flow {}: the flow direction must differ from the binned axis {}",
+                                   "xyz"[o.flow_axis], "xyz"[static_cast<int>(bins.axis)]));
+  }
   const std::size_t S = d.species_names.size();
   std::vector<const Frame*> frames;
   for (const Frame& f : d.frames) {
@@ -60,7 +127,7 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
                                  o.t_from, o.t_to, d.frames.size(), d.frames.front().time, d.frames.back().time));
   std::vector<std::vector<Acc>> acc(S, std::vector<Acc>(nb));
   std::vector<std::vector<Sym6>> sig_c(S + 1, std::vector<Sym6>(nb, Sym6{}));
-  std::vector<double> z_sum(nb, 0.0);
+  std::vector<double> z_sum(nb, 0.0), dia_sum(nb, 0.0), dia_vol(nb, 0.0);
   std::vector<int> z_frames(nb, 0);
   std::vector<bool> present(S, false);
   if (o.all_species) {
@@ -96,6 +163,8 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     for (const Entry& e : entries) {
       const std::size_t s = static_cast<std::size_t>(f.species[e.particle]) * nb + static_cast<std::size_t>(e.bin);
       W[s] += e.vol;
+      dia_sum[static_cast<std::size_t>(e.bin)] += e.vol * 2.0 * f.radius[e.particle];
+      dia_vol[static_cast<std::size_t>(e.bin)] += e.vol;
       for (int a = 0; a < 3; ++a) M[s][static_cast<std::size_t>(a)] += e.vol * f.vel[e.particle][a];
     }
     for (std::size_t s = 0; s < S * nb; ++s) {
@@ -152,6 +221,8 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       parts.clear();
       if (o.method == StressMethod::branch) {
         bins.segment(f.pos[i], l, parts);
+      } else if (o.method == StressMethod::kernel) {
+        kernel_parts(bins, f.pos[i], l, o.kernel_width, parts);
       } else {
         const int k = bins.locate(c.point);
         if (k >= 0) parts.emplace_back(k, 1.0);
@@ -266,6 +337,46 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
         sp.psi_c[k] = sp.sigma_c[k][1] / p.mix.sigma_c[k][1];
         sp.R_c[k] = sp.psi_c[k] / sp.phi[k];
       }
+    }
+    p.d_mean.push_back(dia_vol[k] > 0.0 ? dia_sum[k] / dia_vol[k] : kNaN);
+  }
+  if (o.flow_axis >= 0 || o.balance) {
+    if (!p.have_contacts)
+      throw InputError(fmt::format("{}: {} needs the contact stress, and not every frame has contacts", d.source,
+                                   o.flow_axis >= 0 ? "--flow" : "--check-balance"));
+  }
+  const int ax = static_cast<int>(bins.axis);
+  auto total = [&](std::size_t k, int a, int b) {  // (σ^c + σ^k)_ab of the mixture
+    static constexpr int idx[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
+    const auto c = static_cast<std::size_t>(idx[a][b]);
+    return p.mix.sigma_c[k][c] + (std::isnan(p.mix.sigma_k[k][c]) ? 0.0 : p.mix.sigma_k[k][c]);
+  };
+  if (o.flow_axis >= 0) {
+    // Rheology [1.1, 1.3]: γ̇ = |dū_f/da| (central differences), P = tr(σ^c + σ^k)/3,
+    // τ = (σ^c + σ^k)_af, μ = |τ|/P, I = γ̇ d̄ / sqrt(P/ρ_m).
+    std::vector<double> u(nb), P(nb), tau(nb), mu(nb), I(nb);
+    for (std::size_t k = 0; k < nb; ++k) u[k] = p.mix.vel[k][static_cast<std::size_t>(o.flow_axis)];
+    std::vector<double> gd = gradient(u, p.center);
+    for (std::size_t k = 0; k < nb; ++k) {
+      gd[k] = std::fabs(gd[k]);
+      P[k] = (total(k, 0, 0) + total(k, 1, 1) + total(k, 2, 2)) / 3.0;
+      tau[k] = total(k, ax, o.flow_axis);
+      mu[k] = P[k] > 0.0 ? std::fabs(tau[k]) / P[k] : kNaN;
+      I[k] = P[k] > 0.0 ? gd[k] * p.d_mean[k] / std::sqrt(P[k] / o.density) : kNaN;
+    }
+    p.extra.emplace_back("shear_rate", gd);
+    p.extra.emplace_back("pressure", P);
+    p.extra.emplace_back("tau", tau);
+    p.extra.emplace_back("mu", mu);
+    p.extra.emplace_back("I", I);
+    p.extra.emplace_back("d_mean", p.d_mean);
+  }
+  if (o.balance) {
+    // Momentum balance: d(σ^c + σ^k)_ab/da along the binned axis a, b = x, y, z.
+    for (int b = 0; b < 3; ++b) {
+      std::vector<double> q(nb);
+      for (std::size_t k = 0; k < nb; ++k) q[k] = total(k, ax, b);
+      p.extra.emplace_back(fmt::format("dsigma_{}{}_d{}", "xyz"[ax], "xyz"[b], "xyz"[ax]), gradient(q, p.center));
     }
   }
   return p;

@@ -16,6 +16,8 @@ namespace demix::analysis {
 enum class StressMethod {
   branch,  ///< each contact spread along its branch vector (fraction of the segment in each bin)
   point,   ///< each contact wholly in the bin holding its contact point (the dissertation's)
+  kernel,  ///< the branch segment smeared by a Gaussian of standard deviation kernel_width along
+           ///< the binned coordinate (Weinhart et al. coarse-graining); slab bins only
 };
 
 struct ProfileOptions {
@@ -29,6 +31,13 @@ struct ProfileOptions {
   /// List every species that has counted particles in any frame of the data set, not only those
   /// in the window (so that the windows of a space–time map share their columns).
   bool all_species = false;
+  double kernel_width = 0.0;   ///< StressMethod::kernel: the Gaussian's standard deviation W, m
+  /// ≥ 0: the streamwise axis (0 x, 1 y, 2 z); adds the rheology columns shear_rate, pressure,
+  /// tau, mu, I, d_mean [1.1, 1.3] (1-D slab bins, needs contacts).
+  int flow_axis = -1;
+  /// Adds the momentum-balance columns dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of
+  /// the total stress σ^c + σ^k along the binned axis a (1-D slab bins, needs contacts).
+  bool balance = false;
 };
 
 /// Symmetric tensor components in the order xx yy zz xy xz yz.
@@ -58,6 +67,7 @@ struct Profiles {
   std::vector<SpeciesProfile> species;  ///< the species that have counted particles
   SpeciesProfile mix;
   std::vector<double> Z;                ///< contacts per particle
+  std::vector<double> d_mean;           ///< volume-weighted mean diameter of the counted particles, m
   int frames = 0, contact_frames = 0;
   bool have_contacts = false;
   /// Further named columns (one value per bin), written after the standard ones.
@@ -69,6 +79,10 @@ struct Table {
   std::vector<std::string> head;
   std::vector<std::vector<double>> rows;
 };
+
+/// Fraction of the segment from s0 to s0 + ds smeared by a Gaussian of standard deviation W that
+/// lies below e: ∫₀¹ Φ((e − s0 − t ds)/W) dt (Φ the standard normal distribution function).
+double kernel_below(double e, double s0, double ds, double W);
 
 /// Averages over the frames with t_from ≤ time ≤ t_to. Throws InputError if there are none.
 Profiles compute_profiles(const Dataset& d, const ProfileOptions& o);

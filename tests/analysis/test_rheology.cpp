@@ -1,0 +1,197 @@
+// Kernel coarse-graining of the contact stress (SPEC §3.2 note, Weinhart et al.), the rheology
+// columns I = γ̇ d̄ / sqrt(P/ρ_m) [1.1] and μ = |τ|/P [1.3], and the momentum-balance columns
+// d(σ^c + σ^k)_ab/da, on lattices with contact forces of known stress [6.23].
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "demix/analysis/profiles.hpp"
+#include "demix/core/error.hpp"
+
+using demix::Vec3;
+using namespace demix::analysis;
+
+namespace {
+
+constexpr double a = 2e-3;  // lattice spacing = particle diameter, m
+constexpr int NX = 4, NY = 10, NZ = 4;
+
+/// A simple cubic lattice of touching spheres (periodic in x and z, NY planes in y) with bonds to
+/// the +x, +z neighbours carrying a normal force Nxz and to the +y neighbour a normal force
+/// Ny(y of the bond's middle) and a tangential force T along −x on the lower particle; every
+/// particle moves at u = γ̇ y along x.
+Dataset lattice(double Nxz, const std::function<double(double)>& Ny, double T, double gdot) {
+  Dataset d;
+  d.species_names = {"g"};
+  d.box.known = true;
+  d.box.lo = {0, 0, 0};
+  d.box.hi = {NX * a, NY * a, NZ * a};
+  Frame f;
+  auto id = [](int i, int j, int k) { return static_cast<std::int64_t>((i * NY + j) * NZ + k); };
+  for (int i = 0; i < NX; ++i)
+    for (int j = 0; j < NY; ++j)
+      for (int k = 0; k < NZ; ++k) {
+        const Vec3 x{(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a};
+        f.id.push_back(id(i, j, k));
+        f.species.push_back(0);
+        f.motion.push_back(-1);
+        f.radius.push_back(0.5 * a);
+        f.pos.push_back(x);
+        f.vel.push_back({gdot * x.y, 0, 0});
+        f.omega.push_back({});
+        auto bond = [&](std::int64_t other, const Vec3& l, const Vec3& F) {
+          Contact c;
+          c.id_i = id(i, j, k);
+          c.id_j = other;
+          c.force = F;
+          c.branch = l;
+          c.point = x + l * 0.5;
+          f.contacts.push_back(c);
+        };
+        bond(id((i + 1) % NX, j, k), {a, 0, 0}, {-Nxz, 0, 0});
+        bond(id(i, j, (k + 1) % NZ), {0, 0, a}, {0, 0, -Nxz});
+        if (j + 1 < NY) bond(id(i, j + 1, k), {0, a, 0}, {-T, -Ny((j + 1) * a), 0});
+      }
+  f.has_contacts = true;
+  d.frames.push_back(f);
+  return d;
+}
+
+/// n slabs along y of width a from lo, the box's x–z cross-section.
+ProfileOptions ybins(int n, double lo, StressMethod m, double W = 0.0) {
+  ProfileOptions o;
+  o.bins.axis = Axis::y;
+  o.bins.n = n;
+  o.bins.lo = lo;
+  o.bins.hi = lo + n * a;
+  o.bins.extent = NX * NZ * a * a;
+  o.method = m;
+  o.kernel_width = W;
+  return o;
+}
+
+const std::vector<double>& extra(const Profiles& p, const std::string& name) {
+  for (const auto& [n, v] : p.extra)
+    if (n == name) return v;
+  throw std::runtime_error("no column " + name);
+}
+
+}  // namespace
+
+TEST(Kernel, BelowIsTheSmearedSegment) {
+  // ∫₀¹ Φ((e − s0 − t ds)/W) dt against a midpoint sum; limits and the point segment.
+  const double W = 0.7e-3;
+  for (double ds : {0.0, 1e-12, 0.3e-3, -2.1e-3})
+    for (double e : {-3e-3, -0.4e-3, 0.0, 0.5e-3, 2.5e-3}) {
+      const int N = 20000;
+      double ref = 0.0;
+      for (int i = 0; i < N; ++i) ref += 0.5 * std::erfc(-(e - 0.1e-3 - (i + 0.5) / N * ds) / W / std::sqrt(2.0)) / N;
+      EXPECT_NEAR(kernel_below(e, 0.1e-3, ds, W), ref, 1e-9) << ds << " " << e;
+    }
+  EXPECT_NEAR(kernel_below(1.0, 0.0, 1e-3, W), 1.0, 1e-15);
+  EXPECT_NEAR(kernel_below(-1.0, 0.0, 1e-3, W), 0.0, 1e-15);
+}
+
+TEST(Kernel, IntegralIsTheTotal) {
+  // The kernel's bin stresses times their volumes add up to the total −Σ F ⊗ l [6.23], as do
+  // branch's and point's: a non-periodic range that covers the lattice with 8 W to spare, and
+  // (periodic along y) one period.
+  const auto Ny = [](double y) { return 0.02 + 3.0 * y; };
+  const Dataset d = lattice(0.01, Ny, 0.004, 0.0);
+  double total_yy = 0.0, total_xy = 0.0;
+  for (const Contact& c : d.frames[0].contacts) {
+    total_yy += -c.force.y * c.branch.y;
+    total_xy += -0.5 * (c.force.x * c.branch.y + c.force.y * c.branch.x);
+  }
+  const double W = 0.9e-3;
+  for (StressMethod m : {StressMethod::kernel, StressMethod::branch, StressMethod::point}) {
+    ProfileOptions o = ybins(NY + 12, -6 * a + 0.37e-3, m, m == StressMethod::kernel ? W : 0.0);
+    const Profiles p = compute_profiles(d, o);
+    double yy = 0.0, xy = 0.0;
+    for (int k = 0; k < o.bins.n; ++k) {
+      yy += p.mix.sigma_c[static_cast<std::size_t>(k)][1] * o.bins.volume(k);
+      xy += p.mix.sigma_c[static_cast<std::size_t>(k)][3] * o.bins.volume(k);
+    }
+    EXPECT_NEAR(yy, total_yy, 1e-12 * std::fabs(total_yy)) << static_cast<int>(m);
+    EXPECT_NEAR(xy, total_xy, 1e-12 * std::fabs(total_xy)) << static_cast<int>(m);
+  }
+  // Periodic along y (one period, an arbitrary offset): the kernel wraps.
+  ProfileOptions o = ybins(5, 0.41e-3, StressMethod::kernel, 3 * a);
+  o.bins.hi = o.bins.lo + NY * a;
+  o.bins.periodic = true;
+  o.bins.period = NY * a;
+  const Profiles p = compute_profiles(d, o);
+  double yy = 0.0;
+  for (int k = 0; k < 5; ++k) yy += p.mix.sigma_c[static_cast<std::size_t>(k)][1] * o.bins.volume(k);
+  EXPECT_NEAR(yy, total_yy, 1e-12 * std::fabs(total_yy));
+}
+
+TEST(Kernel, KernelBranchPointAgreeInTheBulk) {
+  // Uniform forces: σ_xx = σ_zz = N/a², σ_yy = Ny/a², σ_xy = T/(2a²) in every bulk bin, for all
+  // three methods (bins of width a, offset a/4 so that no contact point is on a bin face).
+  const double N = 0.01, Nyy = 0.017, T = 0.004;
+  const Dataset d = lattice(N, [=](double) { return Nyy; }, T, 0.0);
+  const double W = 0.3 * a;
+  for (StressMethod m : {StressMethod::kernel, StressMethod::branch, StressMethod::point}) {
+    // Bulk: bins 8 W and more from the lattice's first and last bonds (y = a/2 … 9.5 a).
+    const Profiles p = compute_profiles(d, ybins(4, 3.25 * a, m, m == StressMethod::kernel ? W : 0.0));
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_NEAR(p.mix.sigma_c[k][0], N / (a * a), 1e-10 * N / (a * a)) << static_cast<int>(m) << " " << k;
+      EXPECT_NEAR(p.mix.sigma_c[k][1], Nyy / (a * a), 1e-10 * N / (a * a)) << static_cast<int>(m) << " " << k;
+      EXPECT_NEAR(p.mix.sigma_c[k][2], N / (a * a), 1e-10 * N / (a * a)) << static_cast<int>(m) << " " << k;
+      EXPECT_NEAR(p.mix.sigma_c[k][3], T / (2 * a * a), 1e-10 * N / (a * a)) << static_cast<int>(m) << " " << k;
+    }
+  }
+  // A wide kernel is not the bulk value at the lattice's end (the test can fail).
+  const Profiles e = compute_profiles(d, ybins(1, 0.0, StressMethod::kernel, 1.5 * a));
+  EXPECT_LT(e.mix.sigma_c[0][1], 0.9 * Nyy / (a * a));
+}
+
+TEST(Rheology, UniformShearGivesTheKnownInertialNumber) {
+  // u = γ̇ y along x: shear_rate = γ̇, P = (σ_xx + σ_yy + σ_zz)/3 = N/a² (one lattice plane per
+  // bin: no velocity fluctuation, σ^k = 0), τ = σ_yx = T/(2a²), μ = T/(2N) [1.3], d̄ = a,
+  // I = γ̇ a / sqrt(P/ρ_m) [1.1].
+  const double N = 0.01, T = 0.003, gdot = 5.0, rho = 2520.0;
+  const Dataset d = lattice(N, [=](double) { return N; }, T, gdot);
+  ProfileOptions o = ybins(6, 2 * a, StressMethod::branch);
+  o.flow_axis = 0;
+  o.density = rho;
+  const Profiles p = compute_profiles(d, o);
+  const double P = N / (a * a), I = gdot * a / std::sqrt(P / rho);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(extra(p, "shear_rate")[k], gdot, 1e-12 * gdot) << k;
+    EXPECT_NEAR(extra(p, "pressure")[k], P, 1e-12 * P) << k;
+    EXPECT_NEAR(extra(p, "tau")[k], T / (2 * a * a), 1e-12 * P) << k;
+    EXPECT_NEAR(extra(p, "mu")[k], T / (2 * N), 1e-12) << k;
+    EXPECT_NEAR(extra(p, "d_mean")[k], a, 1e-15) << k;
+    EXPECT_NEAR(extra(p, "I")[k], I, 1e-12 * I) << k;
+  }
+  std::printf("uniform shear: I = %.6g (expected %.6g), mu = %.6g (expected %.6g)\n", extra(p, "I")[2], I,
+              extra(p, "mu")[2], T / (2 * N));
+  // The flow direction must differ from the binned axis; contacts are needed.
+  o.flow_axis = 1;
+  EXPECT_THROW(compute_profiles(d, o), demix::InputError);
+  Dataset nc = d;
+  nc.frames[0].has_contacts = false;
+  o.flow_axis = 0;
+  EXPECT_THROW(compute_profiles(nc, o), demix::InputError);
+}
+
+TEST(Balance, UniformStateIsBalancedAndAGradientIsMeasured) {
+  // Uniform: d(σ^c + σ^k)_y·/dy = 0. Ny linear in y (slope g per m): dσ_yy/dy = g/a².
+  const Dataset u = lattice(0.01, [](double) { return 0.02; }, 0.004, 0.0);
+  ProfileOptions o = ybins(6, 2 * a, StressMethod::branch);
+  o.balance = true;
+  const Profiles p = compute_profiles(u, o);
+  const double scale = 0.02 / (a * a) / a;  // σ_yy / a
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_LT(std::fabs(extra(p, "dsigma_yy_dy")[k]), 1e-9 * scale) << k;
+    EXPECT_LT(std::fabs(extra(p, "dsigma_yx_dy")[k]), 1e-9 * scale) << k;
+    EXPECT_LT(std::fabs(extra(p, "dsigma_yz_dy")[k]), 1e-9 * scale) << k;
+  }
+  const double g = 4.0;  // N/m
+  const Dataset l = lattice(0.01, [=](double y) { return 0.02 + g * y; }, 0.004, 0.0);
+  const Profiles q = compute_profiles(l, o);
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(extra(q, "dsigma_yy_dy")[k], g / (a * a), 1e-9 * g / (a * a)) << k;
+}
