@@ -345,6 +345,7 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
 
   // Walls and gravity: each particle only touches its own force.
   const std::size_t nw = walls.size();
+  const std::size_t n_planes = walls.planes.size();
   const double tf = force_time_;
 #pragma omp parallel for num_threads(T) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -353,6 +354,15 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
     const double ri = P.radius[i];
     for (std::size_t w = 0; w < nw; ++w) {
       const std::size_t k = i * nw + w;
+      if (w < n_planes) {
+        // A plane is out of reach when the centre is at least R from it (wall_contact's test,
+        // without the call).
+        const PlaneWall& pl = walls.planes[w];
+        if (ri - dot(P.pos[i] - pl.point, pl.normal) <= 0.0) {
+          ws.separated(k);
+          continue;
+        }
+      }
       const WallContact g = wall_geometry(w, P.pos[i], ri);
       if (g.overlap <= 0.0) {
         ws.separated(k);
@@ -377,7 +387,9 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
 
 void Simulation::move_prescribed(double t, double h, const std::vector<Vec3>* from) {
   Particles& P = particles;
-  for (std::size_t i = 0; i < P.n_owned; ++i) {
+  const std::size_t n = P.n_owned;
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+  for (std::size_t i = 0; i < n; ++i) {
     if (P.is_free(i)) continue;
     const Motion& m = motions[static_cast<std::size_t>(P.motion[i])];
     const Vec3 start = from ? (*from)[i] : P.pos[i];
@@ -840,7 +852,7 @@ std::size_t Simulation::memory_bytes() const {
                   held(P.scratch.i64) + held(P.scratch.i32) + held(P.scratch.f64) + held(P.scratch.v3);
   const NeighborList::Scratch& L = list_.scratch;
   b += held(list_.first) + held(list_.other) + held(L.cell_of) + held(L.cell_start) + held(L.sorted) + held(L.hist) +
-       held(L.block);
+       held(L.block) + held(L.packed);
   for (const auto& seg : L.segment) b += held(seg);
   b += held(ghosts_) + held(spring_) + held(wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
        held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_) + held(scratch_springs_);

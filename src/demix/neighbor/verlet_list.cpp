@@ -216,6 +216,16 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
   counting_sort(cell, n, n_cells, 4 * n + 65, cell_start.data(), sorted.data(), out.scratch.hist, out.scratch.block, T);
   const std::uint32_t* start = cell_start.data();
   const std::uint32_t* srt = sorted.data();
+  // Positions and radii in cell order: the scan below reads them contiguously.
+  auto& packed_v = out.scratch.packed;
+  reserve_with_headroom(packed_v, n);
+  packed_v.resize(n);
+  NeighborList::Packed* packed = packed_v.data();
+#pragma omp parallel for num_threads(T) schedule(static)
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::uint32_t j = srt[s];
+    packed[s] = {pos[j].x, pos[j].y, pos[j].z, mot[j] == kFreeParticle ? rad[j] : -rad[j]};
+  }
 
   // For each owned particle, scan the 3 × 3 rows of cells around it; along the fastest axis the
   // three cells of a row are contiguous in `sorted`, so each row is one range.
@@ -231,10 +241,11 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
         const std::uint32_t s_end = start[row + x1 + 1];
         for (std::uint32_t s = start[row + x0]; s < s_end; ++s) {
           const std::uint32_t j = srt[s];
+          const NeighborList::Packed q = packed[s];
           if (j < n_owned && j <= i) continue;  // owned pairs once (half list)
-          if (!free_i && mot[j] != kFreeParticle) continue;
-          const Vec3 d = pos[j] - x;
-          const double reach = ri + rad[j];
+          if (!free_i && q.r < 0.0) continue;
+          const Vec3 d{q.x - x.x, q.y - x.y, q.z - x.z};
+          const double reach = ri + std::fabs(q.r);
           if (norm2(d) < reach * reach) emit(j);
         }
       }
