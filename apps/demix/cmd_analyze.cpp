@@ -62,7 +62,9 @@ analysis::Box box_from_run_dir(const std::string& snapshots, std::vector<double>
   if (!fs::exists(cfg)) return b;
   RunConfig c = load_run_config(cfg.string());
   if (c.scenario == "circular_split_bottom" && annulus.empty()) annulus = {c.circular.r_inner, c.circular.r_outer};
-  c.chute.place_particles = false;
+  // The geometry only: no particles placed (the split-bottom fills would be slow).
+  c.chute.place_particles = c.parallel.place_particles = c.circular.place_particles = c.experiment.place_particles =
+      false;
   Simulation sim;
   build_system(c, sim);
   b.known = true;

@@ -34,3 +34,6 @@ demix_test(test_analysis_kinetic_theory SOURCES test_kinetic_theory.cpp LABELS u
 demix_test(test_analysis_cli_derived SOURCES test_cli_derived.cpp LABELS unit LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_analysis_cli_derived PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_analysis_cli_derived demix)
+demix_test(test_analysis_sector SOURCES test_sector.cpp LABELS unit LIBS demix_io)
+target_compile_definitions(test_analysis_sector PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
+add_dependencies(test_analysis_sector demix)
