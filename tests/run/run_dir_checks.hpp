@@ -56,6 +56,17 @@ inline void expect_same_run(const fs::path& a, const fs::path& b) {
       for (int c = 0; c < 3; ++c) ASSERT_EQ(fa.contacts[m].force[c], fb.contacts[m].force[c]) << "frame " << k;
     }
   }
+  // LAMMPS text dumps: the frames of all segments, in order, are the same text.
+  auto dump_text = [](const fs::path& dir) {
+    std::vector<std::string> all;
+    for (int k = 0;; ++k) {
+      const fs::path seg = dir / "dump" / ("part-" + std::string(5 - std::to_string(k).size(), '0') + std::to_string(k) + ".lammpstrj");
+      if (!fs::exists(seg)) break;
+      for (auto& line : lines_of(seg)) all.push_back(std::move(line));
+    }
+    return all;
+  };
+  EXPECT_EQ(dump_text(a), dump_text(b));
   const auto ta = lines_of(a / "thermo.csv");
   const auto tb = lines_of(b / "thermo.csv");
   ASSERT_EQ(ta.size(), tb.size());
@@ -89,6 +100,12 @@ inline void expect_readable_run_dir(const fs::path& dir) {
     for (const auto& e : fs::directory_iterator(dir / "snapshots")) {
       if (e.path().extension() == ".tmp") continue;
       ASSERT_NO_THROW((void)analysis::read_snapshots(e.path().string())) << e.path();
+    }
+  }
+  if (fs::is_directory(dir / "dump")) {
+    for (const auto& e : fs::directory_iterator(dir / "dump")) {
+      if (e.path().extension() == ".tmp") continue;
+      ASSERT_NO_THROW((void)analysis::read_lammps_dump(e.path().string(), {})) << e.path();
     }
   }
   if (fs::is_directory(dir / "checkpoints")) {

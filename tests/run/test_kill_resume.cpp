@@ -44,6 +44,7 @@ thermo_interval = 1e-4
 snapshot_interval = 2e-4
 checkpoint_interval = 5e-4
 contacts = true
+lammps_dump = true
 )";
 
 pid_t spawn(const std::vector<std::string>& args) {

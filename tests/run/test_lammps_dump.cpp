@@ -33,9 +33,9 @@ TEST(LammpsDump, RoundTripThroughTheAnalysisReader) {
     }
     w.close();
   }
-  ASSERT_TRUE(std::filesystem::exists(dir / "dump.lammpstrj"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "dump.lammpstrj.tmp"));
-  const analysis::Dataset d = analysis::read_lammps_dump((dir / "dump.lammpstrj").string(), {});
+  ASSERT_TRUE(std::filesystem::exists(dir / "dump/part-00000.lammpstrj"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "dump/part-00000.lammpstrj.tmp"));
+  const analysis::Dataset d = analysis::read_lammps_dump((dir / "dump/part-00000.lammpstrj").string(), {});
   ASSERT_EQ(d.frames.size(), 3u);
   EXPECT_TRUE(d.box.periodic[0] && d.box.periodic[1] && !d.box.periodic[2]);
   for (std::size_t f = 0; f < 3; ++f) {

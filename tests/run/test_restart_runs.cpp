@@ -28,6 +28,7 @@ RunConfig small_case(const std::string& scenario, int threads) {
   c.output.thermo_interval = 2e-4;
   c.output.snapshot_interval = 5e-4;
   c.output.contacts = true;
+  c.output.lammps_dump = true;
   c.settle.min_time = 0.004;
   c.settle.check_interval = 5e-4;
   c.settle.kinetic_energy = 1.0;  // settled at the first test after min_time

@@ -1,6 +1,7 @@
 #include "demix/io/lammps_dump_writer.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 
@@ -11,16 +12,46 @@ namespace demix {
 namespace fs = std::filesystem;
 
 LammpsDumpWriter::LammpsDumpWriter(const std::string& dir, const Domain& domain) : dir_(dir), domain_(domain) {
-  const fs::path tmp = fs::path(dir) / "dump.lammpstrj.tmp";
-  file_ = std::fopen(tmp.c_str(), "w");
-  if (!file_) throw InputError(fmt::format("cannot write '{}'", tmp.string()));
+  fs::create_directories(fs::path(dir) / "dump");
+}
+
+LammpsDumpWriter::LammpsDumpWriter(LammpsDumpWriter&& o) noexcept
+    : dir_(std::move(o.dir_)), domain_(o.domain_), file_(o.file_), segments_(o.segments_) {
+  o.file_ = nullptr;
+}
+
+LammpsDumpWriter LammpsDumpWriter::resume(const std::string& dir, const Domain& domain, int segments) {
+  LammpsDumpWriter w(dir, domain);
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "dump")) {
+    const std::string name = e.path().filename().string();
+    int k = -1;
+    if (name.ends_with(".tmp") || std::sscanf(name.c_str(), "part-%d.lammpstrj", &k) != 1 || k >= segments) {
+      fs::remove(e.path());
+    }
+  }
+  for (int k = 0; k < segments; ++k) {
+    if (!fs::exists(w.segment_path(k))) {
+      throw InputError(fmt::format("{}: dump segment missing; cannot resume", w.segment_path(k)));
+    }
+  }
+  w.segments_ = segments;
+  return w;
 }
 
 LammpsDumpWriter::~LammpsDumpWriter() {
-  if (file_) std::fclose(file_);  // abandoned: leaves the .tmp file
+  if (file_) std::fclose(file_);  // abandoned: leaves the .tmp segment
+}
+
+std::string LammpsDumpWriter::segment_path(int k) const {
+  return (fs::path(dir_) / "dump" / fmt::format("part-{:05d}.lammpstrj", k)).string();
 }
 
 void LammpsDumpWriter::write(const Particles& p, long long step) {
+  if (!file_) {
+    const std::string tmp = segment_path(segments_) + ".tmp";
+    file_ = std::fopen(tmp.c_str(), "w");
+    if (!file_) throw InputError(fmt::format("cannot write '{}'", tmp));
+  }
   const std::size_t n = p.n_owned;
   Vec3 lo = domain_.lo, hi = domain_.hi;
   for (int k = 0; k < 3; ++k) {
@@ -41,14 +72,15 @@ void LammpsDumpWriter::write(const Particles& p, long long step) {
                p.id[i], p.species[i] + 1, p.radius[i], p.pos[i].x, p.pos[i].y, p.pos[i].z, p.vel[i].x, p.vel[i].y,
                p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z, p.motion[i]);
   }
-  std::fflush(file_);
 }
 
-void LammpsDumpWriter::close() {
+void LammpsDumpWriter::publish() {
   if (!file_) return;
-  std::fclose(file_);
+  const bool ok = std::fclose(file_) == 0;
   file_ = nullptr;
-  fs::rename(fs::path(dir_) / "dump.lammpstrj.tmp", fs::path(dir_) / "dump.lammpstrj");
+  if (!ok) throw SimulationError(fmt::format("writing '{}.tmp' failed (disk full?)", segment_path(segments_)));
+  fs::rename(segment_path(segments_) + ".tmp", segment_path(segments_));
+  ++segments_;
 }
 
 }  // namespace demix

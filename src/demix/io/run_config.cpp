@@ -232,6 +232,7 @@ RunConfig load_run_config(const std::string& path) {
   c.output.thermo_interval = out.number("thermo_interval", c.output.thermo_interval, 0.0, 1e6, "s");
   c.output.snapshot_interval = out.number("snapshot_interval", c.output.snapshot_interval, 0.0, 1e6, "s");
   c.output.contacts = out.boolean("contacts", false);
+  c.output.lammps_dump = out.boolean("lammps_dump", false);
   c.output.checkpoint_interval = out.number("checkpoint_interval", c.output.checkpoint_interval, 0.0, 1e9, "s");
   c.output.checkpoint_wall_interval =
       out.number("checkpoint_wall_interval", c.output.checkpoint_wall_interval, 0.0, 1e9, "s of wall time");
@@ -307,6 +308,7 @@ std::string resolved_toml(const RunConfig& c) {
   t.insert("output", toml::table{{"thermo_interval", c.output.thermo_interval},
                                  {"snapshot_interval", c.output.snapshot_interval},
                                  {"contacts", c.output.contacts},
+                                 {"lammps_dump", c.output.lammps_dump},
                                  {"checkpoint_interval", c.output.checkpoint_interval},
                                  {"checkpoint_wall_interval", c.output.checkpoint_wall_interval},
                                  {"keep_checkpoints", c.output.keep_checkpoints}});

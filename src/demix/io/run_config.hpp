@@ -22,6 +22,7 @@ struct OutputConfig {
   double thermo_interval = 0.01;    ///< s of simulated time between thermo.csv rows
   double snapshot_interval = 0.1;   ///< s between snapshot frames (0: only the final state)
   bool contacts = false;            ///< also write every contact with each frame
+  bool lammps_dump = false;         ///< also write the frames as LAMMPS text dumps (dump/part-*.lammpstrj)
   /// Checkpoints (and publication of the outputs) every this much simulated time, s (0: none on
   /// that clock); they are also written every checkpoint_wall_interval of wall time, on SIGTERM or
   /// SIGINT, and at the end of the run.

@@ -14,6 +14,7 @@
 #include "demix/contact/presets.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/checkpoint.hpp"
+#include "demix/io/lammps_dump_writer.hpp"
 #include "demix/io/snapshot_writer.hpp"
 #include "demix/io/thermo_log.hpp"
 #include "demix/scenario/chute.hpp"
@@ -218,13 +219,14 @@ class RunSession {
     fs::create_directories(dir_ / "checkpoints");
     write_text_atomically(dir_ / "config.toml", resolved_toml(c_));
     snaps_.emplace(dir_.string(), species_names(sim_));
+    if (c_.output.lammps_dump) dump_.emplace(dir_.string(), sim_.domain);
     thermo_.emplace((dir_ / "thermo.csv").string(), kThermoHeader);
     derive_intervals();
     announce("run");
     phase_ = c_.has_filling() ? Phase::settling : Phase::shearing;
     phase_start_ = 0;
     check_health(sim_, write_row(), o_.max_overlap_fraction);
-    snaps_->write(sim_, c_.output.contacts);
+    write_frame();
     if (phase_ == Phase::settling) begin_settling(sim_.time(), sim_.step_count());
   }
 
@@ -276,6 +278,9 @@ class RunSession {
     last_row_step_ = count("last_row_step");
     snaps_.emplace(SnapshotWriter::resume(dir_.string(), species_names(sim_), static_cast<int>(count("snapshot_segments")),
                                           static_cast<int>(count("snapshot_frames"))));
+    if (c_.output.lammps_dump) {
+      dump_.emplace(LammpsDumpWriter::resume(dir_.string(), sim_.domain, static_cast<int>(count("dump_segments"))));
+    }
     thermo_.emplace(ThermoLog::resume((dir_ / "thermo.csv").string(), kThermoHeader, count("thermo_rows")));
     for (const auto& e : fs::directory_iterator(dir_)) {
       if (e.path().extension() == ".tmp") fs::remove(e.path());
@@ -342,8 +347,9 @@ class RunSession {
         }
       }
     } catch (const SimulationError&) {
-      snaps_->write(sim_, c_.output.contacts);  // the diagnostic frame
+      write_frame();  // the diagnostic frame
       snaps_->publish();
+      if (dump_) dump_->publish();
       thermo_->publish();
       throw;
     }
@@ -415,7 +421,7 @@ class RunSession {
       }
       return;
     }
-    snaps_->write(sim_, c_.output.contacts);
+    write_frame();
     settler_->release(sim_, r.time);
     settle_time_ = r.time;
     settler_.reset();
@@ -433,7 +439,7 @@ class RunSession {
   void after_shearing_step() {
     const std::int64_t s = sheared_steps();
     if (s % thermo_every_ == 0 || s == total_) check_health(sim_, write_row(), o_.max_overlap_fraction);
-    if ((snap_every_ > 0 && s % snap_every_ == 0) || s == total_) snaps_->write(sim_, c_.output.contacts);
+    if ((snap_every_ > 0 && s % snap_every_ == 0) || s == total_) write_frame();
     const double since_print = seconds_since(last_print_);
     if (!o_.quiet && (since_print > (tty_ ? 0.5 : 10.0) || s == total_)) {
       const double elapsed = seconds_since(start_);
@@ -448,8 +454,14 @@ class RunSession {
   }
 
   /// Publishes the outputs, then writes the checkpoint that matches them; keeps the newest few.
+  void write_frame() {
+    snaps_->write(sim_, c_.output.contacts);
+    if (dump_) dump_->write(sim_.particles, sim_.step_count());
+  }
+
   void checkpoint() {
     snaps_->publish();
+    if (dump_) dump_->publish();
     thermo_->publish();
     CheckpointMeta meta;
     meta.ints = {{"phase", static_cast<std::int64_t>(phase_)},
@@ -457,6 +469,7 @@ class RunSession {
                  {"last_row_step", last_row_step_},
                  {"snapshot_segments", snaps_->segments()},
                  {"snapshot_frames", snaps_->frames()},
+                 {"dump_segments", dump_ ? dump_->segments() : 0},
                  {"thermo_rows", thermo_->rows()},
                  {"settle_start_step", settler_ ? settler_->start_step() : 0}};
     meta.reals = {{"settle_start_time", settler_ ? settler_->start_time() : 0.0}, {"settle_time", settle_time_}};
@@ -472,6 +485,7 @@ class RunSession {
   fs::path dir_;
   Simulation sim_;
   std::optional<SnapshotWriter> snaps_;
+  std::optional<LammpsDumpWriter> dump_;
   std::optional<ThermoLog> thermo_;
   std::optional<Settler> settler_;
   CheckpointMeta meta_;
