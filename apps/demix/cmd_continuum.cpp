@@ -400,8 +400,8 @@ int run_solve2d(const Solve2dOptions& o) {
   TomlTable tm = section(top, t, f, "model", {"q", "D", "phi0"});
   const bool has_gravity = top.has("gravity");
   TomlTable tgr = section(top, t, f, "gravity", {"g", "incline_deg", "c_D"});
-  TomlTable tf =
-      section(top, t, f, "fields", {"file", "profile", "sigma_k_exp", "rho", "rho_material"});
+  TomlTable tf = section(top, t, f, "fields",
+                        {"file", "grid", "profile", "sigma_k_exp", "rho", "rho_material", "sigma", "flow"});
   TomlTable tt = section(top, t, f, "time", {"t_end", "t_out", "dt", "scheme"});
   TomlTable to = section(top, t, f, "output", {"file"});
   dc::Grid2D g;
@@ -423,16 +423,30 @@ int run_solve2d(const Solve2dOptions& o) {
   }
   dc::Fields2D fields;
   const double rho_material = tf.number("rho_material", 2520.0, 0.0, big, "kg/m^3");
-  const int sources = (tf.has("file") ? 1 : 0) + (tf.has("profile") ? 1 : 0) + (tf.has("sigma_k_exp") ? 1 : 0);
+  const int sources = (tf.has("file") ? 1 : 0) + (tf.has("grid") ? 1 : 0) + (tf.has("profile") ? 1 : 0) +
+                      (tf.has("sigma_k_exp") ? 1 : 0);
   if (sources != 1)
     throw InputError(fmt::format("{}: [fields] needs exactly one of file = \"fields.csv\" (2-D cell values), "
-                                 "profile = \"profile.csv\" (an analyze profile along x, uniform in z) or "
-                                 "sigma_k_exp = [A, B] with rho; {} given",
+                                 "grid = \"cells.csv\" (analyze --grid y,z or r,z), profile = \"profile.csv\" "
+                                 "(an analyze profile along x, uniform in z) or sigma_k_exp = [A, B] with rho; {} given",
                                  top.where(t.get("fields")), sources));
+  for (const char* key : {"sigma", "flow"})
+    if (tf.has(key) && !tf.has("grid")) tf.fail(key, "only with grid = \"cells.csv\" (an analyze --grid file)");
   const auto cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.nz);
   const double xc = 0.5 * (g.x_min + g.x_max), dx = (g.x_max - g.x_min) / g.nx;
   if (tf.has("file")) {
     fields = dc::read_fields_csv(tf.string("file", "", {}), g, rho_material);
+  } else if (tf.has("grid")) {
+    // The cells of `demix analyze --grid y,z` (planar) or `r,z` (axisymmetric): σ^k (default
+    // sigma_k_yy), ρ = ρ_m f_mix and, for y–z, the mean flow (v_mix, w_mix) unless flow = false.
+    const std::string file = tf.string("grid", "", {});
+    dc::FieldColumns c = dc::FieldColumns::analyze(g.geometry == dc::Geometry::planar ? "y" : "r",
+                                                   tf.string("sigma", "sigma_k_yy", {}));
+    const bool flow = tf.boolean("flow", c.velocity);
+    if (flow && !c.velocity)
+      tf.fail("flow", "analyze writes Cartesian velocities, not the radial one of an r-z grid; allowed: false");
+    c.velocity = flow;
+    fields = dc::read_fields_csv(file, g, rho_material, c);
   } else if (tf.has("profile")) {
     // A DEM profile along x (y in the chute or the parallel cell; r in the circular one):
     // σ^k_yy and ρ = ρ_m f_mix interpolated to the cell centres, the same at every height, no flow.

@@ -243,3 +243,44 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeProfile) {
     EXPECT_NEAR(two.column("phi_l")[r2], one.column("phi_l")[frame * 12 + i], 1e-12);
   }
 }
+
+TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeGrid) {
+  // The cells of `analyze --grid y,z` (y outer, z inner), fields uniform in z and no mean flow: the
+  // 2-D model equals the 1-D one on the same profile. A cell without particles is refused.
+  std::ostringstream grid, prof;
+  grid << "y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,v_mix,w_mix\n";
+  prof << "bin_center,f_mix,sigma_k_yy\n";
+  for (int i = 0; i < 12; ++i) {
+    const double y = -0.03 + (i + 0.5) * 0.005, sk = kA * std::exp(kB * std::abs(y));
+    prof << dc::format17(y) << ",0.6," << dc::format17(sk) << '\n';
+    for (int k = 0; k < 3; ++k)
+      grid << dc::format17(y - 0.0025) << ',' << dc::format17(y + 0.0025) << ',' << dc::format17(y) << ','
+           << dc::format17(0.004 * k) << ',' << dc::format17(0.004 * (k + 1)) << ',' << dc::format17(0.004 * k + 0.002)
+           << ",0.6," << dc::format17(sk) << ",0,0\n";
+  }
+  write("cells.csv", grid.str());
+  write("profile12.csv", prof.str());
+  write("s2g.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.012]\nnz = 3\n[model]\nq = 4.5e-3\nD = 1e-5\n"
+                    "[fields]\ngrid = \"cells.csv\"\n[time]\nt_end = 2.0\nt_out = 1.0\n[output]\nfile = \"grid2d.csv\"\n");
+  const Result r = run_demix("continuum solve2d --config s2g.toml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 12 --profile profile12.csv --q 4.5e-3 --D 1e-5 "
+                      "--t-end 2 --t-out 1 --dt 0.1 --out grid1d.csv")
+                .code,
+            0);
+  const dc::CsvTable two = dc::CsvTable::read((kDir / "grid2d.csv").string());
+  const dc::CsvTable one = dc::CsvTable::read((kDir / "grid1d.csv").string());
+  ASSERT_EQ(two.rows(), 3 * one.rows());
+  for (std::size_t r2 = 0; r2 < two.rows(); ++r2)
+    EXPECT_NEAR(two.column("phi_l")[r2], one.column("phi_l")[(r2 / 36) * 12 + r2 % 12], 1e-12);
+  // An empty cell (above a free surface) stops with its line.
+  std::string text = grid.str();
+  const std::size_t at = text.find(",0.6,", text.find('\n', text.find('\n') + 1));
+  text.replace(at, 5, ",0,");
+  write("cells_empty.csv", text);
+  write("s2e.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.012]\nnz = 3\n[model]\nD = 1e-5\n"
+                    "[fields]\ngrid = \"cells_empty.csv\"\n[time]\nt_end = 1.0\n[output]\nfile = \"e.csv\"\n");
+  const Result e = run_demix("continuum solve2d --config s2e.toml");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("cells_empty.csv:3: density 0 kg/m^3 is not > 0"), std::string::npos) << e.err;
+}

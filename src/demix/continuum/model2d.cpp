@@ -95,16 +95,31 @@ Model2D::Model2D(const Grid2D& grid, const Fields2D& fields, const Model2DParams
   }
 }
 
-Fields2D read_fields_csv(const std::string& path, const Grid2D& grid, double rho_material) {
+FieldColumns FieldColumns::analyze(const std::string& axis, const std::string& sigma) {
+  FieldColumns c;
+  c.x = axis + "_center";
+  c.z = "z_center";
+  c.sigma = sigma;
+  c.ux = axis == "y" ? "v_mix" : "";  // analyze's velocities are Cartesian: no radial component
+  c.uz = axis == "y" ? "w_mix" : "";
+  c.velocity = axis == "y";
+  return c;
+}
+
+Fields2D read_fields_csv(const std::string& path, const Grid2D& grid, double rho_material,
+                         const FieldColumns& columns) {
   const CsvTable t = CsvTable::read(path);
-  const std::vector<double>& x = t.column("x");
-  const std::vector<double>& z = t.column("z");
-  const std::vector<double>& s = t.column("sigma_k");
+  if (t.has("t"))
+    throw InputError(fmt::format(
+        "fields '{}' has a column t (a space-time map): give time-averaged fields (no --window)", path));
+  const std::vector<double>& x = t.column(columns.x);
+  const std::vector<double>& z = t.column(columns.z);
+  const std::vector<double>& s = t.column(columns.sigma);
   const bool has_rho = t.has("rho");
   if (!has_rho && !t.has("f_mix"))
     throw InputError(fmt::format("CSV file '{}' needs a column 'rho' or 'f_mix'", path));
   const std::vector<double>& rho_or_f = t.column(has_rho ? "rho" : "f_mix");
-  const bool vel = t.has("u_x") || t.has("u_z");
+  const bool vel = columns.velocity && (t.has(columns.ux) || t.has(columns.uz));
   const auto n = static_cast<std::size_t>(grid.nx * grid.nz);
   if (t.rows() != n)
     throw InputError(fmt::format("fields '{}': {} rows, but the {} x {} grid has {} cells", path,
@@ -132,11 +147,18 @@ Fields2D read_fields_csv(const std::string& path, const Grid2D& grid, double rho
     f.sigma_k[c] = s[r];
     f.rho[c] = has_rho ? rho_or_f[r] : rho_material * rho_or_f[r];
     if (!(f.rho[c] > 0.0))
-      throw InputError(
-          fmt::format("{}:{}: density {} kg/m^3 is not > 0", path, t.line_of(r), f.rho[c]));
+      throw InputError(fmt::format(
+          "{}:{}: density {} kg/m^3 is not > 0 (an empty cell: keep the grid inside the bed)", path,
+          t.line_of(r), f.rho[c]));
+    if (!std::isfinite(f.sigma_k[c]))
+      throw InputError(fmt::format("{}:{}: {} = {} is not a finite number", path, t.line_of(r),
+                                   columns.sigma, f.sigma_k[c]));
     if (vel) {
-      f.ux[c] = t.has("u_x") ? t.column("u_x")[r] : 0.0;
-      f.uz[c] = t.has("u_z") ? t.column("u_z")[r] : 0.0;
+      f.ux[c] = t.has(columns.ux) ? t.column(columns.ux)[r] : 0.0;
+      f.uz[c] = t.has(columns.uz) ? t.column(columns.uz)[r] : 0.0;
+      if (!std::isfinite(f.ux[c]) || !std::isfinite(f.uz[c]))
+        throw InputError(fmt::format("{}:{}: velocity ({}, {}) is not finite", path, t.line_of(r),
+                                     f.ux[c], f.uz[c]));
     }
   }
   return f;

@@ -61,8 +61,18 @@ class Model2D {
   FvSystem sys_;
 };
 
+/// Column names of a 2-D fields CSV: the module's own (x, z, sigma_k, u_x, u_z), or a cell grid of
+/// `demix analyze --grid y,z` / `r,z` (y_center or r_center, z_center, sigma_k_yy, v_mix, w_mix).
+struct FieldColumns {
+  std::string x = "x", z = "z", sigma = "sigma_k", ux = "u_x", uz = "u_z";
+  bool velocity = true;  ///< read ux, uz when present (false: no mean flow)
+  /// The columns of an analyze grid whose first axis is `axis` ("y" or "r"); σ from `sigma`.
+  static FieldColumns analyze(const std::string& axis, const std::string& sigma);
+};
+
 /// Reads the 2-D fields from CSV: columns x, z (cell centres of the grid, any order), sigma_k,
-/// rho or f_mix (then ρ = rho_material f_mix), and optionally u_x, u_z.
-Fields2D read_fields_csv(const std::string& path, const Grid2D& grid, double rho_material);
+/// rho or f_mix (then ρ = rho_material f_mix), and optionally u_x, u_z (names per `columns`).
+Fields2D read_fields_csv(const std::string& path, const Grid2D& grid, double rho_material,
+                         const FieldColumns& columns = {});
 
 }  // namespace demix::continuum
