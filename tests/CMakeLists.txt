@@ -4,7 +4,10 @@ function(demix_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LABELS;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE demix_dem ${T_LIBS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # Sleeping (not spinning) OpenMP waits: ctest runs tests side by side on few cores, where
+  # spinning barriers of a 2-thread test make it 5-10x slower (measured on the 2-core CI machine).
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "OMP_WAIT_POLICY=passive"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(unit)
