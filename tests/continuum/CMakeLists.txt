@@ -17,3 +17,5 @@ set_tests_properties(continuum_cli_missing_t_end PROPERTIES LABELS unit
 demix_test(test_continuum_cli SOURCES test_cli.cpp LABELS unit LIBS demix_continuum nlohmann_json::nlohmann_json)
 target_compile_definitions(test_continuum_cli PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_continuum_cli demix)
+# Projection of a (DEM) mean flow onto a discretely divergence-free field with no wall flux.
+demix_test(test_continuum_projection SOURCES test_projection.cpp LABELS unit LIBS demix_continuum)

@@ -6,6 +6,7 @@ add_library(demix_continuum
   model1d.cpp
   fit.cpp
   model2d.cpp
+  projection.cpp
 )
 target_include_directories(demix_continuum PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(demix_continuum PUBLIC demix_options Eigen3::Eigen PRIVATE fmt::fmt)
