@@ -254,8 +254,13 @@ int run_analyze(const AnalyzeOptions& given) {
     throw InputError("--kernel-width is for --stress kernel");
   po.kernel_width = o.kernel_width;
   if (!o.flow.empty()) {
-    if (o.flow != "x" && o.flow != "y" && o.flow != "z") throw InputError(fmt::format("--flow '{}': allowed: x, y, z", o.flow));
-    po.flow_axis = o.flow[0] - 'x';
+    if (o.flow == "theta") {
+      po.flow_axis = 3;
+    } else if (o.flow == "x" || o.flow == "y" || o.flow == "z") {
+      po.flow_axis = o.flow[0] - 'x';
+    } else {
+      throw InputError(fmt::format("--flow '{}': allowed: x, y, z, theta (azimuthal, with --axis r)", o.flow));
+    }
   }
   po.balance = o.check_balance;
   if (o.window != 0.0) {
@@ -308,7 +313,8 @@ void add_analyze_command(CLI::App& app, Action& action) {
   cmd->add_option("--stress", o->stress,
                   "branch (spread along the branch vector, default) | point (contact point) | kernel (Gaussian)");
   cmd->add_option("--kernel-width", o->kernel_width, "--stress kernel: standard deviation W of the Gaussian, m");
-  cmd->add_option("--flow", o->flow, "x | y | z: streamwise direction; adds shear_rate, pressure, tau, mu, I, d_mean");
+  cmd->add_option("--flow", o->flow, "x | y | z | theta: streamwise direction (theta: about the r axis, with --axis r); adds shear_rate, "
+                  "pressure, tau, mu, I, d_mean");
   cmd->add_flag("--check-balance", o->check_balance,
                 "adds dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of sigma_c + sigma_k along the axis a");
   cmd->add_option("--density", o->density, "particle material density for the kinetic stress, kg/m3 (2520)");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 
 #include "demix/analysis/profiles.hpp"
 #include "demix/core/error.hpp"
@@ -194,4 +195,81 @@ TEST(Balance, UniformStateIsBalancedAndAGradientIsMeasured) {
   const Dataset l = lattice(0.01, [=](double y) { return 0.02 + g * y; }, 0.004, 0.0);
   const Profiles q = compute_profiles(l, o);
   for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(extra(q, "dsigma_yy_dy")[k], g / (a * a), 1e-9 * g / (a * a)) << k;
+}
+
+namespace {
+
+/// Rings of M small spheres at the centres r_k of 5 shells (2 mm wide from 10 mm) about the z axis,
+/// all moving azimuthally at u_θ(r); radial bonds between neighbouring rings at the same angle with
+/// a normal force N and a tangential force T (on the inner particle: −N r̂ − T θ̂).
+Dataset rings(const std::function<double(double)>& utheta, double N, double T) {
+  constexpr int M = 60;
+  Dataset d;
+  d.species_names = {"g"};
+  Frame f;
+  for (int k = 0; k < 5; ++k)
+    for (int m = 0; m < M; ++m) {
+      const double r = 0.011 + 0.002 * k, phi = 2 * std::numbers::pi * m / M;
+      const Vec3 rh{std::cos(phi), std::sin(phi), 0}, th{-std::sin(phi), std::cos(phi), 0};
+      f.id.push_back(k * M + m);
+      f.species.push_back(0);
+      f.motion.push_back(-1);
+      f.radius.push_back(0.4e-3);
+      f.pos.push_back(rh * r);
+      f.vel.push_back(th * utheta(r));
+      f.omega.push_back({});
+      if (k < 4) {
+        Contact c;
+        c.id_i = k * M + m;
+        c.id_j = (k + 1) * M + m;
+        c.force = rh * (-N) + th * (-T);
+        c.branch = rh * 0.002;
+        c.point = rh * (r + 0.001);
+        f.contacts.push_back(c);
+      }
+    }
+  f.has_contacts = true;
+  d.frames.push_back(f);
+  return d;
+}
+
+ProfileOptions shells() {
+  ProfileOptions o;
+  o.bins.axis = Axis::r;
+  o.bins.n = 5;
+  o.bins.lo = 0.010;
+  o.bins.hi = 0.020;
+  o.bins.extent = 0.01;
+  o.flow_axis = 3;
+  return o;
+}
+
+}  // namespace
+
+TEST(Rheology, AzimuthalShearInShells) {
+  // γ̇ = |dū_θ/dr − ū_θ/r| (SPEC §3.3): a rigid rotation ū_θ = Ω r has none, ū_θ = C has C/r.
+  // τ = σ_rθ = M T L / (2 V_shell) and P = M N L / (3 V_shell) in the inner shells (half of each
+  // bond on either side of the shell face), the kinetic part 0 about the polar means.
+  const double Om = 0.7, C = 0.01, N = 0.02, T = 0.005, L = 0.002;
+  const Profiles rigid = compute_profiles(rings([=](double r) { return Om * r; }, N, T), shells());
+  const Profiles plug = compute_profiles(rings([=](double) { return C; }, N, T), shells());
+  for (std::size_t k = 0; k < 5; ++k) {
+    const double rc = 0.011 + 0.002 * static_cast<double>(k);
+    EXPECT_NEAR(extra(rigid, "u_theta")[k], Om * rc, 1e-13) << k;
+    EXPECT_NEAR(extra(rigid, "u_r")[k], 0.0, 1e-15) << k;
+    EXPECT_LT(extra(rigid, "shear_rate")[k], 1e-11 * Om) << k;
+    EXPECT_NEAR(extra(plug, "shear_rate")[k], C / rc, 1e-11 * C / rc) << k;
+    if (k == 0 || k == 4) continue;  // the outer shells hold half the bonds
+    const double V = std::numbers::pi * (std::pow(rc + 0.001, 2) - std::pow(rc - 0.001, 2)) * 0.01;
+    EXPECT_NEAR(extra(plug, "tau")[k], 60 * T * L / (2 * V), 1e-9 * 60 * T * L / (2 * V)) << k;
+    EXPECT_NEAR(extra(plug, "pressure")[k], 60 * N * L / (3 * V), 1e-9 * 60 * N * L / (3 * V)) << k;
+    EXPECT_NEAR(extra(plug, "mu")[k], 1.5 * T / N, 1e-9) << k;
+  }
+  // Slab bins refuse θ; shells refuse x/y/z.
+  ProfileOptions o = shells();
+  o.bins.axis = Axis::y;
+  EXPECT_THROW(compute_profiles(rings([](double) { return 0.0; }, N, T), o), demix::InputError);
+  o = shells();
+  o.flow_axis = 0;
+  EXPECT_THROW(compute_profiles(rings([](double) { return 0.0; }, N, T), o), demix::InputError);
 }

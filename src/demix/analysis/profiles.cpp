@@ -109,10 +109,15 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       throw InputError(fmt::format("--stress kernel: --kernel-width {}: must be > 0", o.kernel_width));
     if (!slabs_1d) throw InputError("--stress kernel: slab bins (--axis x, y or z) without --grid or --z-range only");
   }
-  if (o.flow_axis >= 0 || o.balance) {
-    const char* what = o.flow_axis >= 0 ? "--flow" : "--check-balance";
+  const bool polar = o.flow_axis == 3;  // azimuthal flow in shells (the circular cell)
+  if (polar && !(bins.axis == Axis::r && (bins.n2 == 0 || bins.restrict_only)))
+    throw InputError("--flow theta: shells (--axis r, optionally with --z-range) only");
+  if (o.balance || (o.flow_axis >= 0 && !polar)) {
+    const char* what = o.balance ? "--check-balance" : "--flow";
     if (!slabs_1d) throw InputError(fmt::format("{}: slab bins (--axis x, y or z) without --grid or --z-range only", what));
-    if (o.flow_axis > 2) throw InputError(fmt::format("--flow {}: allowed: x, y, z", o.flow_axis));
+  }
+  if (o.flow_axis >= 0 && !polar) {
+    if (o.flow_axis > 2) throw InputError(fmt::format("--flow {}: allowed: x, y, z, theta", o.flow_axis));
     if (o.flow_axis == static_cast<int>(bins.axis))
       throw InputError(fmt::format("--flow {}: the flow direction must differ from the binned axis {}",
                                    "xyz"[o.flow_axis], "xyz"[static_cast<int>(bins.axis)]));
@@ -128,6 +133,16 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
   std::vector<std::vector<Acc>> acc(S, std::vector<Acc>(nb));
   std::vector<std::vector<Sym6>> sig_c(S + 1, std::vector<Sym6>(nb, Sym6{}));
   std::vector<double> z_sum(nb, 0.0), dia_sum(nb, 0.0), dia_vol(nb, 0.0);
+  // --flow theta: per bin Σ over frames of the snapshot means ū_r, ū_θ and of ⟨u_r' u_θ'⟩ of all
+  // counted particles ([3.17], [3.18] for the mixture), and the contact σ_rθ.
+  std::vector<std::array<double, 5>> pol_sum(nb, {0.0, 0.0, 0.0, 0.0, 0.0});  // ū_r ū_θ rθ rr θθ
+  std::vector<int> pol_frames(nb, 0);
+  std::vector<double> sig_rt(nb, 0.0), pW(nb), pR(nb), pT(nb), pC(nb), pRR(nb), pTT(nb);
+  auto polar_of = [&](const Vec3& x, const Vec3& v) {  // (u_r, u_θ)
+    const double dx = x.x - bins.cx, dy = x.y - bins.cy, r = std::hypot(dx, dy);
+    if (!(r > 0.0)) return std::pair<double, double>{0.0, 0.0};
+    return std::pair<double, double>{(dx * v.x + dy * v.y) / r, (-dy * v.x + dx * v.y) / r};
+  };
   std::vector<int> z_frames(nb, 0);
   std::vector<bool> present(S, false);
   if (o.all_species) {
@@ -170,6 +185,43 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     for (std::size_t s = 0; s < S * nb; ++s) {
       if (W[s] > 0.0) {
         for (double& m : M[s]) m /= W[s];
+      }
+    }
+    if (polar) {
+      std::fill(pW.begin(), pW.end(), 0.0);
+      std::fill(pR.begin(), pR.end(), 0.0);
+      std::fill(pT.begin(), pT.end(), 0.0);
+      std::fill(pC.begin(), pC.end(), 0.0);
+      std::fill(pRR.begin(), pRR.end(), 0.0);
+      std::fill(pTT.begin(), pTT.end(), 0.0);
+      for (const Entry& e : entries) {
+        const auto k = static_cast<std::size_t>(e.bin);
+        const auto [ur, ut] = polar_of(f.pos[e.particle], f.vel[e.particle]);
+        pW[k] += e.vol;
+        pR[k] += e.vol * ur;
+        pT[k] += e.vol * ut;
+      }
+      for (std::size_t k = 0; k < nb; ++k) {
+        if (pW[k] > 0.0) {
+          pR[k] /= pW[k];
+          pT[k] /= pW[k];
+        }
+      }
+      for (const Entry& e : entries) {
+        const auto k = static_cast<std::size_t>(e.bin);
+        const auto [ur, ut] = polar_of(f.pos[e.particle], f.vel[e.particle]);
+        pC[k] += e.vol * (ur - pR[k]) * (ut - pT[k]);
+        pRR[k] += e.vol * (ur - pR[k]) * (ur - pR[k]);
+        pTT[k] += e.vol * (ut - pT[k]) * (ut - pT[k]);
+      }
+      for (std::size_t k = 0; k < nb; ++k) {
+        if (!(pW[k] > 0.0)) continue;
+        pol_sum[k][0] += pR[k];
+        pol_sum[k][1] += pT[k];
+        pol_sum[k][2] += pC[k] / pW[k];
+        pol_sum[k][3] += pRR[k] / pW[k];
+        pol_sum[k][4] += pTT[k] / pW[k];
+        ++pol_frames[k];
       }
     }
     // Pass 2: fluctuations about the same snapshot's bin mean [3.18].
@@ -231,8 +283,16 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       // contact with a wall or a prescribed particle counts wholly for the counted partner.
       const int si = counted(i) ? f.species[i] : -1;
       const int sj = j >= 0 && counted(static_cast<std::size_t>(j)) ? f.species[static_cast<std::size_t>(j)] : -1;
+      double t_rt = 0.0;
+      if (polar) {
+        // σ_rθ of this contact in the polar frame at its contact point's angle φ.
+        const double phi = std::atan2(c.point.y - bins.cy, c.point.x - bins.cx);
+        const double cs = std::cos(phi), sn = std::sin(phi);
+        t_rt = cs * sn * (t[1] - t[0]) + (cs * cs - sn * sn) * t[3];
+      }
       for (const auto& [k, w] : parts) {
         const auto kb = static_cast<std::size_t>(k);
+        if (polar) sig_rt[kb] += w * t_rt;
         for (std::size_t c6 = 0; c6 < 6; ++c6) {
           sig_c[S][kb][c6] += w * t[c6];
           if (si >= 0 && sj >= 0 && si != sj) {
@@ -351,7 +411,40 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     const auto c = static_cast<std::size_t>(idx[a][b]);
     return p.mix.sigma_c[k][c] + (std::isnan(p.mix.sigma_k[k][c]) ? 0.0 : p.mix.sigma_k[k][c]);
   };
-  if (o.flow_axis >= 0) {
+  if (polar) {
+    // Circular cell (SPEC §3.3): γ̇ = |dū_θ/dr − ū_θ/r| at the shell centre, P = tr(σ)/3,
+    // τ = σ^c_rθ + ρ_m f_mix ⟨u_r' u_θ'⟩, μ = |τ|/P [1.3], I = γ̇ d̄ / sqrt(P/ρ_m) [1.1].
+    std::vector<double> ur(nb, kNaN), ut(nb, kNaN), P(nb), tau(nb), mu(nb), I(nb), gd(nb);
+    const double nc = static_cast<double>(p.contact_frames);
+    for (std::size_t k = 0; k < nb; ++k) {
+      if (pol_frames[k] == 0) continue;
+      ur[k] = pol_sum[k][0] / pol_frames[k];
+      ut[k] = pol_sum[k][1] / pol_frames[k];
+    }
+    const std::vector<double> dut = gradient(ut, p.center);
+    for (std::size_t k = 0; k < nb; ++k) {
+      gd[k] = std::fabs(dut[k] - ut[k] / p.center[k]);
+      // The kinetic part about the polar means (the Cartesian σ^k of a shell would count the mean
+      // azimuthal flow as fluctuation): ρ_m f (⟨u_r'²⟩ + ⟨u_θ'²⟩ + ⟨w'²⟩).
+      const double nf = std::max(pol_frames[k], 1);
+      const double rf = o.density * p.mix.f[k];
+      const double ww = std::isnan(p.mix.corr[k][2]) ? 0.0 : p.mix.corr[k][2];
+      const double kin_trace = pol_frames[k] > 0 ? rf * ((pol_sum[k][3] + pol_sum[k][4]) / nf + ww) : 0.0;
+      P[k] = (p.mix.sigma_c[k][0] + p.mix.sigma_c[k][1] + p.mix.sigma_c[k][2] + kin_trace) / 3.0;
+      const double kin = pol_frames[k] > 0 ? rf * pol_sum[k][2] / nf : 0.0;
+      tau[k] = sig_rt[k] / (nc * bins.volume(static_cast<int>(k))) + kin;
+      mu[k] = P[k] > 0.0 ? std::fabs(tau[k]) / P[k] : kNaN;
+      I[k] = P[k] > 0.0 ? gd[k] * p.d_mean[k] / std::sqrt(P[k] / o.density) : kNaN;
+    }
+    p.extra.emplace_back("u_r", ur);
+    p.extra.emplace_back("u_theta", ut);
+    p.extra.emplace_back("shear_rate", gd);
+    p.extra.emplace_back("pressure", P);
+    p.extra.emplace_back("tau", tau);
+    p.extra.emplace_back("mu", mu);
+    p.extra.emplace_back("I", I);
+    p.extra.emplace_back("d_mean", p.d_mean);
+  } else if (o.flow_axis >= 0) {
     // Rheology [1.1, 1.3]: γ̇ = |dū_f/da| (central differences), P = tr(σ^c + σ^k)/3,
     // τ = (σ^c + σ^k)_af, μ = |τ|/P, I = γ̇ d̄ / sqrt(P/ρ_m).
     std::vector<double> u(nb), P(nb), tau(nb), mu(nb), I(nb);

@@ -32,8 +32,9 @@ struct ProfileOptions {
   /// in the window (so that the windows of a space–time map share their columns).
   bool all_species = false;
   double kernel_width = 0.0;   ///< StressMethod::kernel: the Gaussian's standard deviation W, m
-  /// ≥ 0: the streamwise axis (0 x, 1 y, 2 z); adds the rheology columns shear_rate, pressure,
-  /// tau, mu, I, d_mean [1.1, 1.3] (1-D slab bins, needs contacts).
+  /// ≥ 0: the streamwise axis (0 x, 1 y, 2 z; 3 θ about the shells' axis); adds the rheology
+  /// columns shear_rate, pressure, tau, mu, I, d_mean [1.1, 1.3] (θ: also u_r, u_theta). 0–2:
+  /// 1-D slab bins; 3: shells, optionally z-restricted. Needs contacts.
   int flow_axis = -1;
   /// Adds the momentum-balance columns dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of
   /// the total stress σ^c + σ^k along the binned axis a (1-D slab bins, needs contacts).
