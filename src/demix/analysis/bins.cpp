@@ -100,6 +100,7 @@ double sphere_below_in_slab(double R, double e, double z0, double z1) {
   z1 = std::min(z1, R);
   if (!(z1 > z0) || e <= -R) return 0.0;
   if (e >= R) return sphere_below(R, z1) - sphere_below(R, z0);
+  if (z0 <= -R && z1 >= R) return sphere_below(R, e);  // every slice: the sphere–plane cap
   return slice_integral(R, z0, z1, {std::fabs(e)}, [e](double a) { return disc_below(a, e); });
 }
 
@@ -108,6 +109,7 @@ double sphere_in_cylinder_slab(double R, double d, double rho, double z0, double
   z1 = std::min(z1, R);
   if (!(z1 > z0) || rho <= 0.0 || rho <= d - R) return 0.0;
   if (rho >= d + R) return sphere_below(R, z1) - sphere_below(R, z0);
+  if (z0 <= -R && z1 >= R) return sphere_in_cylinder(R, d, rho);  // every slice (symmetric in z)
   return slice_integral(R, z0, z1, {std::fabs(rho - d), rho + d},
                         [d, rho](double a) { return disc_overlap_area(a, rho, d); });
 }
