@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include "demix/continuum/fit.hpp"
 #include "demix/continuum/model1d.hpp"
 #include "demix/continuum/model2d.hpp"
+#include "demix/continuum/projection.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/toml_reader.hpp"
 
@@ -401,9 +403,10 @@ int run_solve2d(const Solve2dOptions& o) {
   const bool has_gravity = top.has("gravity");
   TomlTable tgr = section(top, t, f, "gravity", {"g", "incline_deg", "c_D"});
   TomlTable tf = section(top, t, f, "fields",
-                        {"file", "grid", "profile", "sigma_k_exp", "rho", "rho_material", "sigma", "flow"});
+                        {"file", "grid", "profile", "sigma_k_exp", "rho", "rho_material", "sigma", "flow",
+                         "project_flow"});
   TomlTable tt = section(top, t, f, "time", {"t_end", "t_out", "dt", "scheme"});
-  TomlTable to = section(top, t, f, "output", {"file"});
+  TomlTable to = section(top, t, f, "output", {"file", "report"});
   dc::Grid2D g;
   const std::string geom = tg.string("geometry", "planar", {"planar", "axisymmetric"});
   g.geometry = geom == "planar" ? dc::Geometry::planar : dc::Geometry::axisymmetric;
@@ -472,7 +475,27 @@ int run_solve2d(const Solve2dOptions& o) {
         fields.rho.push_back(rho);
       }
   }
+  if (tf.has("project_flow") && !tf.has("grid") && !tf.has("file"))
+    tf.fail("project_flow", "only with grid = \"cells.csv\" or file = \"fields.csv\" (a mean flow read from cells)");
   if (fields.sigma_k.size() != cells) throw InputError(fmt::format("{}: fields do not match the grid", f));
+  // A binned DEM flow is not divergence-free (noise, compaction): project it onto the discretely
+  // divergence-free field with no wall flux of the model's face fluxes (default for grid, not file).
+  const bool project = tf.boolean("project_flow", tf.has("grid"));
+  nlohmann::json report;
+  report["flow"] = !fields.ux.empty() ? "cells" : "none";
+  if (project && !fields.ux.empty()) {
+    const dc::FlowProjection pr = dc::project_fields_flow(g, fields);
+    report["flow"] = "projected";
+    report["projection"] = {{"removed_fraction", pr.removed_fraction},
+                            {"norm_original", pr.norm_original},
+                            {"norm_removed", pr.norm_removed},
+                            {"divergence_before", pr.divergence_before},
+                            {"divergence_after", pr.divergence_after}};
+    std::cerr << fmt::format(
+        "solve2d: flow projection removed {:.4g} of the mean flow (||grad p|| / ||u||, the projection "
+        "norm); max cell divergence / max face flux {:.3g} before, {:.3g} after\n",
+        pr.removed_fraction, pr.divergence_before, pr.divergence_after);
+  }
   const dc::Model2D model(g, fields, p);
   const double t_end = tt.required_number("t_end", 0.0, big, "s");
   if (!(t_end > 0.0)) tt.fail("t_end", fmt::format("value {} must be > 0 (s)", t_end));
@@ -487,10 +510,13 @@ int run_solve2d(const Solve2dOptions& o) {
   dc::Integrator integ(model.system(), std::vector<double>(model.system().cells(), phi0), opt);
   std::ostringstream csv;
   csv << "t,x,z,phi_l,phi_s\n";
+  double phi_lo = std::numeric_limits<double>::infinity(), phi_hi = -phi_lo;
   auto frame = [&] {
     for (int k = 0; k < g.nz; ++k)
       for (int i = 0; i < g.nx; ++i) {
         const double v = integ.phi()[model.index(i, k)];
+        phi_lo = std::min(phi_lo, v);
+        phi_hi = std::max(phi_hi, v);
         csv << dc::format17(integ.time()) << ','
             << dc::format17(model.x_centres()[static_cast<std::size_t>(i)]) << ','
             << dc::format17(model.z_centres()[static_cast<std::size_t>(k)]) << ','
@@ -509,8 +535,15 @@ int run_solve2d(const Solve2dOptions& o) {
     frame();
   }
   dc::write_file_atomically(out, csv.str());
-  std::cout << fmt::format("2-D {} x {} to t = {} s; relative mass change {:.3g}\n", g.nx, g.nz,
-                           t_end, (dc::total_mass(model.system(), integ.phi()) - m0) / m0);
+  const double dm = (dc::total_mass(model.system(), integ.phi()) - m0) / m0;
+  std::cout << fmt::format("2-D {} x {} to t = {} s; relative mass change {:.3g}\n", g.nx, g.nz, t_end, dm);
+  const std::string report_file = to.string("report", "", {});
+  if (!report_file.empty()) {
+    report["relative_mass_change"] = dm;
+    report["phi_min"] = phi_lo;  // over all frames written
+    report["phi_max"] = phi_hi;
+    dc::write_file_atomically(report_file, report.dump(2) + "\n");
+  }
   return 0;
 }
 

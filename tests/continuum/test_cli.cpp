@@ -284,3 +284,57 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeGrid) {
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find("cells_empty.csv:3: density 0 kg/m^3 is not > 0"), std::string::npos) << e.err;
 }
+
+TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
+  // An analyze --grid y,z file with a noisy, compacting mean flow (w < 0, not divergence-free):
+  // by default solve2d projects it onto a divergence-free field with no wall flux, reports the
+  // removed fraction on stderr and in the report, conserves ∫φ and keeps φ in [0, 1];
+  // project_flow = false keeps the raw flow (which spreads φ more).
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::ostringstream grid;
+  grid << "y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,v_mix,w_mix\n";
+  for (int i = 0; i < 10; ++i) {
+    const double y = -0.025 + (i + 0.5) * 0.005, sk = 0.001 + 0.02 * std::exp(-y * y / 1e-4);
+    for (int k = 0; k < 4; ++k)
+      grid << dc::format17(y - 0.0025) << ',' << dc::format17(y + 0.0025) << ',' << dc::format17(y) << ','
+           << dc::format17(0.002 + 0.002 * k) << ',' << dc::format17(0.004 + 0.002 * k) << ','
+           << dc::format17(0.003 + 0.002 * k) << ",0.6," << dc::format17(sk) << ','
+           << dc::format17(1e-3 * noise(rng)) << ',' << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
+  }
+  write("noisy.csv", grid.str());
+  const std::string base =
+      "[grid]\nx = [-0.025, 0.025]\nnx = 10\nz = [0.002, 0.010]\nnz = 4\n[model]\nq = 0.0039\nD = 1e-5\n"
+      "[fields]\ngrid = \"noisy.csv\"\n";
+  write("np.toml", base + "[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"np.csv\"\nreport = \"np.json\"\n");
+  write("nr.toml", base + "project_flow = false\n[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"nr.csv\"\n"
+                          "report = \"nr.json\"\n");
+  const Result p = run_demix("continuum solve2d --config np.toml");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(p.err.find("solve2d: flow projection removed"), std::string::npos) << p.err;
+  const nlohmann::json jp = nlohmann::json::parse(slurp(kDir / "np.json"));
+  EXPECT_EQ(jp["flow"], "projected");
+  const double removed = jp["projection"]["removed_fraction"].get<double>();
+  EXPECT_GT(removed, 0.3);
+  EXPECT_LT(removed, 1.0);
+  EXPECT_GT(jp["projection"]["divergence_before"].get<double>(), 0.1);
+  EXPECT_LT(jp["projection"]["divergence_after"].get<double>(), 1e-12);
+  EXPECT_LT(std::abs(jp["relative_mass_change"].get<double>()), 1e-12);
+  EXPECT_GE(jp["phi_min"].get<double>(), 0.0);
+  EXPECT_LE(jp["phi_max"].get<double>(), 1.0);
+  const Result r = run_demix("continuum solve2d --config nr.toml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("flow projection"), std::string::npos) << r.err;
+  const nlohmann::json jr = nlohmann::json::parse(slurp(kDir / "nr.json"));
+  EXPECT_EQ(jr["flow"], "cells");
+  EXPECT_FALSE(jr.contains("projection"));
+  EXPECT_GT(jr["phi_max"].get<double>() - jr["phi_min"].get<double>(),
+            jp["phi_max"].get<double>() - jp["phi_min"].get<double>());
+  // project_flow without a cell field is refused.
+  write("nb.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 8\nz = [0.0, 0.04]\nnz = 4\n[model]\nD = 1e-5\n"
+                   "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nproject_flow = true\n[time]\nt_end = 1.0\n"
+                   "[output]\nfile = \"nb.csv\"\n");
+  const Result b = run_demix("continuum solve2d --config nb.toml");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("project_flow: only with grid"), std::string::npos) << b.err;
+}
