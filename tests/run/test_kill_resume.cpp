@@ -7,7 +7,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -46,6 +48,19 @@ checkpoint_interval = 5e-4
 contacts = true
 lammps_dump = true
 )";
+
+constexpr double kTotalSteps = 3000;  // duration / dt of kConfig
+
+/// The step of the newest checkpoint in DIR/checkpoints (0 if none).
+long newest_checkpoint_step(const fs::path& dir) {
+  long newest = 0;
+  if (!fs::is_directory(dir / "checkpoints")) return newest;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) {
+    long step = 0;
+    if (std::sscanf(e.path().filename().c_str(), "step-%ld.h5", &step) == 1) newest = std::max(newest, step);
+  }
+  return newest;
+}
 
 pid_t spawn(const std::vector<std::string>& args) {
   const pid_t pid = fork();
@@ -120,7 +135,9 @@ TEST_F(KillResume, SigkillAtRandomMomentsLosesNothingPublished) {
     const std::vector<std::string> args =
         attempt == 0 ? std::vector<std::string>{DEMIX_BINARY, "run", config_, "--out", dir, "--quiet"}
                      : std::vector<std::string>{DEMIX_BINARY, "resume", dir, "--quiet"};
-    const int rc = run_and_signal(args, dir, when(rng) * wall_, SIGKILL);
+    // Kill within the part of the run that is left (a resume starts from the newest checkpoint).
+    const double left = 1.0 - static_cast<double>(newest_checkpoint_step(dir)) / kTotalSteps;
+    const int rc = run_and_signal(args, dir, when(rng) * left * wall_, SIGKILL);
     ASSERT_TRUE(rc == 128 + SIGKILL || rc == 0) << "exit status " << rc;
     hits += rc == 128 + SIGKILL;
     test::expect_readable_run_dir(dir);
