@@ -30,6 +30,7 @@ add_library(demix_io
   io/thermo_log.cpp
   io/lammps_dump_writer.cpp
   run/runner.cpp
+  run/health.cpp
 )
 target_include_directories(demix_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(demix_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -18,3 +18,5 @@ target_compile_definitions(test_restart_runs PRIVATE DEMIX_EXAMPLES_DIR="${PROJE
 demix_test(test_kill_resume SOURCES test_kill_resume.cpp LABELS validation LIBS demix_io demix_analysis)
 target_compile_definitions(test_kill_resume PRIVATE DEMIX_BINARY="$<TARGET_FILE:demix>")
 add_dependencies(test_kill_resume demix)
+demix_test(test_health SOURCES test_health.cpp LABELS unit LIBS demix_io)
+target_compile_definitions(test_health PRIVATE DEMIX_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
