@@ -160,8 +160,13 @@ FlowProjection project_fluxes(const Grid2D& grid, const FaceFluxes2D& u) {
   for (std::size_t f = 0; f < g.nfz(); ++f) out.flux.z[f] -= removed.z[f];
   out.norm_removed = flux_norm(grid, removed);
   out.removed_fraction = out.norm_original > 0.0 ? out.norm_removed / out.norm_original : 0.0;
-  out.divergence_after = scale > 0.0 ? max_abs(discrete_divergence(grid, out.flux)) / scale : 0.0;
+  // U − G p is divergence-free up to the residual of the Poisson solve, ≈ ε ‖K‖ ‖p‖ with p growing
+  // like N² U; its streamfunction, zero on all four walls, takes that residual out (it changes the
+  // z-fluxes of the last column by it) and the fluxes taken back from ψ are divergence-free to
+  // ε |ψ| ≈ N ε U: the flow the model carries is exactly the streamfunction's.
   out.streamfunction = streamfunction_from_fluxes(grid, out.flux);
+  out.flux = fluxes_from_streamfunction(grid, out.streamfunction);
+  out.divergence_after = scale > 0.0 ? max_abs(discrete_divergence(grid, out.flux)) / scale : 0.0;
   return out;
 }
 
@@ -176,14 +181,32 @@ std::vector<double> streamfunction_from_fluxes(const Grid2D& grid, const FaceFlu
   // Model2D: x-face (i,k)|(i+1,k): U = ψ(i+1,k+1) − ψ(i+1,k); z-face (i,k)|(i,k+1):
   // U = −(ψ(i+1,k+1) − ψ(i,k+1)). ψ = 0 on the left, bottom and top walls; each interior corner
   // row k is summed along x from the left wall; the right wall and the x-faces then hold when
-  // B U = 0 (to round-off).
+  // B U = 0 (to round-off). The right wall is then set to ψ = 0 as well, which puts what is left of
+  // the divergence (round-off, or the residual of a Poisson solve) into the last column's z-faces.
   const int cx = g.nx + 1;
   std::vector<double> psi(static_cast<std::size_t>(cx * (g.nz + 1)), 0.0);
-  for (int k = 1; k < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i)
+  for (int k = 1; k < g.nz; ++k) {
+    for (int i = 0; i + 1 < g.nx; ++i)
       psi[static_cast<std::size_t>(k * cx + i + 1)] =
           psi[static_cast<std::size_t>(k * cx + i)] - u.z[g.fz(i, k - 1)];
+  }
   return psi;
+}
+
+FaceFluxes2D fluxes_from_streamfunction(const Grid2D& grid, const std::vector<double>& psi) {
+  const Geom g(grid);
+  const int cx = g.nx + 1;
+  if (psi.size() != static_cast<std::size_t>(cx * (g.nz + 1)))
+    throw InputError("streamfunction: needs (nx+1)(nz+1) corner values");
+  auto at = [&](int i, int k) { return psi[static_cast<std::size_t>(k * cx + i)]; };
+  FaceFluxes2D u;
+  u.x.resize(g.nfx());
+  u.z.resize(g.nfz());
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i + 1 < g.nx; ++i) u.x[g.fx(i, k)] = at(i + 1, k + 1) - at(i + 1, k);
+  for (int k = 0; k + 1 < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) u.z[g.fz(i, k)] = -(at(i + 1, k + 1) - at(i, k + 1));
+  return u;
 }
 
 FlowProjection project_fields_flow(const Grid2D& grid, Fields2D& fields) {

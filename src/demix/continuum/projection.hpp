@@ -33,7 +33,7 @@ std::vector<double> discrete_divergence(const Grid2D& grid, const FaceFluxes2D& 
 double flux_norm(const Grid2D& grid, const FaceFluxes2D& u);
 
 struct FlowProjection {
-  FaceFluxes2D flux;                   ///< the projected (divergence-free) face fluxes
+  FaceFluxes2D flux;                   ///< the projected face fluxes (those of streamfunction)
   std::vector<double> streamfunction;  ///< the same flow as corner values (Fields2D layout)
   double norm_original = 0.0;          ///< ‖U‖
   double norm_removed = 0.0;           ///< ‖G p‖
@@ -50,8 +50,13 @@ FlowProjection project_flow(const Grid2D& grid, const std::vector<double>& ux,
                             const std::vector<double>& uz);
 
 /// Corner streamfunction ψ (index k·(nx+1) + i, ψ = 0 on the walls) whose differences are the
-/// given fluxes, in the convention of Fields2D::streamfunction; exact when B U = 0.
+/// given fluxes, in the convention of Fields2D::streamfunction: the z-fluxes summed along x from
+/// the left wall; exact when B U = 0 (otherwise the divergence is left in the last column).
 std::vector<double> streamfunction_from_fluxes(const Grid2D& grid, const FaceFluxes2D& u);
+
+/// The face fluxes of a corner streamfunction, as Model2D forms them (divergence-free by
+/// construction; no flux through the walls when ψ is constant on them).
+FaceFluxes2D fluxes_from_streamfunction(const Grid2D& grid, const std::vector<double>& psi);
 
 /// Replaces the cell velocities of `fields` by the projected flow (as its streamfunction).
 FlowProjection project_fields_flow(const Grid2D& grid, Fields2D& fields);
