@@ -593,7 +593,6 @@ void Simulation::rebuild() {
   const std::size_t nw = walls.size();
   const int T = threads_;
   const bool have_list = list_.first.size() == n + 1;
-  constexpr std::uint32_t kNoSpring = 0xFFFFFFFFu;
 
   // 1. Wrap owned particles into the primary cell. A rotated particle (sector) carries its own
   //    springs along: they are stored in its frame.
@@ -614,22 +613,41 @@ void Simulation::rebuild() {
     }
   }
 
-  // 2. Keep the previous list for the spring hand-over: its offsets, the global id of each
-  //    entry's partner (kNoSpring where the spring is not loaded) and its springs.
+  // 2. Keep the loaded springs of the previous list for the hand-over, compacted per particle:
+  //    [old_first_[i], old_first_[i+1]) holds the global id of the partner and the spring.
   if (have_list) {
-    const std::size_t m = list_.size();
-    old_partner_.resize(m);
     reserve_with_headroom(old_first_, n + 1);
-    old_first_.assign(list_.first.begin(), list_.first.end());
+    old_first_.resize(n + 1);
+    std::uint32_t* of = old_first_.data();
+    const std::uint32_t* first = list_.first.data();
     const std::uint32_t* other = list_.other.data();
     const std::int64_t* id = P.id.data();
     const Vec3* spr = spring_.data();
-    std::uint32_t* partner = old_partner_.data();
+    of[0] = 0;
 #pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
-    for (std::size_t k = 0; k < m; ++k) {
-      partner[k] = spr[k] == Vec3{} ? kNoSpring : static_cast<std::uint32_t>(id[other[k]]);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t c = 0;
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) c += spr[k] == Vec3{} ? 0u : 1u;
+      of[i + 1] = c;
     }
-    old_spring_.swap(spring_);
+    for (std::size_t i = 0; i < n; ++i) of[i + 1] += of[i];
+    const std::size_t loaded = of[n];
+    // Reserved like the list (untouched capacity is not resident), so that no rebuild allocates.
+    if (old_partner_.capacity() < loaded) old_partner_.reserve(list_.other.capacity());
+    if (old_spring_.capacity() < loaded) old_spring_.reserve(list_.other.capacity());
+    old_partner_.resize(loaded);
+    old_spring_.resize(loaded);
+    std::uint32_t* partner = old_partner_.data();
+    Vec3* ospr = old_spring_.data();
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t e = of[i];
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+        if (spr[k] == Vec3{}) continue;
+        partner[e] = static_cast<std::uint32_t>(id[other[k]]);
+        ospr[e++] = spr[k];
+      }
+    }
   }
 
   // 3. Reorder in space (locality of the force loop), then ghosts and the new list.
@@ -664,11 +682,7 @@ void Simulation::rebuild() {
   // 4. Springs of pairs that persist: the previous entry (id_i, id_j) of i, or the reverse entry
   //    (id_j, id_i) of j's owner negated. A pair that does not overlap now would have its spring
   //    reset by this step's force evaluation anyway: only overlapping pairs need their history.
-  // The buffers that alternate with the list grow with it at once (no allocation one rebuild later).
-  const std::size_t cap = list_.other.capacity();
-  if (spring_.capacity() < cap) spring_.reserve(cap);
-  if (old_spring_.capacity() < cap) old_spring_.reserve(cap);
-  if (old_partner_.capacity() < cap) old_partner_.reserve(cap);
+  if (spring_.capacity() < list_.size()) spring_.reserve(list_.other.capacity());
   spring_.resize(list_.size());
   {
     const std::uint32_t* first = list_.first.data();

@@ -135,8 +135,8 @@ class Simulation {
   std::vector<int> wall_slot_;      ///< material slot of each wall
   std::vector<Vec3> x_at_build_;
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
-  // Spring hand-over at a rebuild: the previous list (by partner id) and its springs, and the
-  // previous local index of each particle.
+  // Spring hand-over at a rebuild: the loaded springs of the previous list with their partner's
+  // id, compacted per particle, and the previous local index of each particle.
   std::vector<std::uint32_t> old_first_, old_partner_, old_index_;
   std::vector<Vec3> old_spring_;
   std::vector<std::size_t> order_;
