@@ -28,6 +28,8 @@ struct Grid2D {
 /// values (interpolated to faces) or as a streamfunction at the (nx+1)(nz+1) cell corners, which
 /// makes the discrete flow exactly divergence-free: u_x = ∂ψ/∂z, u_z = −∂ψ/∂x (planar) and the
 /// Stokes form r u_r = ∂ψ/∂z, r u_z = −∂ψ/∂r (axisymmetric).
+/// A cell velocity that is not discretely divergence-free (a DEM field) is projected onto one with
+/// project_fields_flow (projection.hpp), which replaces ux, uz by the streamfunction.
 struct Fields2D {
   std::vector<double> sigma_k;         ///< kinetic stress σ^k (Pa)
   std::vector<double> rho;             ///< bulk density ρ = ρ_m f (kg/m³)
