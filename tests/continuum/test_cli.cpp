@@ -330,6 +330,29 @@ TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   EXPECT_FALSE(jr.contains("projection"));
   EXPECT_GT(jr["phi_max"].get<double>() - jr["phi_min"].get<double>(),
             jp["phi_max"].get<double>() - jp["phi_min"].get<double>());
+  // A fields file with a flow is projected only on request.
+  std::ostringstream fields;
+  fields << "x,z,sigma_k,rho,u_x,u_z\n";
+  for (int i = 0; i < 10; ++i)
+    for (int k = 0; k < 4; ++k)
+      fields << dc::format17(-0.0225 + 0.005 * i) << ',' << dc::format17(0.003 + 0.002 * k) << ",0.01,1500,"
+             << dc::format17(1e-3 * noise(rng)) << ',' << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
+  write("nf.csv", fields.str());
+  const std::string fbase =
+      "[grid]\nx = [-0.025, 0.025]\nnx = 10\nz = [0.002, 0.010]\nnz = 4\n[model]\nD = 1e-5\n[fields]\n"
+      "file = \"nf.csv\"\n";
+  const std::string ftail = "[time]\nt_end = 1.0\n[output]\nfile = \"nf_out.csv\"\nreport = \"nf.json\"\n";
+  write("nf0.toml", fbase + ftail);
+  write("nf1.toml", fbase + "project_flow = true\n" + ftail);
+  ASSERT_EQ(run_demix("continuum solve2d --config nf0.toml").code, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(kDir / "nf.json"))["flow"], "cells");
+  ASSERT_EQ(run_demix("continuum solve2d --config nf1.toml").code, 0);
+  const nlohmann::json jf = nlohmann::json::parse(slurp(kDir / "nf.json"));
+  EXPECT_EQ(jf["flow"], "projected");
+  EXPECT_LT(jf["projection"]["divergence_after"].get<double>(), 1e-12);
+  // Uniform φ0, no segregation: a divergence-free flow keeps φ uniform.
+  EXPECT_NEAR(jf["phi_min"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(jf["phi_max"].get<double>(), 0.5, 1e-12);
   // project_flow without a cell field is refused.
   write("nb.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 8\nz = [0.0, 0.04]\nnz = 4\n[model]\nD = 1e-5\n"
                    "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nproject_flow = true\n[time]\nt_end = 1.0\n"
