@@ -8,6 +8,7 @@ add_executable(demix
   cmd_continuum.cpp
   cmd_analyze.cpp
   cmd_analyze_derived.cpp
+  analyze_input.cpp
 )
 target_link_libraries(demix PRIVATE demix_dem demix_io demix_imaging demix_continuum demix_analysis tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The command lives at build/demix, as the README promises.

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "analyze_input.hpp"
 #include "commands.hpp"
 #include "demix/analysis/profiles.hpp"
 #include "demix/analysis/readers.hpp"
@@ -18,62 +19,17 @@ namespace demix::app {
 
 namespace {
 
-struct AnalyzeOptions {
-  std::string input, format, axis, grid, flow, out, contacts, contact_columns, stress = "branch", species, fixed_types,
-      periodic;
+struct AnalyzeOptions : AnalysisInput {
+  std::string axis, grid, flow, out, stress = "branch";
   int bins = 0;
-  std::vector<double> range, box, center{0.0, 0.0}, z_range, range2, annulus;
+  std::vector<double> range, center{0.0, 0.0}, z_range, range2, annulus;
   int bins2 = 0;
   double kernel_width = 0.0;
   bool check_balance = false;
-  double from = -std::numeric_limits<double>::infinity(), to = std::numeric_limits<double>::infinity();
-  double density = 2520.0, dt = 0.0, window = 0.0;
+  double density = 2520.0, window = 0.0;
   bool include_fixed = false, quiet = false;
+  AnalyzeOptions() { type_names_option = "--species"; }
 };
-
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t b = 0;
-  while (b <= s.size() && !s.empty()) {
-    std::size_t e = s.find(',', b);
-    if (e == std::string::npos) e = s.size();
-    out.push_back(s.substr(b, e - b));
-    b = e + 1;
-  }
-  return out;
-}
-
-int parse_int(const std::string& s, const char* opt) {
-  try {
-    std::size_t pos = 0;
-    const int v = std::stoi(s, &pos);
-    if (pos == s.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError(fmt::format("{} '{}': not an integer", opt, s));
-}
-
-/// The box of a run of ours: from config.toml in the run directory (the scenario's domain); for
-/// the circular split-bottom cell also R_i and R_o of its annulus into `annulus`.
-analysis::Box box_from_run_dir(const std::string& snapshots, std::vector<double>& annulus) {
-  namespace fs = std::filesystem;
-  analysis::Box b;
-  const fs::path cfg = fs::path(snapshots).parent_path() / "config.toml";
-  if (!fs::exists(cfg)) return b;
-  RunConfig c = load_run_config(cfg.string());
-  if (c.scenario == "circular_split_bottom" && annulus.empty()) annulus = {c.circular.r_inner, c.circular.r_outer};
-  // The geometry only: no particles placed (the split-bottom fills would be slow).
-  c.chute.place_particles = c.parallel.place_particles = c.circular.place_particles = c.experiment.place_particles =
-      false;
-  Simulation sim;
-  build_system(c, sim);
-  b.known = true;
-  b.lo = sim.domain.lo;
-  b.hi = sim.domain.hi;
-  b.periodic = sim.domain.periodic;
-  b.sector_angle = sim.domain.sector_angle;
-  return b;
-}
 
 int run_analyze(const AnalyzeOptions& given) {
   using namespace analysis;
@@ -85,65 +41,11 @@ int run_analyze(const AnalyzeOptions& given) {
   }
   if (o.out.empty()) throw InputError("analyze: --out FILE is required (the profiles CSV to write)");
   if (o.range.empty()) throw InputError("analyze: --range LO HI is required");
-  // A run directory stands for its snapshots.h5.
-  if (std::filesystem::is_directory(o.input)) {
-    const std::filesystem::path h5 = std::filesystem::path(o.input) / "snapshots.h5";
-    if (!std::filesystem::exists(h5)) {
-      throw InputError(fmt::format("'{}' is a directory without snapshots.h5; give a run directory, a "
-                                   "snapshots.h5 or a LAMMPS/LIGGGHTS dump file", o.input));
-    }
-    o.input = h5.string();
-  }
-  std::string format = o.format;
-  if (format.empty()) format = std::filesystem::path(o.input).extension() == ".h5" ? "ours" : "lammps";
   if (o.bins < 1) throw InputError(fmt::format("--bins {}: must be >= 1 (--bins N is required)", o.bins));
   if (o.range.size() != 2 || !(o.range[1] > o.range[0]))
     throw InputError("--range LO HI: needs two numbers with LO < HI");
   if (!(o.density > 0)) throw InputError(fmt::format("--density {}: must be > 0", o.density));
-  if (!(o.to >= o.from)) throw InputError(fmt::format("--from {} --to {}: empty time window", o.from, o.to));
-  if (o.dt < 0) throw InputError(fmt::format("--dt {}: must be >= 0", o.dt));
-  Dataset d;
-  if (format == "ours") {
-    if (!o.contacts.empty()) throw InputError("--contacts is for LAMMPS/LIGGGHTS dumps; our snapshots hold their contacts");
-    d = read_snapshots(o.input);
-    if (!o.species.empty() || !o.fixed_types.empty())
-      throw InputError("--species and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and mark prescribed particles)");
-    if (o.box.empty()) d.box = box_from_run_dir(o.input, o.annulus);
-  } else {
-    DumpOptions dopt;
-    dopt.dt = o.dt;
-    dopt.liggghts = format == "liggghts";
-    for (const std::string& item : split_list(o.species)) {
-      const std::size_t eq = item.find('=');
-      if (eq == std::string::npos) throw InputError(fmt::format("--species '{}': expected TYPE=NAME", item));
-      const std::string name = item.substr(eq + 1);
-      if (name.empty() || name.find_first_of(", \t") != std::string::npos)
-        throw InputError(fmt::format("--species '{}': the name must be non-empty, without spaces or commas", item));
-      dopt.type_names[parse_int(item.substr(0, eq), "--species")] = name;
-    }
-    for (const std::string& t : split_list(o.fixed_types)) dopt.fixed_types.push_back(parse_int(t, "--fixed-types"));
-    d = read_lammps_dump(o.input, dopt);
-    if (!o.contacts.empty()) {
-      const ContactColumns cols = o.contact_columns.empty() ? ContactColumns{} : parse_contact_columns(o.contact_columns);
-      read_lammps_contacts(o.contacts, cols, d);
-    }
-  }
-  if (!o.box.empty()) {
-    if (o.box.size() != 6) throw InputError("--box: needs six numbers XLO XHI YLO YHI ZLO ZHI");
-    d.box.known = true;
-    for (int k = 0; k < 3; ++k) {
-      d.box.lo[k] = o.box[static_cast<std::size_t>(2 * k)];
-      d.box.hi[k] = o.box[static_cast<std::size_t>(2 * k + 1)];
-      if (!(d.box.hi[k] > d.box.lo[k])) throw InputError(fmt::format("--box: {}HI must be > {}LO", "XYZ"[k], "XYZ"[k]));
-    }
-  }
-  if (!o.periodic.empty()) {
-    d.box.periodic = {false, false, false};
-    for (const std::string& a : split_list(o.periodic)) {
-      if (a != "x" && a != "y" && a != "z") throw InputError(fmt::format("--periodic '{}': allowed: x, y, z", a));
-      d.box.periodic[static_cast<std::size_t>(a[0] - 'x')] = true;
-    }
-  }
+  Dataset d = load_analysis_input(o, &o.annulus);
   ProfileOptions po;
   Bins& b = po.bins;
   auto axis_of = [](const std::string& a, const char* opt) {
@@ -319,7 +221,7 @@ void add_analyze_command(CLI::App& app, Action& action) {
                 "adds dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of sigma_c + sigma_k along the axis a");
   cmd->add_option("--density", o->density, "particle material density for the kinetic stress, kg/m3 (2520)");
   cmd->add_flag("--include-fixed", o->include_fixed, "average prescribed (rough-wall, frozen) particles too");
-  cmd->add_option("--species", o->species, "LAMMPS: names of atom types, e.g. 1=small,2=large");
+  cmd->add_option("--species", o->type_names, "LAMMPS: names of atom types, e.g. 1=small,2=large");
   cmd->add_option("--fixed-types", o->fixed_types, "LAMMPS: atom types that are prescribed (frozen), e.g. 3");
   cmd->add_option("--dt", o->dt, "LAMMPS: seconds per timestep, so that --from/--to are times");
   cmd->add_option("--box", o->box, "XLO XHI YLO YHI ZLO ZHI (default: the dump's box, or config.toml of our run)")

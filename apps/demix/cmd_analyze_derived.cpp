@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "analyze_input.hpp"
 #include "commands.hpp"
 #include "demix/analysis/clusters.hpp"
 #include "demix/analysis/csv_out.hpp"
@@ -29,124 +30,20 @@ namespace demix::app {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// What every derived subcommand reads: the input file and how to interpret it.
-struct InputOptions {
-  std::string input, format, contacts, contact_columns, type_names, fixed_types, periodic, out;
-  std::vector<double> box;
-  double from = -kInf, to = kInf, dt = 0.0;
+/// What every derived subcommand reads (the input and how to interpret it) and writes.
+struct InputOptions : AnalysisInput {
+  std::string out;
   bool include_fixed = false, quiet = false;
 };
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  if (s.empty()) return out;
-  std::size_t b = 0;
-  while (b <= s.size()) {
-    std::size_t e = s.find(',', b);
-    if (e == std::string::npos) e = s.size();
-    out.push_back(s.substr(b, e - b));
-    b = e + 1;
-  }
-  return out;
-}
-
-int to_int(const std::string& s, const char* opt) {
-  try {
-    std::size_t pos = 0;
-    const int v = std::stoi(s, &pos);
-    if (pos == s.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError(fmt::format("{} '{}': not an integer", opt, s));
-}
-
-/// The box of a run of ours, from config.toml beside its snapshots.h5 (the scenario's domain).
-analysis::Box run_dir_box(const std::string& snapshots) {
-  namespace fs = std::filesystem;
-  analysis::Box b;
-  const fs::path cfg = fs::path(snapshots).parent_path() / "config.toml";
-  if (!fs::exists(cfg)) return b;
-  RunConfig c = load_run_config(cfg.string());
-  c.chute.place_particles = false;
-  Simulation sim;
-  build_system(c, sim);
-  b.known = true;
-  b.lo = sim.domain.lo;
-  b.hi = sim.domain.hi;
-  b.periodic = sim.domain.periodic;
-  b.sector_angle = sim.domain.sector_angle;
-  return b;
-}
-
-/// Reads the input as `demix analyze` does (ours, LAMMPS or LIGGGHTS, with contacts), then applies
-/// --box and --periodic.
+/// Reads the input as `demix analyze` does (ours, LAMMPS or LIGGGHTS, with contacts).
 analysis::Dataset load_input(InputOptions& o) {
-  using namespace analysis;
   if (o.input.empty())
     throw InputError("INPUT is required: a run directory, its snapshots.h5, or a LAMMPS/LIGGGHTS dump");
   if (o.out.empty()) throw InputError("--out FILE is required");
-  if (std::filesystem::is_directory(o.input)) {
-    const std::filesystem::path h5 = std::filesystem::path(o.input) / "snapshots.h5";
-    if (!std::filesystem::exists(h5)) {
-      throw InputError(
-          fmt::format("'{}' is a directory without snapshots.h5; give a run directory, a snapshots.h5 or "
-                      "a LAMMPS/LIGGGHTS dump file",
-                      o.input));
-    }
-    o.input = h5.string();
-  }
-  if (!(o.to >= o.from)) throw InputError(fmt::format("--from {} --to {}: empty time window", o.from, o.to));
-  if (o.dt < 0) throw InputError(fmt::format("--dt {}: must be >= 0", o.dt));
-  std::string format = o.format;
-  if (format.empty()) format = std::filesystem::path(o.input).extension() == ".h5" ? "ours" : "lammps";
-  Dataset d;
-  if (format == "ours") {
-    if (!o.contacts.empty())
-      throw InputError("--contacts is for LAMMPS/LIGGGHTS dumps; our snapshots hold their contacts");
-    if (!o.type_names.empty() || !o.fixed_types.empty())
-      throw InputError("--type-names and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species)");
-    d = read_snapshots(o.input);
-    if (o.box.empty()) d.box = run_dir_box(o.input);
-  } else {
-    DumpOptions dopt;
-    dopt.dt = o.dt;
-    dopt.liggghts = format == "liggghts";
-    for (const std::string& item : split_commas(o.type_names)) {
-      const std::size_t eq = item.find('=');
-      if (eq == std::string::npos) throw InputError(fmt::format("--type-names '{}': expected TYPE=NAME", item));
-      const std::string name = item.substr(eq + 1);
-      if (name.empty() || name.find_first_of(", \t") != std::string::npos)
-        throw InputError(fmt::format("--type-names '{}': the name must be non-empty, without spaces or commas", item));
-      dopt.type_names[to_int(item.substr(0, eq), "--type-names")] = name;
-    }
-    for (const std::string& t : split_commas(o.fixed_types)) dopt.fixed_types.push_back(to_int(t, "--fixed-types"));
-    d = read_lammps_dump(o.input, dopt);
-    if (!o.contacts.empty()) {
-      const ContactColumns cols =
-          o.contact_columns.empty() ? ContactColumns{} : parse_contact_columns(o.contact_columns);
-      read_lammps_contacts(o.contacts, cols, d);
-    }
-  }
-  if (!o.box.empty()) {
-    if (o.box.size() != 6) throw InputError("--box: needs six numbers XLO XHI YLO YHI ZLO ZHI");
-    d.box.known = true;
-    for (int k = 0; k < 3; ++k) {
-      d.box.lo[k] = o.box[static_cast<std::size_t>(2 * k)];
-      d.box.hi[k] = o.box[static_cast<std::size_t>(2 * k + 1)];
-      if (!(d.box.hi[k] > d.box.lo[k])) throw InputError(fmt::format("--box: {}HI must be > {}LO", "XYZ"[k], "XYZ"[k]));
-    }
-  }
-  if (!o.periodic.empty()) {
-    d.box.periodic = {false, false, false};
-    for (const std::string& a : split_commas(o.periodic)) {
-      if (a != "x" && a != "y" && a != "z") throw InputError(fmt::format("--periodic '{}': allowed: x, y, z", a));
-      d.box.periodic[static_cast<std::size_t>(a[0] - 'x')] = true;
-    }
-  }
-  return d;
+  return load_analysis_input(o);
 }
 
 void add_input_options(CLI::App* cmd, InputOptions& o) {

@@ -1,0 +1,136 @@
+#include "analyze_input.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "demix/analysis/readers.hpp"
+#include "demix/core/error.hpp"
+#include "demix/io/run_config.hpp"
+#include "demix/run/runner.hpp"
+
+namespace demix::app {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  if (s.empty()) return out;
+  std::size_t b = 0;
+  while (b <= s.size()) {
+    std::size_t e = s.find(',', b);
+    if (e == std::string::npos) e = s.size();
+    out.push_back(s.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
+int parse_int(const std::string& s, const char* opt) {
+  try {
+    std::size_t pos = 0;
+    const int v = std::stoi(s, &pos);
+    if (pos == s.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(fmt::format("{} '{}': not an integer", opt, s));
+}
+
+namespace {
+
+/// The box of a run of ours: the scenario's domain, from config.toml beside its snapshots.h5.
+analysis::Box box_from_run_dir(const std::string& snapshots, std::vector<double>* annulus) {
+  analysis::Box b;
+  const fs::path cfg = fs::path(snapshots).parent_path() / "config.toml";
+  if (!fs::exists(cfg)) return b;
+  RunConfig c = load_run_config(cfg.string());
+  if (annulus && annulus->empty() && c.scenario == "circular_split_bottom") {
+    *annulus = {c.circular.r_inner, c.circular.r_outer};
+  }
+  // The geometry only: no particles placed (the split-bottom fills would be slow).
+  c.chute.place_particles = c.parallel.place_particles = c.circular.place_particles = c.experiment.place_particles =
+      false;
+  Simulation sim;
+  build_system(c, sim);
+  b.known = true;
+  b.lo = sim.domain.lo;
+  b.hi = sim.domain.hi;
+  b.periodic = sim.domain.periodic;
+  b.sector_angle = sim.domain.sector_angle;
+  return b;
+}
+
+}  // namespace
+
+analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* annulus) {
+  using namespace analysis;
+  if (fs::is_directory(in.input)) {
+    const fs::path h5 = fs::path(in.input) / "snapshots.h5";
+    if (!fs::exists(h5)) {
+      throw InputError(fmt::format("'{}' is a directory without snapshots.h5; give a run directory, a "
+                                   "snapshots.h5 or a LAMMPS/LIGGGHTS dump file",
+                                   in.input));
+    }
+    in.input = h5.string();
+  }
+  if (!(in.to >= in.from)) throw InputError(fmt::format("--from {} --to {}: empty time window", in.from, in.to));
+  if (in.dt < 0) throw InputError(fmt::format("--dt {}: must be >= 0", in.dt));
+  std::string format = in.format;
+  if (format.empty()) format = fs::path(in.input).extension() == ".h5" ? "ours" : "lammps";
+  Dataset d;
+  if (format == "ours") {
+    if (!in.contacts.empty()) {
+      throw InputError("--contacts is for LAMMPS/LIGGGHTS dumps; our snapshots hold their contacts");
+    }
+    if (!in.type_names.empty() || !in.fixed_types.empty()) {
+      throw InputError(fmt::format("{} and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and "
+                                   "mark prescribed particles)",
+                                   in.type_names_option));
+    }
+    d = read_snapshots(in.input);
+    if (in.box.empty()) d.box = box_from_run_dir(in.input, annulus);
+  } else {
+    DumpOptions dopt;
+    dopt.dt = in.dt;
+    dopt.liggghts = format == "liggghts";
+    for (const std::string& item : split_list(in.type_names)) {
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos) {
+        throw InputError(fmt::format("{} '{}': expected TYPE=NAME", in.type_names_option, item));
+      }
+      const std::string name = item.substr(eq + 1);
+      if (name.empty() || name.find_first_of(", \t") != std::string::npos) {
+        throw InputError(fmt::format("{} '{}': the name must be non-empty, without spaces or commas",
+                                     in.type_names_option, item));
+      }
+      dopt.type_names[parse_int(item.substr(0, eq), in.type_names_option)] = name;
+    }
+    for (const std::string& t : split_list(in.fixed_types)) dopt.fixed_types.push_back(parse_int(t, "--fixed-types"));
+    d = read_lammps_dump(in.input, dopt);
+    if (!in.contacts.empty()) {
+      const ContactColumns cols =
+          in.contact_columns.empty() ? ContactColumns{} : parse_contact_columns(in.contact_columns);
+      read_lammps_contacts(in.contacts, cols, d);
+    }
+  }
+  if (!in.box.empty()) {
+    if (in.box.size() != 6) throw InputError("--box: needs six numbers XLO XHI YLO YHI ZLO ZHI");
+    d.box.known = true;
+    for (int k = 0; k < 3; ++k) {
+      d.box.lo[k] = in.box[static_cast<std::size_t>(2 * k)];
+      d.box.hi[k] = in.box[static_cast<std::size_t>(2 * k + 1)];
+      if (!(d.box.hi[k] > d.box.lo[k])) {
+        throw InputError(fmt::format("--box: {}HI must be > {}LO", "XYZ"[k], "XYZ"[k]));
+      }
+    }
+  }
+  if (!in.periodic.empty()) {
+    d.box.periodic = {false, false, false};
+    for (const std::string& a : split_list(in.periodic)) {
+      if (a != "x" && a != "y" && a != "z") throw InputError(fmt::format("--periodic '{}': allowed: x, y, z", a));
+      d.box.periodic[static_cast<std::size_t>(a[0] - 'x')] = true;
+    }
+  }
+  return d;
+}
+
+}  // namespace demix::app
