@@ -546,29 +546,7 @@ Table profile_table(const Profiles& p) {
   return t;
 }
 
-void write_csv(const Table& t, const std::string& path) {
-  namespace fs = std::filesystem;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw InputError(fmt::format("cannot write '{}'", tmp));
-    for (std::size_t c = 0; c < t.head.size(); ++c) out << (c ? "," : "") << t.head[c];
-    out << '\n';
-    for (const auto& row : t.rows) {
-      for (std::size_t c = 0; c < row.size(); ++c) {
-        out << (c ? "," : "");
-        if (std::isnan(row[c])) {
-          out << "nan";
-        } else {
-          out << fmt::format("{:.10g}", row[c]);
-        }
-      }
-      out << '\n';
-    }
-    if (!out) throw InputError(fmt::format("writing '{}' failed", tmp));
-  }
-  fs::rename(tmp, path);
-}
+void write_csv(const Table& t, const std::string& path) { write_text_atomically(path, table_csv_text(t)); }
 
 void write_profiles_csv(const Profiles& p, const std::string& path) { write_csv(profile_table(p), path); }
 

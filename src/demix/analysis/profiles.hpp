@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "demix/analysis/bins.hpp"
+#include "demix/analysis/csv_out.hpp"
 #include "demix/analysis/dataset.hpp"
 
 namespace demix::analysis {
@@ -76,10 +77,7 @@ struct Profiles {
 };
 
 /// A table of named columns: the CSV of one window, or of a space–time map.
-struct Table {
-  std::vector<std::string> head;
-  std::vector<std::vector<double>> rows;
-};
+using Table = NumericTable;
 
 /// Fraction of the segment from s0 to s0 + ds smeared by a Gaussian of standard deviation W that
 /// lies below e: ∫₀¹ Φ((e − s0 − t ds)/W) dt (Φ the standard normal distribution function).
