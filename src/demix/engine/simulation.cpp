@@ -108,8 +108,9 @@ void Simulation::prepare() {
 
   const std::size_t n = p.n_owned;
   wall_spring_.assign(n * walls.size(), {});
-  thread_force_.assign(threads_ > 1 ? threads_ : 0, std::vector<Vec3>(n));
-  thread_torque_.assign(threads_ > 1 ? threads_ : 0, std::vector<Vec3>(n));
+  thread_spill_.assign(threads_ > 1 ? threads_ : 0, {});
+  for (auto& s : thread_spill_) s.reserve(n / 4 + 1024);  // pairs across range boundaries: far fewer
+  range_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
   p.reserve(2 * n + 64);
   spring_.clear();
   list_ = NeighborList{};
@@ -280,17 +281,29 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
   const int* spc = P.species.data();
   const int* mot = P.motion.data();
 
-  // Particle pairs: each thread accumulates into its own buffer (T = 1: straight into the
-  // particles), so the sum for every particle has a fixed order for a given thread count.
+  // Particle pairs: thread t handles the particles of its range [b, e) and writes their forces
+  // directly; the reaction on a particle outside the range is spilled and added afterwards.
+  if (T > 1) {
+    const std::uint64_t total = first[n];
+    range_begin_[0] = 0;
+    range_begin_[static_cast<std::size_t>(T)] = n;
+    for (int t = 1; t < T; ++t) {
+      const auto target = static_cast<std::uint32_t>(total * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(T));
+      range_begin_[static_cast<std::size_t>(t)] = static_cast<std::size_t>(std::lower_bound(first, first + n, target) - first);
+    }
+  }
+  Vec3* F = P.force.data();
+  Vec3* M = P.torque.data();
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
-    Vec3* F = T == 1 ? P.force.data() : thread_force_[t].data();
-    Vec3* M = T == 1 ? P.torque.data() : thread_torque_[t].data();
-    std::fill(F, F + n, Vec3{});
-    std::fill(M, M + n, Vec3{});
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t b = T == 1 ? 0 : range_begin_[static_cast<std::size_t>(t)];
+    const std::size_t e = T == 1 ? n : range_begin_[static_cast<std::size_t>(t) + 1];
+    std::vector<Spill>* spill = T == 1 ? nullptr : &thread_spill_[static_cast<std::size_t>(t)];
+    if (spill) spill->clear();
+    std::fill(F + b, F + e, Vec3{});
+    std::fill(M + b, M + e, Vec3{});
+    for (std::size_t i = b; i < e; ++i) {
       const Vec3 xi = pos[i];
       const double ri = rad[i];
       const bool free_i = mot[i] == kFreeParticle;
@@ -323,23 +336,21 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
         ps.store(k, c.spring, vt);
         F[i] += c.force;
         M[i] += cross(ri * nrm, c.tangential);
-        if (j < n) {
+        if (j >= n) continue;  // a ghost: its owner gets the pair through its own list entry
+        const Vec3 mj = cross(rj * nrm, c.tangential);
+        if (j >= b && j < e) {
           F[j] -= c.force;
-          M[j] += cross(rj * nrm, c.tangential);
+          M[j] += mj;
+        } else {
+          spill->push_back({j, -1.0 * c.force, mj});
         }
       }
     }
   }
-  if (T > 1) {
-#pragma omp parallel for num_threads(T) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f, m;
-      for (int t = 0; t < T; ++t) {
-        f += thread_force_[t][i];
-        m += thread_torque_[t][i];
-      }
-      P.force[i] = f;
-      P.torque[i] = m;
+  for (const std::vector<Spill>& spill : thread_spill_) {
+    for (const Spill& s : spill) {
+      F[s.j] += s.force;
+      M[s.j] += s.torque;
     }
   }
 
@@ -870,8 +881,8 @@ std::size_t Simulation::memory_bytes() const {
   for (const auto& seg : L.segment) b += held(seg);
   b += held(ghosts_) + held(spring_) + held(wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
        held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_) + held(scratch_springs_);
-  for (const auto& f : thread_force_) b += held(f);
-  for (const auto& m : thread_torque_) b += held(m);
+  for (const auto& s : thread_spill_) b += held(s);
+  b += held(range_begin_);
   b += held(x0_) + held(v0_) + held(w0_) + held(sum_x_) + held(sum_v_) + held(sum_w_);
   for (const StageArrays* s : {&pair_stage_, &wall_stage_}) b += held(s->slope) + held(s->rate) + held(s->sum);
   return b;

@@ -134,7 +134,15 @@ class Simulation {
   std::vector<Vec3> wall_spring_;   ///< n_owned × walls.size()
   std::vector<int> wall_slot_;      ///< material slot of each wall
   std::vector<Vec3> x_at_build_;
-  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  /// T > 1: each thread owns a contiguous range of particles (balanced by list entries) and writes
+  /// their forces directly; the reaction on a particle of another range is kept as a spill and
+  /// added after the loop, in thread order (a fixed summation order for a given thread count).
+  struct Spill {
+    std::size_t j;
+    Vec3 force, torque;
+  };
+  std::vector<std::vector<Spill>> thread_spill_;
+  std::vector<std::size_t> range_begin_;
   // Spring hand-over at a rebuild: the loaded springs of the previous list with their partner's
   // id, compacted per particle, and the previous local index of each particle.
   std::vector<std::uint32_t> old_first_, old_partner_, old_index_;
