@@ -177,3 +177,56 @@ TEST(Fields, FixedParticlesAndTimeWindow) {
   o.t_to = 6;
   EXPECT_THROW(compute_profiles(d, o), demix::InputError);
 }
+
+// Shells and r–z cells carry the polar means ū_r, ū_θ: particles scattered in an annulus and
+// moving purely radially at speed c give ū_r = c and ū_θ = 0 in every cell; in rigid rotation at Ω
+// about the axis, ū_r = 0 and ū_θ/Ω lies within the cell's radii.
+TEST(Fields, PolarMeansOnRzCells) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> rr(0.06, 0.10), th(0.0, 0.3), zz(0.002, 0.018);
+  const double c = 0.03, omega = 0.7;
+  for (const bool rotating : {false, true}) {
+    Dataset d;
+    d.species_names = {"a"};
+    d.box.known = true;
+    Frame f;
+    for (int k = 0; k < 3000; ++k) {
+      const double r = rr(rng), t = th(rng);
+      const Vec3 x{r * std::cos(t), r * std::sin(t), zz(rng)};
+      const Vec3 radial{std::cos(t), std::sin(t), 0.0};
+      const Vec3 v = rotating ? Vec3{-omega * x.y, omega * x.x, 0.0} : c * radial;
+      add(f, k, 0, 1e-3, x, v);
+    }
+    d.frames.push_back(f);
+    ProfileOptions o;
+    o.bins.axis = Axis::r;
+    o.bins.n = 4;
+    o.bins.lo = 0.06;
+    o.bins.hi = 0.10;
+    o.bins.n2 = 2;
+    o.bins.axis2 = Axis::z;
+    o.bins.lo2 = 0.0;
+    o.bins.hi2 = 0.02;
+    o.bins.extent = 0.02;
+    const Profiles p = compute_profiles(d, o);
+    const std::vector<double>* ur = nullptr;
+    const std::vector<double>* ut = nullptr;
+    for (const auto& [name, col] : p.extra) {
+      if (name == "u_r") ur = &col;
+      if (name == "u_theta") ut = &col;
+    }
+    ASSERT_TRUE(ur && ut);
+    ASSERT_EQ(ur->size(), 8u);
+    for (std::size_t k = 0; k < 8; ++k) {
+      if (rotating) {
+        EXPECT_NEAR((*ur)[k], 0.0, 1e-15) << k;
+        const double r_lo = o.bins.edge(static_cast<int>(k / 2)) - 1e-3, r_hi = o.bins.edge(static_cast<int>(k / 2) + 1) + 1e-3;
+        EXPECT_GT((*ut)[k], omega * r_lo) << k;
+        EXPECT_LT((*ut)[k], omega * r_hi) << k;
+      } else {
+        EXPECT_NEAR((*ur)[k], c, 1e-15) << k;
+        EXPECT_NEAR((*ut)[k], 0.0, 1e-15) << k;
+      }
+    }
+  }
+}

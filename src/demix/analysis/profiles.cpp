@@ -110,6 +110,8 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     if (!slabs_1d) throw InputError("--stress kernel: slab bins (--axis x, y or z) without --grid or --z-range only");
   }
   const bool polar = o.flow_axis == 3;  // azimuthal flow in shells (the circular cell)
+  // Shells and r–z cells also get the polar mean velocities ū_r, ū_θ (columns u_r, u_theta).
+  const bool polar_means = bins.axis == Axis::r;
   if (polar && !(bins.axis == Axis::r && (bins.n2 == 0 || bins.restrict_only)))
     throw InputError("--flow theta: shells (--axis r, optionally with --z-range) only");
   if (o.balance || (o.flow_axis >= 0 && !polar)) {
@@ -187,7 +189,7 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
         for (double& m : M[s]) m /= W[s];
       }
     }
-    if (polar) {
+    if (polar_means) {
       std::fill(pW.begin(), pW.end(), 0.0);
       std::fill(pR.begin(), pR.end(), 0.0);
       std::fill(pT.begin(), pT.end(), 0.0);
@@ -444,6 +446,16 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     p.extra.emplace_back("mu", mu);
     p.extra.emplace_back("I", I);
     p.extra.emplace_back("d_mean", p.d_mean);
+  } else if (polar_means) {
+    // Shells and r–z cells: the frame-averaged polar means of the mixture, for (u_r, w) maps.
+    std::vector<double> ur(nb, kNaN), ut(nb, kNaN);
+    for (std::size_t k = 0; k < nb; ++k) {
+      if (pol_frames[k] == 0) continue;
+      ur[k] = pol_sum[k][0] / pol_frames[k];
+      ut[k] = pol_sum[k][1] / pol_frames[k];
+    }
+    p.extra.emplace_back("u_r", ur);
+    p.extra.emplace_back("u_theta", ut);
   } else if (o.flow_axis >= 0) {
     // Rheology [1.1, 1.3]: γ̇ = |dū_f/da| (central differences), P = tr(σ^c + σ^k)/3,
     // τ = (σ^c + σ^k)_af, μ = |τ|/P, I = γ̇ d̄ / sqrt(P/ρ_m).
