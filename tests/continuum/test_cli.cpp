@@ -25,7 +25,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kDir = fs::temp_directory_path() / "demix_continuum_cli_test";
+/// A directory of the running test's own: ctest runs the tests of this file side by side.
+fs::path test_dir() {
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return fs::temp_directory_path() / "demix_continuum_cli_test" / info->name();
+}
 
 struct Result {
   int code = -1;
@@ -39,23 +43,23 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-/// Runs `demix ARGS` in kDir; returns the exit code and the two streams.
+/// Runs `demix ARGS` in test_dir(); returns the exit code and the two streams.
 Result run_demix(const std::string& args) {
-  const std::string cmd = "cd '" + kDir.string() + "' && '" + std::string(DEMIX_BIN) + "' " + args +
+  const std::string cmd = "cd '" + test_dir().string() + "' && '" + std::string(DEMIX_BIN) + "' " + args +
                           " >stdout.txt 2>stderr.txt";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(kDir / "stdout.txt");
-  r.err = slurp(kDir / "stderr.txt");
+  r.out = slurp(test_dir() / "stdout.txt");
+  r.err = slurp(test_dir() / "stderr.txt");
   return r;
 }
 
-void write(const std::string& name, const std::string& text) { std::ofstream(kDir / name) << text; }
+void write(const std::string& name, const std::string& text) { std::ofstream(test_dir() / name) << text; }
 
 class ContinuumCli : public ::testing::Test {
  protected:
-  void SetUp() override { fs::create_directories(kDir); }
+  void SetUp() override { fs::create_directories(test_dir()); }
 };
 
 // Truth of the synthetic map: the chute-like profile σ^k_yy = A e^{B|y|}, f_mix = 0.6 (ρ = 2520 f).
@@ -143,7 +147,7 @@ TEST_F(ContinuumCli, FitsAnAnalyzeMapWithEmptyBinsWithinTheReportedErrors) {
   EXPECT_LT(sd / kD, 0.1);
   EXPECT_NEAR(j["residual_std"].get<double>(), kNoise, 0.15 * kNoise);
   // The residual map keeps the empty cells as nan.
-  const dc::CsvTable res = dc::CsvTable::read((kDir / "res.csv").string());
+  const dc::CsvTable res = dc::CsvTable::read((test_dir() / "res.csv").string());
   int nan_rows = 0;
   for (const double v : res.column("residual")) nan_rows += std::isnan(v) ? 1 : 0;
   EXPECT_EQ(nan_rows, missing);
@@ -177,14 +181,14 @@ TEST_F(ContinuumCli, SolveFromTomlEqualsTheCommandLine) {
                   "--t-end 2 --t-out 0.5 --out from_cli.csv")
                 .code,
             0);
-  EXPECT_EQ(slurp(kDir / "from_toml.csv"), slurp(kDir / "from_cli.csv"));
+  EXPECT_EQ(slurp(test_dir() / "from_toml.csv"), slurp(test_dir() / "from_cli.csv"));
   // The command line wins over the file.
   ASSERT_EQ(run_demix("continuum solve --config solve.toml --q 0 --out override.csv").code, 0);
   ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 20 --rho 1500 --sigma-k-exp 5 60 --q 0 --D 1e-5 "
                   "--t-end 2 --t-out 0.5 --out override_cli.csv")
                 .code,
             0);
-  EXPECT_EQ(slurp(kDir / "override.csv"), slurp(kDir / "override_cli.csv"));
+  EXPECT_EQ(slurp(test_dir() / "override.csv"), slurp(test_dir() / "override_cli.csv"));
 }
 
 TEST_F(ContinuumCli, TomlBadKeyOrTypeExitsTwoNamingFileAndLine) {
@@ -234,8 +238,8 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeProfile) {
                   "--t-end 2 --t-out 1 --dt 0.1 --out map1d.csv")
                 .code,
             0);
-  const dc::CsvTable two = dc::CsvTable::read((kDir / "map2d.csv").string());
-  const dc::CsvTable one = dc::CsvTable::read((kDir / "map1d.csv").string());
+  const dc::CsvTable two = dc::CsvTable::read((test_dir() / "map2d.csv").string());
+  const dc::CsvTable one = dc::CsvTable::read((test_dir() / "map1d.csv").string());
   ASSERT_EQ(two.rows(), 2 * one.rows());
   // Rows: frame, then z, then x; the 1-D rows: frame, then y.
   for (std::size_t r2 = 0; r2 < two.rows(); ++r2) {
@@ -268,8 +272,8 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeGrid) {
                       "--t-end 2 --t-out 1 --dt 0.1 --out grid1d.csv")
                 .code,
             0);
-  const dc::CsvTable two = dc::CsvTable::read((kDir / "grid2d.csv").string());
-  const dc::CsvTable one = dc::CsvTable::read((kDir / "grid1d.csv").string());
+  const dc::CsvTable two = dc::CsvTable::read((test_dir() / "grid2d.csv").string());
+  const dc::CsvTable one = dc::CsvTable::read((test_dir() / "grid1d.csv").string());
   ASSERT_EQ(two.rows(), 3 * one.rows());
   for (std::size_t r2 = 0; r2 < two.rows(); ++r2)
     EXPECT_NEAR(two.column("phi_l")[r2], one.column("phi_l")[(r2 / 36) * 12 + r2 % 12], 1e-12);
@@ -312,7 +316,7 @@ TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   const Result p = run_demix("continuum solve2d --config np.toml");
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_NE(p.err.find("solve2d: flow projection removed"), std::string::npos) << p.err;
-  const nlohmann::json jp = nlohmann::json::parse(slurp(kDir / "np.json"));
+  const nlohmann::json jp = nlohmann::json::parse(slurp(test_dir() / "np.json"));
   EXPECT_EQ(jp["flow"], "projected");
   const double removed = jp["projection"]["removed_fraction"].get<double>();
   EXPECT_GT(removed, 0.3);
@@ -325,7 +329,7 @@ TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   const Result r = run_demix("continuum solve2d --config nr.toml");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("flow projection"), std::string::npos) << r.err;
-  const nlohmann::json jr = nlohmann::json::parse(slurp(kDir / "nr.json"));
+  const nlohmann::json jr = nlohmann::json::parse(slurp(test_dir() / "nr.json"));
   EXPECT_EQ(jr["flow"], "cells");
   EXPECT_FALSE(jr.contains("projection"));
   EXPECT_GT(jr["phi_max"].get<double>() - jr["phi_min"].get<double>(),
@@ -345,9 +349,9 @@ TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   write("nf0.toml", fbase + ftail);
   write("nf1.toml", fbase + "project_flow = true\n" + ftail);
   ASSERT_EQ(run_demix("continuum solve2d --config nf0.toml").code, 0);
-  EXPECT_EQ(nlohmann::json::parse(slurp(kDir / "nf.json"))["flow"], "cells");
+  EXPECT_EQ(nlohmann::json::parse(slurp(test_dir() / "nf.json"))["flow"], "cells");
   ASSERT_EQ(run_demix("continuum solve2d --config nf1.toml").code, 0);
-  const nlohmann::json jf = nlohmann::json::parse(slurp(kDir / "nf.json"));
+  const nlohmann::json jf = nlohmann::json::parse(slurp(test_dir() / "nf.json"));
   EXPECT_EQ(jf["flow"], "projected");
   EXPECT_LT(jf["projection"]["divergence_after"].get<double>(), 1e-12);
   // Uniform φ0, no segregation: a divergence-free flow keeps φ uniform.

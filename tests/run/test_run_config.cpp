@@ -1,6 +1,7 @@
 // Strict run files: each bad configuration gives its message (file:line, what is allowed) and
 // exit code 2, and creates no run directory.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -53,8 +54,11 @@ fill_height = 0.010
 kinetic_energy = 1e-10
 )";
 
+/// This process's own directory: ctest runs the tests of this file side by side.
+fs::path config_dir() { return fs::temp_directory_path() / ("demix-test-config-" + std::to_string(getpid())); }
+
 fs::path write_config(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "demix-test-config";
+  const fs::path dir = config_dir();
   fs::create_directories(dir);
   const fs::path p = dir / name;
   std::ofstream(p) << text;
@@ -119,7 +123,7 @@ std::vector<BadCase> bad_cases() {
       {"bad_integrator", replace(g, "dt = 1e-5", "dt = 1e-5\nintegrator = \"euler\""), "allowed: verlet, rk4"},
       {"bad_threads", replace(g, "dt = 1e-5", "dt = 1e-5\nthreads = -2"), "run.threads: value -2 is out of range"},
       {"boolean_type", replace(g, "preset = \"glass-soft\"", "preset = \"glass-soft\"\nclamp_normal = 1"), "expected true or false"},
-      {"syntax_error", replace(g, "dt = 1e-5", "dt = = 1e-5"), "demix-test-config/syntax_error.toml:4"},
+      {"syntax_error", replace(g, "dt = 1e-5", "dt = = 1e-5"), "/syntax_error.toml:4"},
       {"output_negative", g + "[output]\nthermo_interval = -1\n", "output.thermo_interval: value -1"},
       {"run_not_table", "run = 3\n", "run: expected a table"},
   };
@@ -176,7 +180,7 @@ TEST(RunConfig, CommandExitsWithCode2AndCreatesNoRunDirectory) {
   ASSERT_GE(cases.size(), 20u);
   for (const BadCase& b : cases) {
     const fs::path p = write_config(std::string(b.name) + ".toml", b.text);
-    const fs::path out = fs::temp_directory_path() / "demix-test-config" / (std::string("run-") + b.name);
+    const fs::path out = config_dir() / (std::string("run-") + b.name);
     fs::remove_all(out);
     const std::string cmd = std::string(DEMIX_BINARY) + " run " + p.string() + " --out " + out.string() + " --quiet 2>/dev/null";
     const int status = std::system(cmd.c_str());
