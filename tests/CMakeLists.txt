@@ -10,6 +10,10 @@ function(demix_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Shared by the tests that run the `demix` binary (tests/support/cli.hpp).
+add_library(demix_test_cli STATIC support/cli.cpp)
+target_link_libraries(demix_test_cli PRIVATE demix_options)
+
 add_subdirectory(unit)
 add_subdirectory(validation)
 add_subdirectory(run)

@@ -2,11 +2,9 @@
 // and values, the fit JSON, and bad input (exit code 2 with the option, the value and what is
 // allowed, no output written).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -15,29 +13,18 @@
 #include <random>
 #include <sstream>
 
+#include "../support/cli.hpp"
+
 namespace fs = std::filesystem;
+using demix::test_support::run_demix;
+using demix::test_support::shell_quote;
 
 namespace {
 
 const fs::path kDir = fs::temp_directory_path() / ("demix_test_analyze_derived_" + std::to_string(getpid()));
 
-/// Single-quoted for the shell (built by appending: GCC 12 warns falsely on "'" + s + "'").
-std::string q(const fs::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string());
-  s.push_back('\'');
-  return s;
-}
-
-int run(const std::string& args, std::string& err) {
-  const fs::path log = kDir / "stderr.txt";
-  const int rc = std::system(("'" DEMIX_BIN "' analyze " + args + " 2> '" + log.string() + "'").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  err = s.str();
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+/// `demix analyze ARGS`; `err` gets its standard error.
+int run(const std::string& args, std::string& err) { return run_demix(DEMIX_BIN, "analyze " + args, kDir, err); }
 
 /// A CSV as header names → columns.
 std::map<std::string, std::vector<double>> read_csv(const fs::path& p) {
@@ -107,8 +94,8 @@ TEST_F(AnalyzeDerived, Clusters) {
   c.close();
   std::string err;
   const fs::path out = kDir / "clusters.csv", sizes = kDir / "sizes.csv";
-  ASSERT_EQ(run("clusters " + q(kDir / "a.dump") + " --contacts " + q(kDir / "c.dump") + " --dt 0.1 --out " + q(out) +
-                    " --sizes " + q(sizes),
+  ASSERT_EQ(run("clusters " + shell_quote(kDir / "a.dump") + " --contacts " + shell_quote(kDir / "c.dump") +
+                    " --dt 0.1 --out " + shell_quote(out) + " --sizes " + shell_quote(sizes),
                 err),
             0)
       << err;
@@ -126,7 +113,7 @@ TEST_F(AnalyzeDerived, Clusters) {
   EXPECT_EQ(s["clusters"], (std::vector<double>{1, 1, 1, 1}));
   EXPECT_DOUBLE_EQ(s["particle_fraction"][3], 0.5);
   // Without contact data: exit code 2, saying what to give.
-  EXPECT_EQ(run("clusters " + q(kDir / "a.dump") + " --out " + q(kDir / "x.csv"), err), 2);
+  EXPECT_EQ(run("clusters " + shell_quote(kDir / "a.dump") + " --out " + shell_quote(kDir / "x.csv"), err), 2);
   EXPECT_NE(err.find("--contacts"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(kDir / "x.csv"));
 }
@@ -154,10 +141,10 @@ TEST_F(AnalyzeDerived, IndexAndFit) {
   write_dump(kDir / "a.dump", frames, 0, 1);
   std::string err;
   const fs::path out = kDir / "index.csv", json = kDir / "fit.json";
-  ASSERT_EQ(run("index " + q(kDir / "a.dump") +
+  ASSERT_EQ(run("index " + shell_quote(kDir / "a.dump") +
                     " --dt 0.1 --type-names 1=small,2=large --axis y --bins 10 --range 0 1 "
                     "--species small --fit one --json " +
-                    q(json) + " --out " + q(out),
+                    shell_quote(json) + " --out " + shell_quote(out),
                 err),
             0)
       << err;
@@ -177,18 +164,18 @@ TEST_F(AnalyzeDerived, IndexAndFit) {
   EXPECT_NEAR(j["parameters"]["sigma_F"]["value"].get<double>(), std::sqrt(2.5 / 9.0), 0.02);
   EXPECT_EQ(j["covariance"].size(), 3u);
   // Bad input: an unknown species and an unknown fit form exit with 2 and say what is allowed.
-  EXPECT_EQ(run("index " + q(kDir / "a.dump") +
+  EXPECT_EQ(run("index " + shell_quote(kDir / "a.dump") +
                     " --type-names 1=small,2=large --bins 10 --range 0 1 --species big "
                     "--out " +
-                    q(kDir / "x.csv"),
+                    shell_quote(kDir / "x.csv"),
                 err),
             2);
   EXPECT_NE(err.find("--species 'big'"), std::string::npos) << err;
   EXPECT_NE(err.find("allowed: small, large"), std::string::npos) << err;
-  EXPECT_EQ(
-      run("index " + q(kDir / "a.dump") + " --bins 10 --range 0 1 --species 1 --fit three --out " + q(kDir / "x.csv"),
-          err),
-      2);
+  EXPECT_EQ(run("index " + shell_quote(kDir / "a.dump") + " --bins 10 --range 0 1 --species 1 --fit three --out " +
+                    shell_quote(kDir / "x.csv"),
+                err),
+            2);
   EXPECT_NE(err.find("--fit 'three': allowed: one, two"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(kDir / "x.csv"));
 }
@@ -209,10 +196,10 @@ TEST_F(AnalyzeDerived, ErfFit) {
   write_dump(kDir / "a.dump", {{0, atoms}}, 0, 0.4);
   std::string err;
   const fs::path out = kDir / "erf.csv", grid = kDir / "grid.csv";
-  ASSERT_EQ(run("erf " + q(kDir / "a.dump") +
+  ASSERT_EQ(run("erf " + shell_quote(kDir / "a.dump") +
                     " --center 0.2 0.2 --r-bins 32 --r-range 0.06 0.14 --z-bins 2 "
                     "--z-range 0 0.02 --omega 0.5 --fill-height 0.02 --split 0.121 --grid " +
-                    q(grid) + " --out " + q(out),
+                    shell_quote(grid) + " --out " + shell_quote(out),
                 err),
             0)
       << err;
@@ -231,15 +218,15 @@ TEST_F(AnalyzeDerived, ErfFit) {
   EXPECT_EQ(g["omega"].size(), 64u);
   EXPECT_NEAR(g["omega_ratio"][0], 1.0, 0.01);  // r ≈ 0.06: rotating with the inner part
   // Bad input: no Ω.
-  EXPECT_EQ(run("erf " + q(kDir / "a.dump") + " --r-bins 4 --r-range 0.06 0.14 --z-bins 1 --z-range 0 0.02 --out " +
-                    q(kDir / "x.csv"),
+  EXPECT_EQ(run("erf " + shell_quote(kDir / "a.dump") +
+                    " --r-bins 4 --r-range 0.06 0.14 --z-bins 1 --z-range 0 0.02 --out " + shell_quote(kDir / "x.csv"),
                 err),
             2);
   EXPECT_NE(err.find("--omega"), std::string::npos) << err;
-  EXPECT_EQ(run("erf " + q(kDir / "a.dump") +
+  EXPECT_EQ(run("erf " + shell_quote(kDir / "a.dump") +
                     " --omega 1 --r-bins 4 --r-range 0.14 0.06 --z-bins 1 --z-range 0 0.02 "
                     "--out " +
-                    q(kDir / "x.csv"),
+                    shell_quote(kDir / "x.csv"),
                 err),
             2);
   EXPECT_NE(err.find("--r-range 0.14 0.06: needs 0 <= LO < HI"), std::string::npos) << err;
@@ -268,8 +255,8 @@ TEST_F(AnalyzeDerived, Kinetic) {
   write_dump(kDir / "a.dump", frames, 0, 1);
   std::string err;
   const fs::path out = kDir / "kt.csv";
-  ASSERT_EQ(run("kinetic " + q(kDir / "a.dump") +
-                    " --type-names 1=small,2=large --axis y --bins 10 --range 0 1 --out " + q(out),
+  ASSERT_EQ(run("kinetic " + shell_quote(kDir / "a.dump") +
+                    " --type-names 1=small,2=large --axis y --bins 10 --range 0 1 --out " + shell_quote(out),
                 err),
             0)
       << err;
@@ -285,12 +272,14 @@ TEST_F(AnalyzeDerived, Kinetic) {
   EXPECT_GT(t["P_s"][5], 0.0);
   EXPECT_GT(t["g_ll"][5], t["g_ss"][5]);  // larger spheres: larger contact value
   // Bad input: an unknown pressure form.
-  EXPECT_EQ(
-      run("kinetic " + q(kDir / "a.dump") + " --bins 10 --range 0 1 --pressure species --out " + q(kDir / "x.csv"),
-          err),
-      2);
+  EXPECT_EQ(run("kinetic " + shell_quote(kDir / "a.dump") + " --bins 10 --range 0 1 --pressure species --out " +
+                    shell_quote(kDir / "x.csv"),
+                err),
+            2);
   EXPECT_NE(err.find("--pressure 'species': allowed: mixture, literal"), std::string::npos) << err;
-  EXPECT_EQ(run("kinetic " + q(kDir / "a.dump") + " --axis r --bins 10 --range 0 1 --out " + q(kDir / "x.csv"), err),
+  EXPECT_EQ(run("kinetic " + shell_quote(kDir / "a.dump") + " --axis r --bins 10 --range 0 1 --out " +
+                    shell_quote(kDir / "x.csv"),
+                err),
             2);
   EXPECT_NE(err.find("--axis 'r': allowed: x, y, z"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(kDir / "x.csv"));
@@ -300,12 +289,13 @@ TEST_F(AnalyzeDerived, Kinetic) {
 TEST_F(AnalyzeDerived, ProfilesWithoutSubcommandStillCheckTheirOptions) {
   write_dump(kDir / "a.dump", {{0, {{1, 1, 0.001, 0.5, 0.5, 0.5, 0, 0, 0}}}}, 0, 1);
   std::string err;
-  EXPECT_EQ(run(q(kDir / "a.dump") + " --bins 2 --range 0 1", err), 2);
+  EXPECT_EQ(run(shell_quote(kDir / "a.dump") + " --bins 2 --range 0 1", err), 2);
   EXPECT_NE(err.find("--out FILE is required"), std::string::npos) << err;
-  EXPECT_EQ(run(q(kDir / "a.dump") + " --range 0 1 --out " + q(kDir / "p.csv"), err), 2);
+  EXPECT_EQ(run(shell_quote(kDir / "a.dump") + " --range 0 1 --out " + shell_quote(kDir / "p.csv"), err), 2);
   EXPECT_NE(err.find("--bins 0: must be >= 1"), std::string::npos) << err;
-  EXPECT_EQ(run("--bins 2 --range 0 1 --out " + q(kDir / "p.csv"), err), 2);
+  EXPECT_EQ(run("--bins 2 --range 0 1 --out " + shell_quote(kDir / "p.csv"), err), 2);
   EXPECT_NE(err.find("INPUT is required"), std::string::npos) << err;
-  EXPECT_EQ(run(q(kDir / "a.dump") + " --bins 2 --range 0 1 --out " + q(kDir / "p.csv"), err), 0) << err;
+  EXPECT_EQ(run(shell_quote(kDir / "a.dump") + " --bins 2 --range 0 1 --out " + shell_quote(kDir / "p.csv"), err), 0)
+      << err;
   EXPECT_TRUE(fs::exists(kDir / "p.csv"));
 }

@@ -4,58 +4,27 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
-#include <sstream>
 #include <unistd.h>
-#include <sys/wait.h>
 
 #include "demix/core/particles.hpp"
 #include "demix/io/snapshot_writer.hpp"
+#include "../support/cli.hpp"
 
 namespace fs = std::filesystem;
+using demix::test_support::csv_column;
+using demix::test_support::run_demix;
+using demix::test_support::shell_quote;
 
 namespace {
 
 const fs::path kDir = fs::temp_directory_path() / ("demix_test_analyze_sector_" + std::to_string(getpid()));
 
-int run(const std::string& args, std::string& err) {
-  const fs::path log = kDir / "stderr.txt";
-  const int rc = std::system(("'" DEMIX_BIN "' analyze " + args + " 2> '" + log.string() + "'").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  err = s.str();
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::vector<double> column(const fs::path& p, const std::string& name) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
-  const auto c = static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
-  std::vector<double> v;
-  while (c < head.size() && std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    for (std::size_t i = 0; i <= c; ++i) std::getline(ss, cell, ',');
-    v.push_back(std::stod(cell));
-  }
-  return v;
-}
-
-/// Single-quoted for the shell (built by append: GCC 12 warns falsely on "'" + s).
-std::string q(const fs::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string());
-  s.push_back('\'');
-  return s;
-}
+/// `demix analyze ARGS`; `err` gets its standard error.
+int run(const std::string& args, std::string& err) { return run_demix(DEMIX_BIN, "analyze " + args, kDir, err); }
 
 }  // namespace
 
@@ -85,39 +54,34 @@ TEST(AnalyzeSector, ZSlabsOfTheSector) {
     w.write(p, 0.0, 0);
     w.close();
   }
-  const std::string dir = q(kDir);
+  const std::string dir = shell_quote(kDir);
   const fs::path out = kDir / "z.csv";
   std::string err;
-  ASSERT_EQ(run(dir + " --axis z --bins 8 --range 0 0.016 --out " + q(out), err), 0) << err;
+  ASSERT_EQ(run(dir + " --axis z --bins 8 --range 0 0.016 --out " + shell_quote(out), err), 0) << err;
   // Σ f V_bin with V_bin = Θ/2 (R_o² − R_i²) Δz: the particles' volume.
   const double vbin = 0.5 * theta * (ro * ro - ri * ri) * 0.002;
   double sum = 0.0;
-  for (double f : column(out, "f_mix")) sum += f * vbin;
+  for (double f : csv_column(out, "f_mix")) sum += f * vbin;
   EXPECT_NEAR(sum, vol, 1e-8 * vol);
   // --annulus overrides the config's radii (the cross-section changes accordingly).
-  ASSERT_EQ(run(dir + " --axis z --bins 8 --range 0 0.016 --annulus 0.09 0.15 --out " + q(out),
-                err),
-            0)
+  ASSERT_EQ(run(dir + " --axis z --bins 8 --range 0 0.016 --annulus 0.09 0.15 --out " + shell_quote(out), err), 0)
       << err;
   sum = 0.0;
-  for (double f : column(out, "f_mix")) sum += f * 0.5 * theta * (0.15 * 0.15 - 0.09 * 0.09) * 0.002;
+  for (double f : csv_column(out, "f_mix")) sum += f * 0.5 * theta * (0.15 * 0.15 - 0.09 * 0.09) * 0.002;
   EXPECT_NEAR(sum, vol, 1e-8 * vol);
   // Shells restricted to a z slab: Σ f V over the shells is the particles' part in the slab.
   const fs::path sh = kDir / "r.csv";
-  ASSERT_EQ(run(dir + " --axis r --bins 5 --range 0.095 0.145 --z-range 0 0.016 --out " + q(sh),
-                err),
-            0)
+  ASSERT_EQ(run(dir + " --axis r --bins 5 --range 0.095 0.145 --z-range 0 0.016 --out " + shell_quote(sh), err), 0)
       << err;
-  const auto fr = column(sh, "f_mix"), lo = column(sh, "bin_lo"), hi = column(sh, "bin_hi");
+  const auto fr = csv_column(sh, "f_mix"), lo = csv_column(sh, "bin_lo"), hi = csv_column(sh, "bin_hi");
   sum = 0.0;
   for (std::size_t k = 0; k < fr.size(); ++k) sum += fr[k] * 0.5 * theta * (hi[k] * hi[k] - lo[k] * lo[k]) * 0.016;
   EXPECT_NEAR(sum, vol, 1e-8 * vol);
   // Slabs normal to x or y cut the sector's faces: refused.
   const fs::path bad = kDir / "bad.csv";
-  EXPECT_EQ(run(dir + " --axis x --bins 4 --range 0 0.15 --out " + q(bad), err), 2);
+  EXPECT_EQ(run(dir + " --axis x --bins 4 --range 0 0.15 --out " + shell_quote(bad), err), 2);
   EXPECT_NE(err.find("periodic sector about z"), std::string::npos) << err;
-  EXPECT_EQ(run(dir + " --grid y,z --bins 4 --range 0 0.15 --bins2 2 --range2 0 0.016 --out " + q(bad),
-                err),
+  EXPECT_EQ(run(dir + " --grid y,z --bins 4 --range 0 0.15 --bins2 2 --range2 0 0.016 --out " + shell_quote(bad), err),
             2);
   EXPECT_FALSE(fs::exists(bad));
 }
