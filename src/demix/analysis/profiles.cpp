@@ -413,16 +413,25 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     const auto c = static_cast<std::size_t>(idx[a][b]);
     return p.mix.sigma_c[k][c] + (std::isnan(p.mix.sigma_k[k][c]) ? 0.0 : p.mix.sigma_k[k][c]);
   };
+  // The frame average of the mixture's polar snapshot means per bin, c = 0: ū_r, c = 1: ū_θ (nan
+  // where no frame has particles in the bin).
+  auto polar_mean = [&](std::size_t c) {
+    std::vector<double> m(nb, kNaN);
+    for (std::size_t k = 0; k < nb; ++k)
+      if (pol_frames[k] > 0) m[k] = pol_sum[k][c] / pol_frames[k];
+    return m;
+  };
+  if (polar_means) {
+    // Shells and r–z cells (for (u_r, w) maps; --flow theta adds its columns after these).
+    p.extra.emplace_back("u_r", polar_mean(0));
+    p.extra.emplace_back("u_theta", polar_mean(1));
+  }
   if (polar) {
     // Circular cell (SPEC §3.3): γ̇ = |dū_θ/dr − ū_θ/r| at the shell centre, P = tr(σ)/3,
     // τ = σ^c_rθ + ρ_m f_mix ⟨u_r' u_θ'⟩, μ = |τ|/P [1.3], I = γ̇ d̄ / sqrt(P/ρ_m) [1.1].
-    std::vector<double> ur(nb, kNaN), ut(nb, kNaN), P(nb), tau(nb), mu(nb), I(nb), gd(nb);
+    const std::vector<double> ut = polar_mean(1);
+    std::vector<double> P(nb), tau(nb), mu(nb), I(nb), gd(nb);
     const double nc = static_cast<double>(p.contact_frames);
-    for (std::size_t k = 0; k < nb; ++k) {
-      if (pol_frames[k] == 0) continue;
-      ur[k] = pol_sum[k][0] / pol_frames[k];
-      ut[k] = pol_sum[k][1] / pol_frames[k];
-    }
     const std::vector<double> dut = gradient(ut, p.center);
     for (std::size_t k = 0; k < nb; ++k) {
       gd[k] = std::fabs(dut[k] - ut[k] / p.center[k]);
@@ -438,24 +447,12 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       mu[k] = P[k] > 0.0 ? std::fabs(tau[k]) / P[k] : kNaN;
       I[k] = P[k] > 0.0 ? gd[k] * p.d_mean[k] / std::sqrt(P[k] / o.density) : kNaN;
     }
-    p.extra.emplace_back("u_r", ur);
-    p.extra.emplace_back("u_theta", ut);
     p.extra.emplace_back("shear_rate", gd);
     p.extra.emplace_back("pressure", P);
     p.extra.emplace_back("tau", tau);
     p.extra.emplace_back("mu", mu);
     p.extra.emplace_back("I", I);
     p.extra.emplace_back("d_mean", p.d_mean);
-  } else if (polar_means) {
-    // Shells and r–z cells: the frame-averaged polar means of the mixture, for (u_r, w) maps.
-    std::vector<double> ur(nb, kNaN), ut(nb, kNaN);
-    for (std::size_t k = 0; k < nb; ++k) {
-      if (pol_frames[k] == 0) continue;
-      ur[k] = pol_sum[k][0] / pol_frames[k];
-      ut[k] = pol_sum[k][1] / pol_frames[k];
-    }
-    p.extra.emplace_back("u_r", ur);
-    p.extra.emplace_back("u_theta", ut);
   } else if (o.flow_axis >= 0) {
     // Rheology [1.1, 1.3]: γ̇ = |dū_f/da| (central differences), P = tr(σ^c + σ^k)/3,
     // τ = (σ^c + σ^k)_af, μ = |τ|/P, I = γ̇ d̄ / sqrt(P/ρ_m).
