@@ -10,9 +10,12 @@
 
 #include "demix/core/error.hpp"
 #include "demix/io/run_config.hpp"
+#include "../support/cli.hpp"
 
 namespace fs = std::filesystem;
 using namespace demix;
+using demix::test_support::run_demix;
+using demix::test_support::shell_quote;
 
 namespace {
 
@@ -82,7 +85,7 @@ std::vector<BadCase> bad_cases() {
   const std::string par = kGoodParallel, cir = kGoodCircular;
   return {
       // Split-bottom cells and their filling.
-      {"parallel_unknown_key", replace(par, "length = 0.021", "length = 0.021\nheight = 0.03"), "unknown key 'parallel_split_bottom.height'"},
+      {"parallel_unknown_key", replace(par, "length = 0.021", "length = 0.021\nheight = 0.03"), "unknown key 'parallel_split_bottom.height'; allowed: length, width, speed, fill_height, solids_fraction, particle_count, gravity, glued_diameter_min, glued_diameter_max, glued_area_fraction"},
       {"parallel_negative_speed", replace(par, "length = 0.021", "length = 0.021\nspeed = -0.01"), "parallel_split_bottom.speed: value -0.01 is out of range"},
       {"parallel_glued_swapped", replace(par, "length = 0.021", "length = 0.021\nglued_diameter_min = 0.003"), "must not exceed glued_diameter_max"},
       {"parallel_unpackable_fill", replace(par, "length = 0.021", "length = 0.021\nsolids_fraction = 0.7"), "parallel_split_bottom.solids_fraction: value 0.7 is out of range"},
@@ -100,11 +103,11 @@ std::vector<BadCase> bad_cases() {
       {"filling_times_swapped", replace(cir, "kinetic_energy = 1e-10", "min_time = 2\nmax_time = 1"), "filling.min_time: must not exceed max_time"},
       {"filling_negative_energy", replace(cir, "kinetic_energy = 1e-10", "kinetic_energy = -1"), "filling.kinetic_energy: value -1 is out of range"},
       {"filling_count_with_layers", replace(replace(par, "\"mixed\"", "\"layered\""), "fill_height = 0.012", "fill_height = 0.012\nparticle_count = 100"), "particle_count is given"},
-      {"filling_in_chute", g + "[filling]\nkinetic_energy = 1e-10\n", "unknown key 'filling'"},
-      {"chute_table_in_parallel", par + "[chute]\ndepth = 0.01\n", "unknown key 'chute'"},
+      {"filling_in_chute", g + "[filling]\nkinetic_energy = 1e-10\n", "unknown key 'filling'; allowed: run, contact, mixture, chute, output"},
+      {"chute_table_in_parallel", par + "[chute]\ndepth = 0.01\n", "unknown key 'chute'; allowed: run, contact, mixture, parallel_split_bottom, filling, output"},
       // The chute and the common tables.
-      {"unknown_key", replace(g, "dt = 1e-5", "dt = 1e-5\ntimestep = 1e-5"), "unknown key 'run.timestep'"},
-      {"unknown_table", g + "[chutes]\nwidth = 0.05\n", "unknown key 'chutes'"},
+      {"unknown_key", replace(g, "dt = 1e-5", "dt = 1e-5\ntimestep = 1e-5"), "unknown key 'run.timestep'; allowed: scenario, duration, dt, integrator, threads, seed, skin, expected_impact_speed, warn_steps_per_contact, min_steps_per_contact"},
+      {"unknown_table", g + "[chutes]\nwidth = 0.05\n", "unknown key 'chutes'; allowed: run, contact, mixture, chute, output"},
       {"unknown_scenario", replace(g, "\"chute\"", "\"hopper\""), "'hopper' is not known; allowed: chute"},
       {"missing_duration", replace(g, "duration = 0.01\n", ""), "run.duration: missing required value"},
       {"wrong_type", replace(g, "dt = 1e-5", "dt = \"small\""), "run.dt: expected a number"},
@@ -188,4 +191,34 @@ TEST(RunConfig, CommandExitsWithCode2AndCreatesNoRunDirectory) {
     EXPECT_EQ(WEXITSTATUS(status), 2) << b.name;
     EXPECT_FALSE(fs::exists(out)) << b.name;
   }
+}
+
+// A file that cannot be read is named, with the reason (toml++ alone says "FILE:0:0: File could not
+// be opened for reading"); the command exits with code 2 and creates no run directory.
+TEST(RunConfig, UnreadableFileIsNamedWithTheReason) {
+  const fs::path dir = config_dir();
+  fs::create_directories(dir);
+  const fs::path missing = dir / "no_such_run.toml";
+  fs::remove(missing);
+  const std::string expected = "cannot open configuration file '" + missing.string() + "': No such file or directory";
+  try {
+    load_run_config(missing.string());
+    ADD_FAILURE() << "a missing file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+  try {
+    load_run_config(dir.string());
+    ADD_FAILURE() << "a directory was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot open configuration file '" + dir.string() + "': it is a directory");
+  }
+  const fs::path out = dir / "run-no_such_run";
+  fs::remove_all(out);
+  std::string err;
+  EXPECT_EQ(
+      run_demix(DEMIX_BINARY, "run " + shell_quote(missing) + " --out " + shell_quote(out) + " --quiet", dir, err), 2);
+  EXPECT_NE(err.find(expected), std::string::npos) << err;
+  EXPECT_EQ(err.find(":0:0:"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
 }

@@ -1,7 +1,11 @@
 #include "demix/io/toml_reader.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -10,6 +14,17 @@
 namespace demix {
 
 toml::table parse_toml_file(const std::string& path) {
+  // toml++ says only "File could not be opened for reading" at line 0, column 0: name the file
+  // and the reason instead.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(fmt::format("cannot open configuration file '{}': it is a directory", path));
+  }
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::fclose(f);
+  } else {
+    throw InputError(fmt::format("cannot open configuration file '{}': {}", path, std::strerror(errno)));
+  }
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
@@ -154,8 +169,12 @@ void TomlTable::reject_unknown() const {
   for (auto&& [k, v] : t_) {
     const std::string key(k.str());
     if (std::find(used_.begin(), used_.end(), key) == used_.end()) {
-      throw InputError(fmt::format("{}: unknown key '{}'; check the spelling (docs/input.md lists every key)",
-                                   where(&v), name(key)));
+      // The allowed keys are those the accessors asked for, in the order they asked.
+      std::vector<std::string> allowed;
+      for (const std::string& u : used_)
+        if (std::find(allowed.begin(), allowed.end(), u) == allowed.end()) allowed.push_back(u);
+      throw InputError(
+          fmt::format("{}: unknown key '{}'; allowed: {}", where(&v), name(key), fmt::join(allowed, ", ")));
     }
   }
 }

@@ -22,7 +22,8 @@ class TomlTable {
   std::vector<std::string> strings(const std::string& key, std::vector<std::string> fallback);
   /// A sub-table (optional: an empty one if absent).
   TomlTable table(const std::string& key);
-  /// Throws for the first key that no accessor asked for.
+  /// Throws for the first key that no accessor asked for: "FILE:LINE: unknown key 'k'; allowed: …"
+  /// with the keys the accessors asked for.
   void reject_unknown() const;
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
@@ -38,7 +39,8 @@ class TomlTable {
   static const toml::table& empty();
 };
 
-/// Parses a TOML file; syntax errors become InputError with file:line:column.
+/// Parses a TOML file; syntax errors become InputError with file:line:column, and a file that
+/// cannot be read "cannot open configuration file 'FILE': REASON".
 toml::table parse_toml_file(const std::string& path);
 
 }  // namespace demix
