@@ -290,8 +290,26 @@ struct FitOptions {
   std::string map, residuals, species, config;
   double width = 0, q0 = 0, d0 = 0, phi0 = -1, dt = 0;
   bool fit_b = false, first_frame = false;
+  int bootstrap = 200, block_length = 0, bootstrap_seed = 1;
+  std::string bootstrap_scheme = "cells";
   ConfigKeys keys;
 };
+
+/// The block-bootstrap options (bootstrap.hpp) of fit and fit2d, checked.
+dc::BootstrapOptions bootstrap_options(int replicates, int block_length, int seed,
+                                       const std::string& scheme) {
+  if (replicates < 0)
+    throw InputError(fmt::format("--bootstrap {}: the number of replicates must be >= 0 (0: off)", replicates));
+  if (block_length < 0)
+    throw InputError(fmt::format("--block-length {}: must be >= 0 frames (0: automatic)", block_length));
+  if (seed < 0) throw InputError(fmt::format("--bootstrap-seed {}: must be >= 0", seed));
+  return {replicates, block_length, static_cast<std::uint64_t>(seed), dc::parse_bootstrap_scheme(scheme)};
+}
+
+/// The bootstrap keys of the fit JSON: <name>_err_bootstrap (null without replicates), the block
+/// length, the replicates used and failed, the seed, the lag-1 autocorrelation and the covariance.
+void add_bootstrap_json(nlohmann::json& out, const std::vector<std::string>& names,
+                        const dc::BootstrapResult& b, const dc::BootstrapOptions& o);
 
 nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -322,6 +340,7 @@ int run_fit(const FitOptions& o) {
   s.from_first_frame = o.first_frame;
   if (o.dt < 0.0) throw InputError(fmt::format("--dt {}: must be > 0 (s)", o.dt));
   s.integrator.dt_max = o.dt;
+  s.bootstrap = bootstrap_options(o.bootstrap, o.block_length, o.bootstrap_seed, o.bootstrap_scheme);
   const dc::FitResult r = dc::fit_map(map, s);
   nlohmann::json out;
   for (std::size_t i = 0; i < r.names.size(); ++i) {
@@ -354,12 +373,34 @@ int run_fit(const FitOptions& o) {
   out["frames"] = map.times.size();
   out["map_columns"] = {columns.time, columns.position, columns.phi};
   out["profile_source"] = profile_source;
+  add_bootstrap_json(out, r.names, r.bootstrap, s.bootstrap);
   if (!o.residuals.empty()) {
     dc::write_file_atomically(o.residuals, dc::residual_csv(map, r.model));
     out["residuals_file"] = o.residuals;
   }
   std::cout << out.dump(2) << '\n';
   return 0;
+}
+
+void add_bootstrap_json(nlohmann::json& out, const std::vector<std::string>& names,
+                        const dc::BootstrapResult& b, const dc::BootstrapOptions& o) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out[names[i] + "_err_bootstrap"] =
+        i < b.std_errors.size() ? finite_or_null(b.std_errors[i]) : nlohmann::json(nullptr);
+  nlohmann::json cov = nlohmann::json::array();
+  for (const auto& row : b.covariance) {
+    nlohmann::json jr = nlohmann::json::array();
+    for (const double v : row) jr.push_back(finite_or_null(v));
+    cov.push_back(jr);
+  }
+  out["bootstrap_covariance"] = b.covariance.empty() ? nlohmann::json(nullptr) : cov;
+  out["bootstrap_replicates"] = b.replicates;
+  out["bootstrap_failed"] = b.failed;
+  out["bootstrap_seed"] = o.seed;
+  out["bootstrap_scheme"] = dc::scheme_name(o.scheme);
+  out["block_length"] = b.block_length;
+  out["block_length_source"] = o.block_length > 0 ? "given" : "automatic";
+  out["residual_lag1_autocorrelation"] = b.lag1;
 }
 
 // ---- solve2d: TOML configuration -------------------------------------------------------------
@@ -602,6 +643,16 @@ void add_continuum_command(CLI::App& app, Action& action) {
           "Start the model from the map's first frame at its time and fit the later frames");
   fk.add(fit, "--dt", fo->dt, "Largest time step, s (default: 1/20 of the frame interval)", "s");
   fk.add(fit, "--residuals", fo->residuals, "Write the residual map CSV");
+  fk.add(fit, "--bootstrap", fo->bootstrap,
+         "Moving-block bootstrap replicates over time for the errors (default 200; 0: off)");
+  fk.add(fit, "--block-length", fo->block_length,
+         "Bootstrap block length in frames (default 0: automatic from the residuals' lag-1 "
+         "autocorrelation)");
+  fk.add(fit, "--bootstrap-scheme", fo->bootstrap_scheme,
+          "Bootstrap resampling: cells (default: each cell's whole residual series, random sign) "
+          "or blocks (moving blocks of consecutive frames)",
+          "", {"cells", "blocks"});
+  fk.add(fit, "--bootstrap-seed", fo->bootstrap_seed, "Seed of the bootstrap's block draws (default 1)");
   fit->callback([fo, &action] {
     action = [fo] {
       fo->keys.apply(fo->config);

@@ -19,3 +19,5 @@ target_compile_definitions(test_continuum_cli PRIVATE DEMIX_BIN="$<TARGET_FILE:d
 add_dependencies(test_continuum_cli demix)
 # Projection of a (DEM) mean flow onto a discretely divergence-free field with no wall flux.
 demix_test(test_continuum_projection SOURCES test_projection.cpp LABELS unit LIBS demix_continuum)
+# Moving-block bootstrap of the fit: coverage with AR(1)-correlated residuals.
+demix_test(test_continuum_bootstrap SOURCES test_bootstrap.cpp LABELS unit LIBS demix_continuum)

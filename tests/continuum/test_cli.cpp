@@ -129,7 +129,8 @@ int write_analyze_map(const std::string& name) {
 TEST_F(ContinuumCli, FitsAnAnalyzeMapWithEmptyBinsWithinTheReportedErrors) {
   const int missing = write_analyze_map("map.csv");
   // Start a factor 2 away; rho and sigma_k_yy come from the map's own time averages.
-  const Result r = run_demix("continuum fit --map map.csv --species large --q0 2.25e-3 --D0 2e-5 --residuals res.csv");
+  const Result r = run_demix(
+      "continuum fit --map map.csv --species large --q0 2.25e-3 --D0 2e-5 --residuals res.csv --bootstrap 40");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   std::printf("q = %.5e ± %.2e (truth %.2e), D = %.5e ± %.2e (truth %.1e), residual_std %.4f\n",
@@ -146,6 +147,30 @@ TEST_F(ContinuumCli, FitsAnAnalyzeMapWithEmptyBinsWithinTheReportedErrors) {
   EXPECT_LT(sq / kQ, 0.1);
   EXPECT_LT(sd / kD, 0.1);
   EXPECT_NEAR(j["residual_std"].get<double>(), kNoise, 0.15 * kNoise);
+  // The bootstrap keys (added; the keys above are unchanged). White noise: the bootstrap spread
+  // estimates the same error as s² (JᵀJ)⁻¹, within the sampling error of 40 replicates (≈ 11 %)
+  // and the approximations of both (factor 1.6 allowed).
+  EXPECT_EQ(j["bootstrap_replicates"].get<int>() + j["bootstrap_failed"].get<int>(), 40);
+  EXPECT_EQ(j["bootstrap_scheme"], "cells");
+  EXPECT_EQ(j["residual_lag1_autocorrelation"].get<double>(), j["residual_autocorrelation"].get<double>());
+  EXPECT_GE(j["block_length"].get<int>(), 1);
+  EXPECT_GT(j["q_err_bootstrap"].get<double>(), sq / 1.6);
+  EXPECT_LT(j["q_err_bootstrap"].get<double>(), sq * 1.6);
+  EXPECT_GT(j["D_err_bootstrap"].get<double>(), sd / 1.6);
+  EXPECT_LT(j["D_err_bootstrap"].get<double>(), sd * 1.6);
+  // Moving blocks with a given length and seed: the same seed gives the same errors.
+  const std::string blocks =
+      "continuum fit --map map.csv --species large --q0 4.5e-3 --D0 1e-5 --bootstrap 12 "
+      "--bootstrap-scheme blocks --block-length 3 --bootstrap-seed ";
+  const Result b1 = run_demix(blocks + "5"), b2 = run_demix(blocks + "5"), b3 = run_demix(blocks + "6");
+  ASSERT_EQ(b1.code, 0) << b1.err;
+  const nlohmann::json j1 = nlohmann::json::parse(b1.out), j2 = nlohmann::json::parse(b2.out),
+                       j3 = nlohmann::json::parse(b3.out);
+  EXPECT_EQ(j1["block_length"].get<int>(), 3);
+  EXPECT_EQ(j1["block_length_source"], "given");
+  EXPECT_EQ(j1["bootstrap_scheme"], "blocks");
+  EXPECT_EQ(j1["q_err_bootstrap"].get<double>(), j2["q_err_bootstrap"].get<double>());
+  EXPECT_NE(j1["q_err_bootstrap"].get<double>(), j3["q_err_bootstrap"].get<double>());
   // The residual map keeps the empty cells as nan.
   const dc::CsvTable res = dc::CsvTable::read((test_dir() / "res.csv").string());
   int nan_rows = 0;
@@ -153,12 +178,14 @@ TEST_F(ContinuumCli, FitsAnAnalyzeMapWithEmptyBinsWithinTheReportedErrors) {
   EXPECT_EQ(nan_rows, missing);
 
   // The same fit from a TOML file gives the same numbers; a command-line option overrides it.
-  write("fit.toml", "map = \"map.csv\"\nspecies = \"large\"\nq0 = 2.25e-3\nD0 = 2e-5\n");
+  write("fit.toml", "map = \"map.csv\"\nspecies = \"large\"\nq0 = 2.25e-3\nD0 = 2e-5\nbootstrap = 0\n");
   const Result c = run_demix("continuum fit --config fit.toml");
   ASSERT_EQ(c.code, 0) << c.err;
   const nlohmann::json jc = nlohmann::json::parse(c.out);
   EXPECT_EQ(jc["q"].get<double>(), q);
   EXPECT_EQ(jc["D"].get<double>(), d);
+  EXPECT_EQ(jc["bootstrap_replicates"].get<int>(), 0);  // bootstrap = 0: off
+  EXPECT_TRUE(jc["q_err_bootstrap"].is_null());
 }
 
 TEST_F(ContinuumCli, AnalyzeMapNeedsTheSpecies) {

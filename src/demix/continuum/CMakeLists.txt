@@ -4,6 +4,7 @@ add_library(demix_continuum
   csv.cpp
   fv.cpp
   model1d.cpp
+  bootstrap.cpp
   fit.cpp
   model2d.cpp
   projection.cpp

@@ -399,18 +399,35 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
     for (std::size_t j = 0; j < map.y.size(); ++j)
       r.residual.phi[k][j] = k < f.first ? std::numeric_limits<double>::quiet_NaN()
                                          : map.phi[k][j] - r.model.phi[k][j];
-  double lag = 0, sum2 = 0;
-  for (std::size_t k = 0; k < map.times.size(); ++k)
-    for (std::size_t j = 0; j < map.y.size(); ++j) {
-      const double e = r.residual.phi[k][j];
-      if (std::isnan(e)) continue;
-      sum2 += e * e;
-      if (k + 1 < map.times.size() && !std::isnan(r.residual.phi[k + 1][j]))
-        lag += e * r.residual.phi[k + 1][j];
-    }
-  r.residual_autocorrelation = sum2 > 0.0 ? lag / sum2 : 0.0;
+  r.residual_autocorrelation = lag1_autocorrelation(r.residual.phi);
   const double rho = std::min(r.residual_autocorrelation, 0.999);
   r.std_error_inflation = rho > 0.0 ? std::sqrt((1.0 + rho) / (1.0 - rho)) : 1.0;
+  // Moving-block bootstrap over the fitted frames: best-fit model plus resampled residual rows,
+  // refitted from the best-fit values (bootstrap.hpp).
+  const auto rows_from = static_cast<std::ptrdiff_t>(f.first);
+  const std::vector<std::vector<double>> model_rows(r.model.phi.begin() + rows_from,
+                                                    r.model.phi.end());
+  const std::vector<std::vector<double>> residual_rows(r.residual.phi.begin() + rows_from,
+                                                       r.residual.phi.end());
+  FitSetup again = s;
+  again.bootstrap.replicates = 0;
+  again.q0 = q;
+  again.d0 = d;
+  if (setup.fit_b)
+    again.profile = StressProfile::exponential(setup.profile.a(), b, setup.profile.rho_constant());
+  r.bootstrap = block_bootstrap(
+      model_rows, residual_rows, setup.bootstrap,
+      [&](const std::vector<std::vector<double>>& rows) -> std::vector<double> {
+        ConcentrationMap rep = map;
+        std::copy(rows.begin(), rows.end(), rep.phi.begin() + rows_from);
+        try {
+          const FitResult fr = fit_map(rep, again);
+          if (!fr.converged) return {};
+          return fr.values;
+        } catch (const SimulationError&) {
+          return {};
+        }
+      });
   return r;
 }
 

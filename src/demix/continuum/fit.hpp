@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/continuum/bootstrap.hpp"
 #include "demix/continuum/model1d.hpp"
 
 namespace demix::continuum {
@@ -54,6 +55,9 @@ struct FitSetup {
   double q0 = 0.0, d0 = 0;  ///< starting values (D0 > 0)
   bool fit_b = false;       ///< also fit B (needs an analytic profile)
   IntegratorOptions integrator;
+  /// Moving-block bootstrap over the fitted frames (bootstrap.hpp); off (0 replicates) unless
+  /// asked for. Each replicate is refitted from the best-fit values with the same setup.
+  BootstrapOptions bootstrap = {0, 0, 1};
 };
 
 struct FitResult {
@@ -72,6 +76,9 @@ struct FitResult {
   double phi0 = 0, width = 0;  ///< mean initial φ^l, W
   int fitted_frames = 0;       ///< frames in the residual (all, or all but the first)
   ConcentrationMap model, residual;  ///< best-fit model and data − model (NaN where no data)
+  /// Block-bootstrap spread of (q, D[, B]) over time-block resamples of the residual rows (its
+  /// block length and lag-1 autocorrelation also without replicates).
+  BootstrapResult bootstrap;
 };
 
 FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup);
