@@ -22,6 +22,7 @@
 #include "commands.hpp"
 #include "demix/continuum/csv.hpp"
 #include "demix/continuum/fit.hpp"
+#include "demix/continuum/fit2d.hpp"
 #include "demix/continuum/model1d.hpp"
 #include "demix/continuum/model2d.hpp"
 #include "demix/continuum/projection.hpp"
@@ -588,6 +589,104 @@ int run_solve2d(const Solve2dOptions& o) {
   return 0;
 }
 
+// ---- fit2d: the 2-D model fitted to an analyze grid space-time map --------------------------
+
+struct Fit2dOptions {
+  std::string map, species, sigma = "sigma_k_yy", flow = "projected", residuals, config;
+  double q0 = 0, d0 = 0, s0 = 0, phi0 = -1, dt = 0, rho_material = 2520.0;
+  bool fit_gravity = false, first_frame = false;
+  int bootstrap = 200, block_length = 0, bootstrap_seed = 1;
+  std::string bootstrap_scheme = "cells";
+  ConfigKeys keys;
+};
+
+int run_fit2d(const Fit2dOptions& o) {
+  o.keys.require("--map", "the analyze --grid r,z|y,z --window map CSV");
+  o.keys.require("--species", "the species whose phi_<species> the model describes (the large one)");
+  o.keys.require("--q0", "the starting q, s");
+  o.keys.require("--D0", "the starting D, m^2/s");
+  if (o.first_frame && o.phi0 >= 0.0)
+    throw InputError("--phi0 and --start-from-first-frame exclude each other (the first frame is the start)");
+  if (o.dt < 0.0) throw InputError(fmt::format("--dt {}: must be > 0 (s)", o.dt));
+  if (o.flow != "projected" && o.flow != "raw" && o.flow != "none")
+    throw InputError(fmt::format("--flow '{}' is unknown; allowed: projected, raw, none", o.flow));
+  const dc::GridMapLayout layout = dc::grid_map_layout(o.map);
+  const bool axi = layout.grid.geometry == dc::Geometry::axisymmetric;
+  const dc::Map2D map = dc::read_grid_map(o.map, layout, "phi_" + o.species);
+  // ρ, σ^k and the mean flow: the map's time averages; the polar (u_r, w) of an r-z grid.
+  dc::FieldColumns c = dc::FieldColumns::analyze(axi ? "r" : "y", o.sigma);
+  c.ux = axi ? "u_r" : "v_mix";
+  c.uz = "w_mix";
+  c.velocity = o.flow != "none";
+  dc::Fit2DSetup s;
+  s.grid = layout.grid;
+  s.fields = dc::fields_from_grid_map(o.map, layout, o.rho_material, c);
+  nlohmann::json out;
+  out["flow"] = c.velocity ? "cells" : "none";
+  if (o.flow == "projected") {
+    const dc::FlowProjection pr = dc::project_fields_flow(s.grid, s.fields);
+    out["flow"] = "projected";
+    out["projection"] = {{"removed_fraction", pr.removed_fraction},
+                         {"norm_original", pr.norm_original},
+                         {"norm_removed", pr.norm_removed},
+                         {"divergence_before", pr.divergence_before},
+                         {"divergence_after", pr.divergence_after}};
+  }
+  s.phi0 = o.phi0;
+  s.from_first_frame = o.first_frame;
+  s.q0 = o.q0;
+  s.d0 = o.d0;
+  s.s0 = o.s0;
+  s.fit_gravity = o.fit_gravity;
+  s.integrator.dt_max = o.dt;
+  s.bootstrap = bootstrap_options(o.bootstrap, o.block_length, o.bootstrap_seed, o.bootstrap_scheme);
+  const dc::Fit2DResult r = dc::fit_map2d(map, s);
+  nlohmann::json cov = nlohmann::json::array(), corr = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.names.size(); ++i) {
+    out[r.names[i]] = r.values[i];
+    out[r.names[i] + "_std_error"] = finite_or_null(r.std_errors[i]);
+    nlohmann::json jr = nlohmann::json::array(), jc = nlohmann::json::array();
+    for (std::size_t j = 0; j < r.names.size(); ++j) {
+      jr.push_back(finite_or_null(r.covariance[i][j]));
+      jc.push_back(finite_or_null(r.covariance[i][j] / (r.std_errors[i] * r.std_errors[j])));
+    }
+    cov.push_back(jr);
+    corr.push_back(jc);
+  }
+  if (!o.fit_gravity) out["s_g"] = o.s0;  // fixed
+  out["parameters"] = r.names;
+  out["covariance"] = cov;
+  out["correlation"] = corr;
+  out["rss"] = r.rss;
+  out["residual_std"] = r.residual_std;
+  out["residual_rms"] = r.residual_rms;
+  out["baseline_rms"] = r.baseline_rms;
+  out["points"] = r.points;
+  out["missing_cells"] = r.missing;
+  out["residual_autocorrelation"] = r.residual_autocorrelation;
+  out["std_error_inflation"] = r.std_error_inflation;
+  out["dof"] = r.dof;
+  out["converged"] = r.converged;
+  out["model_evaluations"] = r.evaluations;
+  out["phi0"] = r.phi0;
+  out["start"] = o.first_frame ? "first_frame" : "uniform";
+  out["fitted_frames"] = r.fitted_frames;
+  out["frames"] = map.times.size();
+  out["grid"] = {{"geometry", axi ? "axisymmetric" : "planar"},
+                 {"x", {s.grid.x_min, s.grid.x_max}},
+                 {"nx", s.grid.nx},
+                 {"z", {s.grid.z_min, s.grid.z_max}},
+                 {"nz", s.grid.nz}};
+  out["sigma_column"] = o.sigma;
+  add_bootstrap_json(out, r.names, r.bootstrap, s.bootstrap);
+  if (!o.residuals.empty()) {
+    dc::write_file_atomically(o.residuals, dc::residual_csv2d(s.grid, map, r.model));
+    out["residuals_file"] = o.residuals;
+  }
+  std::cout << out.dump(2) << '\n';
+  return 0;
+}
+
 }  // namespace
 
 void add_continuum_command(CLI::App& app, Action& action) {
@@ -668,6 +767,51 @@ void add_continuum_command(CLI::App& app, Action& action) {
       ->required();
   s2->add_option("--out", o2->out, "Output CSV (t, x, z, phi_l, phi_s); overrides output.file");
   s2->callback([o2, &action] { action = [o2] { return run_solve2d(*o2); }; });
+
+  auto f2 = std::make_shared<Fit2dOptions>();
+  ConfigKeys& f2k = f2->keys;
+  CLI::App* fit2d = top->add_subcommand(
+      "fit2d", "Least-squares fit of q, D (and s_g) of the 2-D model to an analyze grid map");
+  fit2d->add_option("--config", f2->config, config_help);
+  f2k.add(fit2d, "--map", f2->map,
+          "analyze --grid r,z|y,z --window map CSV (t, <x>_lo/_hi/_center, z_lo/_hi/_center, "
+          "phi_<species>, f_mix, the sigma column, u_r or v_mix, w_mix)");
+  f2k.add(fit2d, "--species", f2->species, "Species whose phi_<species> is fitted (the large one)");
+  f2k.add(fit2d, "--sigma", f2->sigma, "Column taken as sigma^k (default sigma_k_yy)");
+  f2k.add(fit2d, "--flow", f2->flow,
+          "Mean flow: projected (default: the map's time-averaged flow made divergence-free), raw, "
+          "none",
+          "", {"projected", "raw", "none"});
+  f2k.add(fit2d, "--rho-material", f2->rho_material, "Material density for f_mix, kg/m^3 (2520)",
+          "kg/m^3");
+  f2k.add(fit2d, "--q0", f2->q0, "Starting q, s", "s");
+  f2k.add(fit2d, "--D0", f2->d0, "Starting D, m^2/s", "m^2/s");
+  f2k.add(fit2d, "--s0", f2->s0,
+          "Gravity segregation speed s_g = g cos(zeta)/c_D, m/s: the start with --fit-gravity, "
+          "else fixed (default 0)",
+          "m/s");
+  f2k.flag(fit2d, "--fit-gravity", f2->fit_gravity, "Also fit s_g");
+  f2k.add(fit2d, "--phi0", f2->phi0, "Uniform initial phi_l (default: the map's mean)");
+  f2k.flag(fit2d, "--start-from-first-frame", f2->first_frame,
+           "Start the model from the map's first frame at its time and fit the later frames");
+  f2k.add(fit2d, "--dt", f2->dt, "Largest time step, s (default: 1/20 of the frame interval)", "s");
+  f2k.add(fit2d, "--residuals", f2->residuals,
+          "Write the residual map CSV (t, x, z, phi_l_data, phi_l_model, residual)");
+  f2k.add(fit2d, "--bootstrap", f2->bootstrap,
+          "Moving-block bootstrap replicates over time (default 200; 0: off)");
+  f2k.add(fit2d, "--block-length", f2->block_length,
+          "Bootstrap block length in frames (default 0: automatic)");
+  f2k.add(fit2d, "--bootstrap-scheme", f2->bootstrap_scheme,
+          "Bootstrap resampling: cells (default: each cell's whole residual series, random sign) "
+          "or blocks (moving blocks of consecutive frames)",
+          "", {"cells", "blocks"});
+  f2k.add(fit2d, "--bootstrap-seed", f2->bootstrap_seed, "Seed of the bootstrap (default 1)");
+  fit2d->callback([f2, &action] {
+    action = [f2] {
+      f2->keys.apply(f2->config);
+      return f2->keys.run([&] { return run_fit2d(*f2); });
+    };
+  });
 }
 
 }  // namespace demix::app

@@ -21,3 +21,5 @@ add_dependencies(test_continuum_cli demix)
 demix_test(test_continuum_projection SOURCES test_projection.cpp LABELS unit LIBS demix_continuum)
 # Moving-block bootstrap of the fit: coverage with AR(1)-correlated residuals.
 demix_test(test_continuum_bootstrap SOURCES test_bootstrap.cpp LABELS unit LIBS demix_continuum)
+# Fit of the 2-D model (q, D, s_g) to a synthetic r-z map.
+demix_test(test_continuum_fit2d SOURCES test_fit2d.cpp LABELS unit LIBS demix_continuum)

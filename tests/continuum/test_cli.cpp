@@ -19,6 +19,7 @@
 
 #include "demix/continuum/csv.hpp"
 #include "demix/continuum/fit.hpp"
+#include "demix/continuum/fit2d.hpp"
 
 namespace dc = demix::continuum;
 namespace fs = std::filesystem;
@@ -391,4 +392,84 @@ TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   const Result b = run_demix("continuum solve2d --config nb.toml");
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.err.find("project_flow: only with grid"), std::string::npos) << b.err;
+}
+
+TEST_F(ContinuumCli, Fit2dRecoversTheParametersOfAnAnalyzeGridMap) {
+  // An analyze `--grid r,z --window 3` map of the split-bottom annulus (8 x 4 cells, r 95-145 mm,
+  // z 2-14 mm, 10 windows): f_mix = 0.6, sigma_k_yy peaked at a band leaning inward with height,
+  // no mean flow (u_r = w_mix = 0); phi_large from the 2-D solver (q = 2e-3 s, D = 2e-6 m^2/s,
+  // s_g = 2e-4 m/s) plus white noise 0.03.
+  dc::Grid2D g;
+  g.geometry = dc::Geometry::axisymmetric;
+  g.x_min = 0.095;
+  g.x_max = 0.145;
+  g.nx = 8;
+  g.z_min = 0.002;
+  g.z_max = 0.014;
+  g.nz = 4;
+  const double dx = (g.x_max - g.x_min) / g.nx, dz = (g.z_max - g.z_min) / g.nz;
+  dc::Fields2D f;
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const double r = g.x_min + (i + 0.5) * dx, z = g.z_min + (k + 0.5) * dz;
+      f.sigma_k.push_back(0.2 + 2.0 * std::exp(-std::pow((r - 0.121 + 0.8 * (z - g.z_min)) / 0.008, 2)) *
+                                    (1.0 + 30.0 * (z - g.z_min)));
+      f.rho.push_back(2520.0 * 0.6);
+    }
+  dc::Model2DParams truth;
+  truth.q = 2e-3;
+  truth.diffusivity = 2e-6;
+  truth.gravity_speed = 2e-4;
+  dc::Map2D times;
+  for (int w = 0; w < 10; ++w) times.times.push_back(3.0 * (w + 0.5));
+  dc::IntegratorOptions opt;
+  opt.dt_max = 0.5;
+  const dc::Map2D m = dc::model_map2d(times, g, f, truth, std::vector<double>(32, 0.5), 0.0, opt);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 0.03);
+  std::ostringstream csv;
+  csv << "t,r_lo,r_hi,r_center,z_lo,z_hi,z_center,f_mix,phi_large,phi_small,sigma_k_yy,u_r,w_mix\n";
+  for (int w = 0; w < 10; ++w)
+    for (int i = 0; i < g.nx; ++i)
+      for (int k = 0; k < g.nz; ++k) {  // analyze's order: r outer, z inner
+        const auto c = static_cast<std::size_t>(k * g.nx + i);
+        const double phi = m.phi[static_cast<std::size_t>(w)][c] + normal(rng);
+        const double r = g.x_min + (i + 0.5) * dx, z = g.z_min + (k + 0.5) * dz;
+        csv << dc::format17(times.times[static_cast<std::size_t>(w)]) << ',' << dc::format17(r - 0.5 * dx) << ','
+            << dc::format17(r + 0.5 * dx) << ',' << dc::format17(r) << ',' << dc::format17(z - 0.5 * dz) << ','
+            << dc::format17(z + 0.5 * dz) << ',' << dc::format17(z) << ",0.6," << dc::format17(phi) << ','
+            << dc::format17(1 - phi) << ',' << dc::format17(f.sigma_k[c]) << ",0,0\n";
+      }
+  write("grid.csv", csv.str());
+  const Result r = run_demix(
+      "continuum fit2d --map grid.csv --species large --q0 1e-3 --D0 4e-6 --s0 1e-4 --fit-gravity --phi0 0.5 "
+      "--dt 0.5 --bootstrap 10 --residuals res2d.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const double want[3] = {truth.q, truth.diffusivity, truth.gravity_speed};
+  int n = 0;
+  for (const char* name : {"q", "D", "s_g"}) {
+    const double v = j[name], se = j[std::string(name) + "_std_error"];
+    std::printf("fit2d: %s = %.4e +- %.2e (bootstrap %.2e), truth %.3e\n", name, v, se,
+                j[std::string(name) + "_err_bootstrap"].get<double>(), want[n]);
+    EXPECT_LT(std::abs(v - want[n]), 3.0 * se) << name;
+    EXPECT_LT(se, 0.2 * want[n]) << name;
+    ++n;
+  }
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["grid"]["geometry"], "axisymmetric");
+  EXPECT_EQ(j["grid"]["nx"].get<int>(), 8);
+  EXPECT_EQ(j["grid"]["nz"].get<int>(), 4);
+  EXPECT_EQ(j["points"].get<int>(), 320);
+  EXPECT_EQ(j["flow"], "projected");
+  EXPECT_NEAR(j["residual_std"].get<double>(), 0.03, 0.15 * 0.03);
+  EXPECT_GT(j["baseline_rms"].get<double>(), 2.0 * j["residual_rms"].get<double>());
+  EXPECT_NEAR(j["correlation"][0][0].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(j["bootstrap_replicates"].get<int>() + j["bootstrap_failed"].get<int>(), 10);
+  const dc::CsvTable res = dc::CsvTable::read((test_dir() / "res2d.csv").string());
+  EXPECT_EQ(res.rows(), 320U);
+  // A y-z map is read as planar; a map without phi of the species is refused.
+  const Result bad = run_demix("continuum fit2d --map grid.csv --species medium --q0 1e-3 --D0 4e-6");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("no column 'phi_medium'"), std::string::npos) << bad.err;
 }

@@ -6,6 +6,7 @@ add_library(demix_continuum
   model1d.cpp
   bootstrap.cpp
   fit.cpp
+  fit2d.cpp
   model2d.cpp
   projection.cpp
 )

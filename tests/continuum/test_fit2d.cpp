@@ -1,0 +1,127 @@
+// The fit of the combined 2-D model (fit2d.hpp): on synthetic r–z maps made by the 2-D solver
+// (kinetic-stress segregation [6.16]/[7.1], gravity segregation [6.22], a divergence-free mean
+// flow) plus white noise, the fit recovers q, D and s_g within the reported standard errors, and
+// the block bootstrap agrees with them for uncorrelated noise.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "demix/continuum/fit2d.hpp"
+
+namespace dc = demix::continuum;
+
+namespace {
+
+struct Normal {
+  std::mt19937_64 rng;
+  explicit Normal(std::uint64_t seed) : rng(seed) {}
+  double operator()() {
+    const double u1 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    const double u2 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+};
+
+/// An r–z cell like the split-bottom annulus (r 95–145 mm, z 2–14 mm): σ^k peaked at a shear band
+/// that leans inward with height, ρ = 1500 kg/m³, and a slow vortex (ψ = 0 on every wall).
+struct Case {
+  dc::Grid2D grid;
+  dc::Fields2D fields;
+  Case(int nx, int nz, double u0) {
+    grid.geometry = dc::Geometry::axisymmetric;
+    grid.x_min = 0.095;
+    grid.x_max = 0.145;
+    grid.nx = nx;
+    grid.z_min = 0.002;
+    grid.z_max = 0.014;
+    grid.nz = nz;
+    const double dx = (grid.x_max - grid.x_min) / nx, dz = (grid.z_max - grid.z_min) / nz;
+    for (int k = 0; k < nz; ++k)
+      for (int i = 0; i < nx; ++i) {
+        const double r = grid.x_min + (i + 0.5) * dx, z = grid.z_min + (k + 0.5) * dz;
+        const double band = 0.121 - 0.8 * (z - grid.z_min);
+        fields.sigma_k.push_back(0.2 + 2.0 * std::exp(-std::pow((r - band) / 0.008, 2)) *
+                                           (1.0 + 30.0 * (z - grid.z_min)));
+        fields.rho.push_back(1500.0);
+      }
+    for (int k = 0; k <= nz; ++k)
+      for (int i = 0; i <= nx; ++i)
+        fields.streamfunction.push_back(u0 * 0.12 * 0.01 * std::sin(std::numbers::pi * i / nx) *
+                                        std::sin(std::numbers::pi * k / nz));
+  }
+};
+
+dc::Map2D synthetic(const Case& c, const dc::Model2DParams& p, double noise, std::uint64_t seed,
+                    int frames, double t_end, const dc::IntegratorOptions& opt) {
+  dc::Map2D times;
+  for (int k = 0; k < frames; ++k) times.times.push_back(t_end * (k + 0.5) / frames);
+  const std::vector<double> phi0(static_cast<std::size_t>(c.grid.nx * c.grid.nz), 0.5);
+  dc::Map2D m = dc::model_map2d(times, c.grid, c.fields, p, phi0, 0.0, opt);
+  Normal normal(seed);
+  for (auto& row : m.phi)
+    for (double& v : row) v += noise * normal();
+  return m;
+}
+
+}  // namespace
+
+TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
+  // Truth: q = 2e-3 s, D = 2e-6 m²/s, s_g = 2e-4 m/s (large grains rise); 10 × 5 cells, 12 frames
+  // over 30 s (segregation time ≈ H / s_g ≈ 60 s, the band's q-driven drift ≈ q σ'/ρ ≈ 3e-4 m/s);
+  // noise σ = 0.03, white.
+  const Case c(10, 5, 2e-4);
+  dc::Model2DParams truth;
+  truth.q = 2e-3;
+  truth.diffusivity = 2e-6;
+  truth.gravity_speed = 2e-4;
+  dc::IntegratorOptions opt;
+  opt.dt_max = 0.5;
+  const double noise = 0.03;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const dc::Map2D data =
+        synthetic(c, truth, noise, static_cast<std::uint64_t>(seed), 12, 30.0, opt);
+    dc::Fit2DSetup s;
+    s.grid = c.grid;
+    s.fields = c.fields;
+    s.q0 = 0.5 * truth.q;  // a factor 2 away
+    s.d0 = 2.0 * truth.diffusivity;
+    s.s0 = 0.5 * truth.gravity_speed;
+    s.fit_gravity = true;
+    s.phi0 = 0.5;
+    s.integrator = opt;
+    s.bootstrap = {seed == 1 ? 30 : 0, 0, 3};
+    const dc::Fit2DResult r = dc::fit_map2d(data, s);
+    ASSERT_TRUE(r.converged);
+    ASSERT_EQ(r.names.size(), 3U);
+    const double want[3] = {truth.q, truth.diffusivity, truth.gravity_speed};
+    for (std::size_t i = 0; i < 3; ++i) {
+      std::printf("seed %d: %s = %.4e +- %.2e (truth %.3e)%s\n", seed, r.names[i].c_str(),
+                  r.values[i], r.std_errors[i], want[i],
+                  r.bootstrap.replicates > 0
+                      ? (" (bootstrap: " + std::to_string(r.bootstrap.std_errors[i] / want[i]) +
+                         " relative)")
+                            .c_str()
+                      : "");
+      // Within 3 standard errors (99.7 %), and the errors are informative (< 20 %).
+      EXPECT_LT(std::abs(r.values[i] - want[i]), 3.0 * r.std_errors[i]) << r.names[i];
+      EXPECT_LT(r.std_errors[i], 0.2 * want[i]) << r.names[i];
+    }
+    // The model is exact: the residual scatter is the noise; the uniform baseline is far worse.
+    EXPECT_NEAR(r.residual_std, noise, 0.15 * noise);
+    EXPECT_GT(r.baseline_rms, 2.0 * r.residual_rms);
+    if (r.bootstrap.replicates > 0) {
+      // White noise: the bootstrap spread estimates the same error as s² (JᵀJ)⁻¹, up to the
+      // sampling error of 30 replicates (≈ 13 %) and of the block structure; within a factor 1.6.
+      EXPECT_EQ(r.bootstrap.replicates, 30);
+      EXPECT_LT(std::abs(r.bootstrap.lag1), 0.2);
+      for (std::size_t i = 0; i < 3; ++i) {
+        EXPECT_GT(r.bootstrap.std_errors[i], r.std_errors[i] / 1.6) << r.names[i];
+        EXPECT_LT(r.bootstrap.std_errors[i], r.std_errors[i] * 1.6) << r.names[i];
+      }
+    }
+  }
+}
