@@ -592,7 +592,8 @@ int run_solve2d(const Solve2dOptions& o) {
 // ---- fit2d: the 2-D model fitted to an analyze grid space-time map --------------------------
 
 struct Fit2dOptions {
-  std::string map, species, sigma = "sigma_k_yy", flow = "projected", residuals, config;
+  std::string map, species, sigma = "sigma_k_yy", flow = "projected", residuals, config,
+      mobility = "none";
   double q0 = 0, d0 = 0, s0 = 0, phi0 = -1, dt = 0, rho_material = 2520.0;
   bool fit_gravity = false, first_frame = false;
   int bootstrap = 200, block_length = 0, bootstrap_seed = 1;
@@ -631,6 +632,17 @@ int run_fit2d(const Fit2dOptions& o) {
                          {"norm_removed", pr.norm_removed},
                          {"divergence_before", pr.divergence_before},
                          {"divergence_after", pr.divergence_after}};
+  }
+  // Optional mobility w = γ̇/γ̇_max scaling D and s_g (model2d.hpp).
+  out["mobility"] = o.mobility;
+  if (o.mobility == "shear") {
+    s.fields.mobility = dc::shear_rate_from_grid_map(o.map, layout);
+    const double top = *std::max_element(s.fields.mobility.begin(), s.fields.mobility.end());
+    if (!(top > 0.0)) throw InputError("--mobility shear: the map's mean flow has no shear");
+    for (double& w : s.fields.mobility) w /= top;
+    out["shear_rate_max"] = top;
+  } else if (o.mobility != "none") {
+    throw InputError(fmt::format("--mobility '{}' is unknown; allowed: none, shear", o.mobility));
   }
   s.phi0 = o.phi0;
   s.from_first_frame = o.first_frame;
@@ -782,6 +794,10 @@ void add_continuum_command(CLI::App& app, Action& action) {
           "Mean flow: projected (default: the map's time-averaged flow made divergence-free), raw, "
           "none",
           "", {"projected", "raw", "none"});
+  f2k.add(fit2d, "--mobility", f2->mobility,
+          "none (default) or shear: D and s_g scaled by gamma_dot/gamma_dot_max of the map's "
+          "time-averaged u_theta (r-z) or u_mix (y-z)",
+          "", {"none", "shear"});
   f2k.add(fit2d, "--rho-material", f2->rho_material, "Material density for f_mix, kg/m^3 (2520)",
           "kg/m^3");
   f2k.add(fit2d, "--q0", f2->q0, "Starting q, s", "s");

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <random>
 
@@ -123,5 +125,39 @@ TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
         EXPECT_LT(r.bootstrap.std_errors[i], r.std_errors[i] * 1.6) << r.names[i];
       }
     }
+  }
+}
+
+TEST(ContinuumFit2D, ShearRateOfAGridMap) {
+  // u_θ = Ω r (rigid rotation) has no shear; u_θ = c r² (ω = c r) has γ̇ = r ∂ω/∂r = c r, exact
+  // for central differences of a linear ω; ω varying along z adds r ∂ω/∂z in quadrature.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "demix_continuum_fit2d_test";
+  std::filesystem::create_directories(dir);
+  const double c = 40.0, omega = 1.0, a = 3.0;
+  for (int kind = 0; kind < 3; ++kind) {
+    const std::string path = (dir / ("grid" + std::to_string(kind) + ".csv")).string();
+    {
+      std::ofstream out(path);
+      out << "t,r_lo,r_hi,r_center,z_lo,z_hi,z_center,f_mix,u_theta\n";
+      for (int w = 0; w < 2; ++w)
+        for (int i = 0; i < 5; ++i)
+          for (int k = 0; k < 3; ++k) {
+            const double r = 0.1 + 0.01 * (i + 0.5), z = 0.004 * (k + 0.5);
+            const double u = kind == 0 ? omega * r : kind == 1 ? c * r * r : (c * r + a * z) * r;
+            out << w + 0.5 << ',' << r - 0.005 << ',' << r + 0.005 << ',' << r << ',' << 0.004 * k
+                << ',' << 0.004 * (k + 1) << ',' << z << ",0.6," << u << '\n';
+          }
+    }
+    const dc::GridMapLayout layout = dc::grid_map_layout(path);
+    ASSERT_EQ(layout.grid.nx, 5);
+    ASSERT_EQ(layout.grid.nz, 3);
+    const std::vector<double> rate = dc::shear_rate_from_grid_map(path, layout);
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 5; ++i) {
+        const double r = 0.1 + 0.01 * (i + 0.5);
+        const double want = kind == 0 ? 0.0 : kind == 1 ? c * r : r * std::hypot(c, a);
+        EXPECT_NEAR(rate[static_cast<std::size_t>(k * 5 + i)], want, 1e-9) << kind;
+      }
   }
 }

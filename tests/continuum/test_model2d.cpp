@@ -174,3 +174,56 @@ TEST(Continuum2D, GrayThorntonSteadyStateConvergesAtSecondOrder) {
     EXPECT_LT(order, 2.1);
   }
 }
+
+TEST(Continuum2D, MobilityScalesDiffusionAndGravitySegregation) {
+  // D(x) = D w(x), s_g(x) = s_g w(x) (model2d.hpp). w = 1 everywhere is the model without w; w = 0
+  // over the left half freezes a non-uniform start there (no diffusion, no gravity drift; q = 0)
+  // except next to the half with w > 0, while the right half diffuses and segregates.
+  dc::Grid2D g;
+  g.geometry = dc::Geometry::axisymmetric;
+  g.x_min = 0.095;
+  g.x_max = 0.145;
+  g.nx = 10;
+  g.z_min = 0.002;
+  g.z_max = 0.014;
+  g.nz = 4;
+  dc::Fields2D f;
+  f.sigma_k.assign(40, 1.0);
+  f.rho.assign(40, 1500.0);
+  dc::Model2DParams p;
+  p.diffusivity = 2e-6;
+  p.gravity_speed = 2e-4;
+  std::vector<double> phi0(40);
+  for (std::size_t c = 0; c < 40; ++c)
+    phi0[c] = 0.3 + 0.4 * std::fmod(0.618034 * static_cast<double>(c), 1.0);
+  dc::IntegratorOptions opt;
+  opt.dt_max = 0.5;
+  auto run = [&](const dc::Fields2D& fields) {
+    const dc::Model2D m(g, fields, p);
+    dc::Integrator integ(m.system(), phi0, opt);
+    integ.advance_to(20.0);
+    return integ.phi();
+  };
+  const std::vector<double> plain = run(f);
+  dc::Fields2D ones = f;
+  ones.mobility.assign(40, 1.0);
+  const std::vector<double> with_ones = run(ones);
+  dc::Fields2D half = f;
+  half.mobility.assign(40, 1.0);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx / 2; ++i) half.mobility[static_cast<std::size_t>(k * g.nx + i)] = 0.0;
+  const std::vector<double> frozen = run(half);
+  double worst_ones = 0, worst_frozen = 0, moved_right = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const auto c = static_cast<std::size_t>(k * g.nx + i);
+      worst_ones = std::max(worst_ones, std::abs(with_ones[c] - plain[c]));
+      if (i < g.nx / 2 - 1) worst_frozen = std::max(worst_frozen, std::abs(frozen[c] - phi0[c]));
+      if (i >= g.nx / 2) moved_right = std::max(moved_right, std::abs(frozen[c] - phi0[c]));
+    }
+  std::printf("mobility: w = 1 vs none %.2e; frozen half changed by %.2e, sheared half by %.3f\n",
+              worst_ones, worst_frozen, moved_right);
+  EXPECT_LT(worst_ones, 1e-14);
+  EXPECT_LT(worst_frozen, 1e-13);
+  EXPECT_GT(moved_right, 0.1);
+}

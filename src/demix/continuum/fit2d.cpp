@@ -241,6 +241,37 @@ Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layo
   return f;
 }
 
+std::vector<double> shear_rate_from_grid_map(const std::string& path, const GridMapLayout& layout) {
+  const bool axi = layout.grid.geometry == Geometry::axisymmetric;
+  FieldColumns c;
+  c.sigma = "f_mix";  // unused
+  c.ux = axi ? "u_theta" : "u_mix";
+  c.uz = c.ux;
+  c.velocity = true;
+  const Fields2D f = fields_from_grid_map(path, layout, 1.0, c);
+  const Grid2D& g = layout.grid;
+  const double dx = (g.x_max - g.x_min) / g.nx, dz = (g.z_max - g.z_min) / g.nz;
+  auto idx = [&](int i, int k) { return static_cast<std::size_t>(k * g.nx + i); };
+  auto value = [&](int i, int k) {  // ω (r–z) or u (y–z)
+    return axi ? f.ux[idx(i, k)] / (g.x_min + (i + 0.5) * dx) : f.ux[idx(i, k)];
+  };
+  auto derivative = [&](int i, int k, bool along_x) {
+    const int n = along_x ? g.nx : g.nz, j = along_x ? i : k;
+    if (n < 2) return 0.0;
+    const int lo = std::max(0, j - 1), hi = std::min(n - 1, j + 1);
+    const double a = along_x ? value(lo, k) : value(i, lo),
+                 b = along_x ? value(hi, k) : value(i, hi);
+    return (b - a) / ((hi - lo) * (along_x ? dx : dz));
+  };
+  std::vector<double> rate(f.ux.size());
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const double scale = axi ? g.x_min + (i + 0.5) * dx : 1.0;
+      rate[idx(i, k)] = scale * std::hypot(derivative(i, k, true), derivative(i, k, false));
+    }
+  return rate;
+}
+
 Map2D model_map2d(const Map2D& times, const Grid2D& grid, const Fields2D& fields,
                   const Model2DParams& p, const std::vector<double>& initial, double t_start,
                   const IntegratorOptions& opt) {

@@ -44,6 +44,12 @@ Map2D read_grid_map(const std::string& path, const GridMapLayout& layout, const 
 Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layout,
                               double rho_material, const FieldColumns& columns);
 
+/// The shear rate of each cell from the time-averaged (f_mix-weighted) streamwise velocity of a
+/// windowed grid map: r–z, ω = u_theta / r and γ̇ = r |∇ω| = r sqrt((∂ω/∂r)² + (∂ω/∂z)²); y–z,
+/// γ̇ = |∇u| of u_mix (x streamwise). Central differences between cell centres, one-sided at the
+/// edges of the grid.
+std::vector<double> shear_rate_from_grid_map(const std::string& path, const GridMapLayout& layout);
+
 struct Fit2DSetup {
   Grid2D grid;
   Fields2D fields;     ///< ρ, σ^k and the mean flow (cell velocities or a streamfunction)

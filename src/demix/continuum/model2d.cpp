@@ -37,6 +37,15 @@ Model2D::Model2D(const Grid2D& grid, const Fields2D& fields, const Model2DParams
   if (stream &&
       fields.streamfunction.size() != static_cast<std::size_t>((grid.nx + 1) * (grid.nz + 1)))
     throw InputError("2-D fields: the streamfunction needs (nx+1)(nz+1) corner values");
+  if (!fields.mobility.empty() && fields.mobility.size() != n)
+    throw InputError(fmt::format("2-D fields: mobility has {} values, the grid {} cells",
+                                 fields.mobility.size(), n));
+  for (const double w : fields.mobility)
+    if (!(w >= 0.0) || !std::isfinite(w))
+      throw InputError(fmt::format("2-D fields: mobility {} is not a finite number >= 0", w));
+  auto mob = [&](std::size_t a, std::size_t b) {
+    return fields.mobility.empty() ? 1.0 : 0.5 * (fields.mobility[a] + fields.mobility[b]);
+  };
   for (std::size_t c = 0; c < n; ++c)
     if (!(fields.rho[c] > 0.0))
       throw InputError(
@@ -66,7 +75,7 @@ Model2D::Model2D(const Grid2D& grid, const Fields2D& fields, const Model2DParams
         f.right = static_cast<int>(r);
         const double rho_f = 0.5 * (fields.rho[c] + fields.rho[r]);
         f.seg = area * p.q * (fields.sigma_k[r] - fields.sigma_k[c]) / (dx * rho_f);
-        f.diff = area * p.diffusivity / dx;
+        f.diff = area * p.diffusivity * mob(c, r) / dx;
         if (stream) {
           f.vel = psi(i + 1, k + 1) - psi(i + 1, k);
         } else if (cell_velocity) {
@@ -81,9 +90,9 @@ Model2D::Model2D(const Grid2D& grid, const Fields2D& fields, const Model2DParams
         f.left = static_cast<int>(c);
         f.right = static_cast<int>(t);
         const double rho_f = 0.5 * (fields.rho[c] + fields.rho[t]);
-        f.seg =
-            area * (p.q * (fields.sigma_k[t] - fields.sigma_k[c]) / (dz * rho_f) + p.gravity_speed);
-        f.diff = area * p.diffusivity / dz;
+        f.seg = area * (p.q * (fields.sigma_k[t] - fields.sigma_k[c]) / (dz * rho_f) +
+                        p.gravity_speed * mob(c, t));
+        f.diff = area * p.diffusivity * mob(c, t) / dz;
         if (stream) {
           f.vel = -(psi(i + 1, k + 1) - psi(i, k + 1));
         } else if (cell_velocity) {

@@ -35,6 +35,12 @@ struct Fields2D {
   std::vector<double> rho;             ///< bulk density ρ = ρ_m f (kg/m³)
   std::vector<double> ux, uz;          ///< mean velocity (m/s); empty: no cell velocity
   std::vector<double> streamfunction;  ///< corner values, index k·(nx+1) + i; takes precedence
+  /// Optional mobility w ≥ 0 per cell (empty: 1 everywhere) scaling the diffusivity and the
+  /// gravity segregation speed, D(x) = D w(x), s_g(x) = s_g w(x), e.g. w = γ̇/γ̇_max: in dense
+  /// flows both scale with the shear rate (D ∝ γ̇ d², percolation speed ∝ γ̇ d), so a region that
+  /// does not shear (w = 0) neither diffuses nor segregates under gravity. The face value is the
+  /// mean of the two cells'. The kinetic-stress term q (1/ρ) ∇σ^k is not scaled (σ^k is local).
+  std::vector<double> mobility;
 };
 
 struct Model2DParams {
