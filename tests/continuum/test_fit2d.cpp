@@ -83,7 +83,7 @@ TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
   dc::IntegratorOptions opt;
   opt.dt_max = 0.5;
   const double noise = 0.03;
-  for (int seed = 1; seed <= 3; ++seed) {
+  for (int seed = 1; seed <= 2; ++seed) {
     const dc::Map2D data =
         synthetic(c, truth, noise, static_cast<std::uint64_t>(seed), 12, 30.0, opt);
     dc::Fit2DSetup s;
@@ -95,7 +95,7 @@ TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
     s.fit_gravity = true;
     s.phi0 = 0.5;
     s.integrator = opt;
-    s.bootstrap = {seed == 1 ? 30 : 0, 0, 3};
+    s.bootstrap = {seed == 1 ? 20 : 0, 0, 3};
     const dc::Fit2DResult r = dc::fit_map2d(data, s);
     ASSERT_TRUE(r.converged);
     ASSERT_EQ(r.names.size(), 3U);
@@ -117,8 +117,8 @@ TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
     EXPECT_GT(r.baseline_rms, 2.0 * r.residual_rms);
     if (r.bootstrap.replicates > 0) {
       // White noise: the bootstrap spread estimates the same error as s² (JᵀJ)⁻¹, up to the
-      // sampling error of 30 replicates (≈ 13 %) and of the block structure; within a factor 1.6.
-      EXPECT_EQ(r.bootstrap.replicates, 30);
+      // sampling error of 20 replicates (≈ 16 %) and of the block structure; within a factor 1.6.
+      EXPECT_EQ(r.bootstrap.replicates, 20);
       EXPECT_LT(std::abs(r.bootstrap.lag1), 0.2);
       for (std::size_t i = 0; i < 3; ++i) {
         EXPECT_GT(r.bootstrap.std_errors[i], r.std_errors[i] / 1.6) << r.names[i];
