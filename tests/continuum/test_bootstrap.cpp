@@ -157,7 +157,7 @@ TEST(ContinuumBootstrap, CoverageWithAr1CorrelatedNoise) {
   // if they were within ≈ 2.5x of right.
   EXPECT_LT(naive_q / n, 0.3);
   EXPECT_LT(naive_d / n, 0.3);
-  // Moving blocks: better than naive, but blocks of L ≈ 18 of 48 frames cut the correlation
+  // Moving blocks: better than naive, but blocks of L ≈ 16 of 48 frames cut the correlation
   // (variance low by ≈ τ/L, τ ≈ 10 frames) and the fitted residuals lack the part the fit absorbed:
   // measured ≈ 0.35. Asserted: errors at least 1.5x the naive ones and coverage above naive + 0.1.
   EXPECT_GT(block_ratio / n, 1.5);
