@@ -16,3 +16,8 @@ endif()
 # Floating-point results must not depend on contraction choices made differently per build:
 # keep IEEE semantics (no -ffast-math) so that runs are reproducible bit for bit.
 target_compile_options(demix_options INTERFACE -ffp-contract=off)
+# sqrt() need not set errno and floating-point operations are assumed not to trap (nothing reads
+# errno or enables FP exceptions): without these the square roots of the contact kernels are
+# calls with a branch, a select over a division cannot be if-converted, and the batched pair loop
+# (engine/pair_batch.hpp) does not vectorise. Neither flag changes a computed value.
+target_compile_options(demix_options INTERFACE -fno-math-errno -fno-trapping-math)

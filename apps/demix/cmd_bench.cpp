@@ -105,6 +105,9 @@ int run_bench(const BenchOptions& o) {
   const double all = static_cast<double>(sim->particles.n_owned);
   const long rss = peak_rss_bytes();
   const std::size_t engine = sim->memory_bytes();
+  // Work per particle of the pair loop: list entries scanned and contacts evaluated (final state).
+  const double entries = static_cast<double>(sim->neighbor_list().size());
+  const double touching = static_cast<double>(sim->contact_count());
   const nlohmann::json out = {
       {"particles", ref.info.flowing},
       {"fixed_particles", ref.info.rough},
@@ -125,6 +128,8 @@ int run_bench(const BenchOptions& o) {
       {"flowed_time_at_start", start_time},
       {"warmup_wall_seconds", warm_seconds},
       {"skin", sim->interaction_skin()},
+      {"list_entries_per_particle", entries / all},
+      {"contacts_per_particle", touching / all},
       {"projected_thesis_chute_hours", 8080.0 * 1e8 / rate / 3600.0}};
   if (o.json) {
     std::cout << out.dump(2) << '\n';

@@ -1,2 +1,3 @@
 demix_test(test_contact_params SOURCES test_contact_params.cpp LABELS unit)
 demix_test(test_neighbors SOURCES test_neighbors.cpp LABELS unit)
+demix_test(test_pair_batch SOURCES test_pair_batch.cpp LABELS unit)

@@ -10,6 +10,7 @@
 #include "demix/contact/time_step.hpp"
 #include "demix/core/buffers.hpp"
 #include "demix/core/error.hpp"
+#include "demix/engine/pair_batch.hpp"
 
 namespace demix {
 
@@ -17,13 +18,21 @@ namespace {
 
 /// Velocity Verlet: the spring is rotated into the current tangent plane and advanced by v_t dt.
 struct VerletSprings {
+  static constexpr bool kAdvance = true;  ///< load() adds dt v_t to the rotated spring
   Vec3* spring;
   double dt;
   Vec3 load(std::size_t k, const Vec3& n, const Vec3& vt) const {
     return rotate_spring_into_plane(spring[k], n) + dt * vt;
   }
+  /// The spring load() rotates (for the batched pair loop).
+  Vec3 unrotated(std::size_t k) const { return spring[k]; }
   void store(std::size_t k, const Vec3& s, const Vec3& /*vt*/) const { spring[k] = s; }
   void separated(std::size_t k) const { spring[k] = {}; }
+  /// separated(k) unless touching, without a branch.
+  void keep_if(std::size_t k, bool touching) const {
+    const Vec3 s = spring[k];
+    spring[k] = touching ? s : Vec3{};
+  }
 };
 
 /// RK4 stage: the spring is part of the state, ξ = ξ_0 + h k_prev, and its rate is v_t. The first
@@ -44,6 +53,15 @@ struct StageSprings {
   void separated(std::size_t k) const {
     rate[k] = {};
     if (first) base[k] = {};
+  }
+  static constexpr bool kAdvance = false;
+  Vec3 unrotated(std::size_t k) const { return first ? base[k] : base[k] + h * slope[k]; }
+  void keep_if(std::size_t k, bool touching) const {
+    rate[k] = {};  // a touching pair's rate is stored after its evaluation
+    if (first) {
+      const Vec3 s = base[k];
+      base[k] = touching ? s : Vec3{};
+    }
   }
 };
 
@@ -107,7 +125,9 @@ void Simulation::prepare() {
   check_time_step();
 
   const std::size_t n = p.n_owned;
-  wall_spring_.assign(n * walls.size(), {});
+  wall_first_.assign(n + 1, 0);
+  wall_of_.clear();
+  wall_spring_.clear();
   thread_spill_.assign(threads_ > 1 ? threads_ : 0, {});
   for (auto& s : thread_spill_) s.reserve(n / 4 + 1024);  // pairs across range boundaries: far fewer
   range_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
@@ -123,7 +143,12 @@ EngineState Simulation::export_state() const {
   s.rebuilds = rebuilds_;
   s.x_at_build = x_at_build_;
   s.springs = spring_;
-  s.wall_springs = wall_spring_;
+  s.wall_springs.assign(particles.n_owned * walls.size(), Vec3{});
+  for (std::size_t i = 0; i < particles.n_owned; ++i) {
+    for (std::uint32_t e = wall_first_[i]; e < wall_first_[i + 1]; ++e) {
+      s.wall_springs[i * walls.size() + wall_of_[e]] = wall_spring_[e];
+    }
+  }
   const Particles& P = particles;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
@@ -152,7 +177,6 @@ void Simulation::resume(const EngineState& s) {
   time_ = s.time;
   step_ = s.step;
   rebuilds_ = s.rebuilds;
-  wall_spring_ = s.wall_springs;
   for (std::size_t w = 0; w < walls.planes.size(); ++w) {
     walls.planes[w].point = s.plane_points[w];
     walls.planes[w].normal = s.plane_normals[w];
@@ -167,6 +191,12 @@ void Simulation::resume(const EngineState& s) {
   std::copy(s.x_at_build.begin(), s.x_at_build.end(), P.pos.begin());
   make_ghosts(P, domain, cutoff_, ghosts_);
   build_neighbor_list(P, skin_, list_, threads_);
+  const std::size_t nw = walls.size();
+  build_wall_list([&](std::size_t i, std::size_t w) { return s.wall_springs[i * nw + w]; });
+  std::size_t loaded = 0, kept = 0;
+  for (const Vec3& v : s.wall_springs) loaded += v == Vec3{} ? 0 : 1;
+  for (const Vec3& v : wall_spring_) kept += v == Vec3{} ? 0 : 1;
+  if (kept != loaded) throw InputError("the saved wall springs do not match the rebuilt wall list (state from another system?)");
   std::copy(now.begin(), now.end(), P.pos.begin());
   refresh_ghosts(P, ghosts_);
   x_at_build_ = s.x_at_build;
@@ -280,6 +310,8 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
   const double* rad = P.radius.data();
   const int* spc = P.species.data();
   const int* mot = P.motion.data();
+  double advance = 0.0;  // dt of the spring update inside the pair loop (velocity Verlet)
+  if constexpr (Springs::kAdvance) advance = ps.dt;
 
   // Particle pairs: thread t handles the particles of its range [b, e) and writes their forces
   // directly; the reaction on a particle outside the range is spilled and added afterwards.
@@ -303,49 +335,65 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
     if (spill) spill->clear();
     std::fill(F + b, F + e, Vec3{});
     std::fill(M + b, M + e, Vec3{});
-    for (std::size_t i = b; i < e; ++i) {
-      const Vec3 xi = pos[i];
-      const double ri = rad[i];
-      const bool free_i = mot[i] == kFreeParticle;
-      const std::size_t row = static_cast<std::size_t>(spc[i]) * ns;
-      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-        const std::size_t j = other[k];
-        const Vec3 d = pos[j] - xi;
-        const double rj = rad[j];
-        const double rsum = ri + rj;
-        const double d2 = norm2(d);
-        if (d2 >= rsum * rsum) {
-          ps.separated(k);
-          continue;
-        }
-        const double dist = std::sqrt(d2);
-        const Vec3 nrm = d * (1.0 / dist);
-        // [3.10]: velocity of j's contact point minus i's.
-        const Vec3 vrel = (vel[j] - cross(omg[j], rj * nrm)) - (vel[i] + cross(omg[i], ri * nrm));
-        const Vec3 vt = tangential_part(vrel, nrm);
-        const Vec3 xi_t = ps.load(k, nrm, vt);
+    // Touching pairs are evaluated in batches (pair_batch.hpp): scan, gather, evaluate, scatter.
+    detail::PairBatch batch;
+    auto flush = [&] {
+      for (int c = 0; c < batch.count; ++c) {
+        const std::size_t i = batch.i[c], j = batch.j[c];
+        const Vec3 d = pos[j] - pos[i];
+        batch.dx[c] = d.x, batch.dy[c] = d.y, batch.dz[c] = d.z;
+        batch.ri[c] = rad[i], batch.rj[c] = rad[j];
+        batch.vix[c] = vel[i].x, batch.viy[c] = vel[i].y, batch.viz[c] = vel[i].z;
+        batch.vjx[c] = vel[j].x, batch.vjy[c] = vel[j].y, batch.vjz[c] = vel[j].z;
+        batch.wix[c] = omg[i].x, batch.wiy[c] = omg[i].y, batch.wiz[c] = omg[i].z;
+        batch.wjx[c] = omg[j].x, batch.wjy[c] = omg[j].y, batch.wjz[c] = omg[j].z;
+        const Vec3 s = ps.unrotated(batch.k[c]);
+        batch.sx[c] = s.x, batch.sy[c] = s.y, batch.sz[c] = s.z;
         PairParams pp;
         if (table) {
-          const bool free_j = mot[j] == kFreeParticle;
-          pp = free_i ? (free_j ? free_table : fixed_table)[row + static_cast<std::size_t>(spc[j])]
+          const bool free_i = mot[i] == kFreeParticle, free_j = mot[j] == kFreeParticle;
+          pp = free_i ? (free_j ? free_table : fixed_table)[static_cast<std::size_t>(spc[i]) * ns + static_cast<std::size_t>(spc[j])]
                       : fixed_table[static_cast<std::size_t>(spc[j]) * ns + static_cast<std::size_t>(spc[i])];
         } else {
           pp = params(i, j);
         }
-        const ContactForce c = evaluate_contact<Law>(pp, rsum - dist, nrm, vrel, xi_t, clamp);
-        ps.store(k, c.spring, vt);
-        F[i] += c.force;
-        M[i] += cross(ri * nrm, c.tangential);
+        batch.kn[c] = pp.kn, batch.kt[c] = pp.kt, batch.eta_n[c] = pp.eta_n, batch.eta_t[c] = pp.eta_t,
+        batch.mu[c] = pp.mu;
+      }
+      detail::evaluate_batch<Law, Springs::kAdvance>(batch, advance, clamp);
+      for (int c = 0; c < batch.count; ++c) {
+        const std::size_t i = batch.i[c], j = batch.j[c];
+        ps.store(batch.k[c], {batch.nsx[c], batch.nsy[c], batch.nsz[c]}, {batch.vtx[c], batch.vty[c], batch.vtz[c]});
+        const Vec3 f{batch.fx[c], batch.fy[c], batch.fz[c]};
+        F[i] += f;
+        M[i] += Vec3{batch.tix[c], batch.tiy[c], batch.tiz[c]};
         if (j >= n) continue;  // a ghost: its owner gets the pair through its own list entry
-        const Vec3 mj = cross(rj * nrm, c.tangential);
+        const Vec3 mj{batch.tjx[c], batch.tjy[c], batch.tjz[c]};
         if (j >= b && j < e) {
-          F[j] -= c.force;
+          F[j] -= f;
           M[j] += mj;
         } else {
-          spill->push_back({j, -1.0 * c.force, mj});
+          spill->push_back({j, -1.0 * f, mj});
         }
       }
+      batch.count = 0;
+    };
+    for (std::size_t i = b; i < e; ++i) {
+      const Vec3 xi = pos[i];
+      const double ri = rad[i];
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+        if (batch.count == detail::PairBatch::kSize) flush();
+        const std::uint32_t j = other[k];
+        const double rsum = ri + rad[j];
+        const bool touching = !(norm2(pos[j] - xi) >= rsum * rsum);
+        ps.keep_if(k, touching);
+        batch.i[batch.count] = static_cast<std::uint32_t>(i);
+        batch.j[batch.count] = j;
+        batch.k[batch.count] = k;
+        batch.count += touching ? 1 : 0;
+      }
     }
+    flush();
   }
   for (const std::vector<Spill>& spill : thread_spill_) {
     for (const Spill& s : spill) {
@@ -355,7 +403,6 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
   }
 
   // Walls and gravity: each particle only touches its own force.
-  const std::size_t nw = walls.size();
   const std::size_t n_planes = walls.planes.size();
   const double tf = force_time_;
 #pragma omp parallel for num_threads(T) schedule(static)
@@ -363,8 +410,8 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
     if (!P.is_free(i)) continue;
     P.force[i] += P.mass[i] * gravity;
     const double ri = P.radius[i];
-    for (std::size_t w = 0; w < nw; ++w) {
-      const std::size_t k = i * nw + w;
+    for (std::uint32_t k = wall_first_[i]; k < wall_first_[i + 1]; ++k) {
+      const std::size_t w = wall_of_[k];
       if (w < n_planes) {
         // A plane is out of reach when the centre is at least R from it (wall_contact's test,
         // without the call).
@@ -601,7 +648,6 @@ void Simulation::rebuild() {
   // thread count (no reductions in floating point): lists and springs do not depend on threads.
   Particles& P = particles;
   const std::size_t n = P.n_owned;
-  const std::size_t nw = walls.size();
   const int T = threads_;
   const bool have_list = list_.first.size() == n + 1;
 
@@ -619,7 +665,7 @@ void Simulation::rebuild() {
         if (have_list) {
           for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) spring_[k] = t.vector(spring_[k]);
         }
-        for (std::size_t w = 0; w < nw; ++w) wall_spring_[i * nw + w] = t.vector(wall_spring_[i * nw + w]);
+        for (std::uint32_t e = wall_first_[i]; e < wall_first_[i + 1]; ++e) wall_spring_[e] = t.vector(wall_spring_[e]);
       }
     }
   }
@@ -661,23 +707,17 @@ void Simulation::rebuild() {
     }
   }
 
+  // Wall springs: handed over by the previous index like the pair springs (step 4).
+  old_wall_first_.swap(wall_first_);
+  old_wall_of_.swap(wall_of_);
+  old_wall_spring_.swap(wall_spring_);
+
   // 3. Reorder in space (locality of the force loop), then ghosts and the new list.
   P.drop_ghosts();
   const bool reorder = sort_every > 0 && rebuilds_ % sort_every == 0;
   if (reorder) {
     spatial_order(P, cutoff_, order_, list_.scratch, T);
     P.permute(order_, T);
-    if (nw > 0) {
-      scratch_springs_.resize(n * nw);
-      Vec3* dst = scratch_springs_.data();
-      const Vec3* src = wall_spring_.data();
-      const std::size_t* order = order_.data();
-#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
-      for (std::size_t k = 0; k < n; ++k) {
-        for (std::size_t w = 0; w < nw; ++w) dst[k * nw + w] = src[order[k] * nw + w];
-      }
-      wall_spring_.swap(scratch_springs_);
-    }
   }
   if (have_list) {
     reserve_with_headroom(old_index_, n);
@@ -689,6 +729,19 @@ void Simulation::rebuild() {
   }
   make_ghosts(P, domain, cutoff_, ghosts_);
   build_neighbor_list(P, skin_, list_, T);
+  {
+    const std::uint32_t* ofirst = old_wall_first_.data();
+    const std::uint32_t* owall = old_wall_of_.data();
+    const Vec3* ospring = old_wall_spring_.data();
+    const std::uint32_t* oi = old_index_.data();
+    build_wall_list([&](std::size_t i, std::size_t w) {
+      if (!have_list) return Vec3{};
+      for (std::uint32_t e = ofirst[oi[i]]; e < ofirst[oi[i] + 1]; ++e) {
+        if (owall[e] == w) return ospring[e];
+      }
+      return Vec3{};
+    });
+  }
 
   // 4. Springs of pairs that persist: the previous entry (id_i, id_j) of i, or the reverse entry
   //    (id_j, id_i) of j's owner negated. A pair that does not overlap now would have its spring
@@ -739,6 +792,58 @@ void Simulation::rebuild() {
     for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
   }
   ++rebuilds_;
+}
+
+bool Simulation::wall_in_reach(std::size_t w, const Vec3& x, double r) const {
+  // A moving wall may close in on a particle by more than the skin between builds: always listed.
+  if (wall_motion(w) >= 0) return true;
+  const double reach = r + skin_;
+  if (w < walls.planes.size()) {
+    // The whole plane, its region ignored: a particle may slide into the region meanwhile.
+    const PlaneWall& pl = walls.planes[w];
+    return reach - dot(x - pl.point, pl.normal) > 0.0;
+  }
+  return wall_contact(walls.cylinders[w - walls.planes.size()], x, reach).overlap > 0.0;
+}
+
+void Simulation::build_wall_list(const std::function<Vec3(std::size_t, std::size_t)>& spring_of) {
+  // Free particles within R + skin of a wall at the build (they move less than skin / 2 before
+  // the next one) have an entry for it, with its spring; entries of a particle in wall order.
+  const Particles& P = particles;
+  const std::size_t n = P.n_owned, nw = walls.size();
+  const int T = threads_;
+  reserve_with_headroom(wall_first_, n + 1);
+  wall_first_.assign(n + 1, 0);
+  std::uint32_t* wf = wall_first_.data();
+  if (nw > 0) {
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t c = 0;
+      if (P.is_free(i)) {
+        for (std::size_t w = 0; w < nw; ++w) c += wall_in_reach(w, P.pos[i], P.radius[i]) ? 1u : 0u;
+      }
+      wf[i + 1] = c;
+    }
+    for (std::size_t i = 0; i < n; ++i) wf[i + 1] += wf[i];
+  }
+  const std::size_t m = wf[n];
+  reserve_with_headroom(wall_of_, m);
+  reserve_with_headroom(wall_spring_, m);
+  wall_of_.resize(m);
+  wall_spring_.resize(m);
+  if (m == 0) return;
+  std::uint32_t* wo = wall_of_.data();
+  Vec3* ws = wall_spring_.data();
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t e = wf[i];
+    if (e == wf[i + 1]) continue;
+    for (std::size_t w = 0; w < nw; ++w) {
+      if (!wall_in_reach(w, P.pos[i], P.radius[i])) continue;
+      wo[e] = static_cast<std::uint32_t>(w);
+      ws[e++] = spring_of(i, w);
+    }
+  }
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -808,7 +913,10 @@ std::vector<ContactRecord> Simulation::contacts() const {
       const int mo = wall_motion(w);
       const Vec3 v_wall = mo >= 0 ? motions[static_cast<std::size_t>(mo)].velocity_at(g.point, time_) : Vec3{};
       const Vec3 vrel = v_wall - (P.vel[i] + cross(P.omega[i], P.radius[i] * g.normal));
-      const Vec3 s = wall_spring_[i * walls.size() + w];
+      Vec3 s{};
+      for (std::uint32_t e = wall_first_[i]; e < wall_first_[i + 1]; ++e) {
+        if (wall_of_[e] == w) s = wall_spring_[e];
+      }
       const PairParams pp = wall_params(i, wall_slot_[w]);
       const ContactForce c = model.law == ContactLaw::hertz_mindlin_tsuji
                                  ? evaluate_contact<HertzMindlinTsuji>(pp, g.overlap, g.normal, vrel, s, model.clamp_normal)
@@ -879,8 +987,9 @@ std::size_t Simulation::memory_bytes() const {
   b += held(list_.first) + held(list_.other) + held(L.cell_of) + held(L.cell_start) + held(L.sorted) + held(L.hist) +
        held(L.block) + held(L.packed);
   for (const auto& seg : L.segment) b += held(seg);
-  b += held(ghosts_) + held(spring_) + held(wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
-       held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_) + held(scratch_springs_);
+  b += held(ghosts_) + held(spring_) + held(wall_spring_) + held(wall_first_) + held(wall_of_) + held(old_wall_first_) +
+       held(old_wall_of_) + held(old_wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
+       held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_);
   for (const auto& s : thread_spill_) b += held(s);
   b += held(range_begin_);
   b += held(x0_) + held(v0_) + held(w0_) + held(sum_x_) + held(sum_v_) + held(sum_w_);

@@ -112,6 +112,10 @@ class Simulation {
   bool needs_rebuild() const;
   void rebuild();
   void refresh_ghost_copies();  ///< refresh_ghosts on the engine's threads
+  /// Whether a particle at x with radius r may touch wall w before the next build.
+  bool wall_in_reach(std::size_t w, const Vec3& x, double r) const;
+  /// Builds the wall list from the current positions; spring_of(i, w) gives each entry's spring.
+  void build_wall_list(const std::function<Vec3(std::size_t, std::size_t)>& spring_of);
   void check_time_step();
   void prepare();
   PairParams params(std::size_t i, std::size_t j) const;
@@ -131,7 +135,13 @@ class Simulation {
   NeighborList list_;
   std::vector<GhostLink> ghosts_;
   std::vector<Vec3> spring_;        ///< aligned with list_.other
-  std::vector<Vec3> wall_spring_;   ///< n_owned × walls.size()
+  // Wall list: free particles within reach of a wall at the last build (wall_first_ indexes
+  // wall_of_, the wall, and wall_spring_, its tangential spring). Far fewer entries than
+  // particles × walls: most particles are nowhere near a wall, and fixed ones never need one.
+  std::vector<std::uint32_t> wall_first_, wall_of_;
+  std::vector<Vec3> wall_spring_;
+  std::vector<std::uint32_t> old_wall_first_, old_wall_of_;  ///< previous build's, for the hand-over
+  std::vector<Vec3> old_wall_spring_;
   std::vector<int> wall_slot_;      ///< material slot of each wall
   std::vector<Vec3> x_at_build_;
   /// T > 1: each thread owns a contiguous range of particles (balanced by list entries) and writes
@@ -148,7 +158,6 @@ class Simulation {
   std::vector<std::uint32_t> old_first_, old_partner_, old_index_;
   std::vector<Vec3> old_spring_;
   std::vector<std::size_t> order_;
-  std::vector<Vec3> scratch_springs_;
   // RK4 work arrays
   struct StageArrays {
     std::vector<Vec3> slope, rate, sum;  ///< previous stage's rate, this stage's rate, weighted sum

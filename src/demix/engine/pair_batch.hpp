@@ -1,0 +1,130 @@
+#pragma once
+// Batched evaluation of particle–particle contacts (internal to the engine's force loop).
+//
+// The pair loop runs in three passes over batches of touching pairs instead of one branchy pass
+// over list entries:
+//   1. scan    — for each list entry, is the pair touching (|x_j − x_i| < R_i + R_j)? The index
+//                of a touching entry is appended without a branch; the spring of a separated
+//                entry is reset (a select, no branch).
+//   2. gather  — the state of each touching pair is copied into the structure-of-arrays batch;
+//   3. evaluate — one loop without branches over the batch computes the contact geometry, the
+//                relative velocity [3.10], the rotated spring [3.12] and the Hertz–Mindlin force
+//                with Tsuji damping and the Coulomb cap [3.14, 3.15] for every pair; the compiler
+//                vectorises it (sqrt and division are correctly rounded in SIMD as in scalar);
+//   4. scatter — forces, torques and springs go back in list order.
+// In the chute about 30 % of the list entries touch, at random: the single-pass loop paid a
+// mispredicted branch per entry and a serial dependency chain (three square roots, two
+// divisions) per contact. Every pair is computed with exactly the operations of
+// evaluate_contact() and rotate_spring_into_plane() and summed in the same order, so the result is
+// bit for bit that of the single-pass loop.
+#include <cmath>
+#include <cstdint>
+
+#include "demix/contact/laws.hpp"
+#include "demix/core/vec3.hpp"
+
+namespace demix::detail {
+
+/// Touching pairs of one batch, structure of arrays (inputs, then outputs of evaluate_batch).
+struct PairBatch {
+  static constexpr int kSize = 64;
+  int count = 0;
+  std::uint32_t i[kSize], j[kSize], k[kSize];  // particles and list entry
+  // inputs
+  alignas(64) double dx[kSize], dy[kSize], dz[kSize];    // x_j − x_i
+  alignas(64) double ri[kSize], rj[kSize];
+  alignas(64) double vix[kSize], viy[kSize], viz[kSize];
+  alignas(64) double vjx[kSize], vjy[kSize], vjz[kSize];
+  alignas(64) double wix[kSize], wiy[kSize], wiz[kSize];
+  alignas(64) double wjx[kSize], wjy[kSize], wjz[kSize];
+  alignas(64) double sx[kSize], sy[kSize], sz[kSize];    // spring before rotation
+  alignas(64) double kn[kSize], kt[kSize], eta_n[kSize], eta_t[kSize], mu[kSize];
+  // outputs
+  alignas(64) double fx[kSize], fy[kSize], fz[kSize];    // total force on i
+  alignas(64) double tix[kSize], tiy[kSize], tiz[kSize];  // torque on i: (R_i n) × F_t
+  alignas(64) double tjx[kSize], tjy[kSize], tjz[kSize];  // torque on j: (R_j n) × F_t
+  alignas(64) double nsx[kSize], nsy[kSize], nsz[kSize];  // spring after the Coulomb reset
+  alignas(64) double vtx[kSize], vty[kSize], vtz[kSize];  // tangential relative velocity
+};
+
+/// Pass 3: every pair of the batch. `advance` adds dt v_t to the rotated spring (velocity
+/// Verlet); RK4 stages pass false (their spring is advanced by the integrator).
+template <class Law, bool kAdvance>
+inline void evaluate_batch(PairBatch& b, double dt, bool clamp) {
+  const int m = b.count;
+#pragma omp simd
+  for (int c = 0; c < m; ++c) {
+    // Geometry: n from i to j, overlap δ = R_i + R_j − |d| [3.9].
+    const double d2 = b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c];
+    const double dist = std::sqrt(d2);
+    const double inv = 1.0 / dist;
+    const double nx = b.dx[c] * inv, ny = b.dy[c] * inv, nz = b.dz[c] * inv;
+    const double delta = (b.ri[c] + b.rj[c]) - dist;
+    // [3.10]: (v_j − ω_j × R_j n) − (v_i + ω_i × R_i n).
+    const double ajx = b.rj[c] * nx, ajy = b.rj[c] * ny, ajz = b.rj[c] * nz;
+    const double aix = b.ri[c] * nx, aiy = b.ri[c] * ny, aiz = b.ri[c] * nz;
+    const double cjx = b.wjy[c] * ajz - b.wjz[c] * ajy;
+    const double cjy = b.wjz[c] * ajx - b.wjx[c] * ajz;
+    const double cjz = b.wjx[c] * ajy - b.wjy[c] * ajx;
+    const double cix = b.wiy[c] * aiz - b.wiz[c] * aiy;
+    const double ciy = b.wiz[c] * aix - b.wix[c] * aiz;
+    const double ciz = b.wix[c] * aiy - b.wiy[c] * aix;
+    const double vrx = (b.vjx[c] - cjx) - (b.vix[c] + cix);
+    const double vry = (b.vjy[c] - cjy) - (b.viy[c] + ciy);
+    const double vrz = (b.vjz[c] - cjz) - (b.viz[c] + ciz);
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    // Spring rotated into the tangent plane with its length kept (rotate_spring_into_plane).
+    const double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
+    const double len2 = sx * sx + sy * sy + sz * sz;
+    const double sn = sx * nx + sy * ny + sz * nz;
+    const double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
+    const double p2 = px * px + py * py + pz * pz;
+    const double grow = std::sqrt(len2 / (p2 > 0.0 ? p2 : 1.0));
+    const bool fresh = len2 == 0.0;  // a new contact: nothing to rotate
+    double xx = fresh ? sx : (p2 == 0.0 ? 0.0 : px * grow);
+    double xy = fresh ? sy : (p2 == 0.0 ? 0.0 : py * grow);
+    double xz = fresh ? sz : (p2 == 0.0 ? 0.0 : pz * grow);
+    if constexpr (kAdvance) {
+      xx = xx + dt * vtx;
+      xy = xy + dt * vty;
+      xz = xz + dt * vtz;
+    }
+    // evaluate_contact: normal force, tangential force, Coulomb cap and spring reset.
+    const OverlapPowers w = Law::powers(delta);
+    double fn = -b.kn[c] * w.elastic_n + b.eta_n[c] * w.damping * vn;
+    fn = (clamp && fn > 0.0) ? 0.0 : fn;
+    const double kt_eff = b.kt[c] * w.elastic_t;
+    const double dmp = b.eta_t[c] * w.damping;
+    double ftx = kt_eff * xx + dmp * vtx;
+    double fty = kt_eff * xy + dmp * vty;
+    double ftz = kt_eff * xz + dmp * vtz;
+    const double cap = b.mu[c] * std::fabs(fn);
+    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const bool sliding = ft2 > cap * cap;
+    const double scale = cap / std::sqrt(sliding ? ft2 : 1.0);
+    ftx = sliding ? ftx * scale : ftx;
+    fty = sliding ? fty * scale : fty;
+    ftz = sliding ? ftz * scale : ftz;
+    const bool soft = !(kt_eff > 0.0);
+    const double kdiv = soft ? 1.0 : kt_eff;
+    b.nsx[c] = sliding ? (soft ? 0.0 : ftx / kdiv) : xx;
+    b.nsy[c] = sliding ? (soft ? 0.0 : fty / kdiv) : xy;
+    b.nsz[c] = sliding ? (soft ? 0.0 : ftz / kdiv) : xz;
+    b.fx[c] = fn * nx + ftx;
+    b.fy[c] = fn * ny + fty;
+    b.fz[c] = fn * nz + ftz;
+    // Torques (R n) × F_t on i and j.
+    b.tix[c] = aiy * ftz - aiz * fty;
+    b.tiy[c] = aiz * ftx - aix * ftz;
+    b.tiz[c] = aix * fty - aiy * ftx;
+    b.tjx[c] = ajy * ftz - ajz * fty;
+    b.tjy[c] = ajz * ftx - ajx * ftz;
+    b.tjz[c] = ajx * fty - ajy * ftx;
+    b.vtx[c] = vtx;
+    b.vty[c] = vty;
+    b.vtz[c] = vtz;
+  }
+}
+
+}  // namespace demix::detail
