@@ -136,6 +136,59 @@ void Simulation::prepare() {
   list_ = NeighborList{};
 }
 
+bool Simulation::wall_in_reach(std::size_t w, const Vec3& x, double r) const {
+  // A moving wall may close in on a particle by more than the skin between builds: always listed.
+  if (wall_motion(w) >= 0) return true;
+  const double reach = r + skin_;
+  if (w < walls.planes.size()) {
+    // The whole plane, its region ignored: a particle may slide into the region meanwhile.
+    const PlaneWall& pl = walls.planes[w];
+    return reach - dot(x - pl.point, pl.normal) > 0.0;
+  }
+  return wall_contact(walls.cylinders[w - walls.planes.size()], x, reach).overlap > 0.0;
+}
+
+template <class SpringOf>
+void Simulation::build_wall_list(const SpringOf& spring_of) {
+  // Free particles within R + skin of a wall at the build (they move less than skin / 2 before
+  // the next one) have an entry for it, with its spring; entries of a particle in wall order.
+  const Particles& P = particles;
+  const std::size_t n = P.n_owned, nw = walls.size();
+  const int T = threads_;
+  reserve_with_headroom(wall_first_, n + 1);
+  wall_first_.assign(n + 1, 0);
+  std::uint32_t* wf = wall_first_.data();
+  if (nw > 0) {
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t c = 0;
+      if (P.is_free(i)) {
+        for (std::size_t w = 0; w < nw; ++w) c += wall_in_reach(w, P.pos[i], P.radius[i]) ? 1u : 0u;
+      }
+      wf[i + 1] = c;
+    }
+    for (std::size_t i = 0; i < n; ++i) wf[i + 1] += wf[i];
+  }
+  const std::size_t m = wf[n];
+  reserve_with_headroom(wall_of_, m);
+  reserve_with_headroom(wall_spring_, m);
+  wall_of_.resize(m);
+  wall_spring_.resize(m);
+  if (m == 0) return;
+  std::uint32_t* wo = wall_of_.data();
+  Vec3* ws = wall_spring_.data();
+#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t e = wf[i];
+    if (e == wf[i + 1]) continue;
+    for (std::size_t w = 0; w < nw; ++w) {
+      if (!wall_in_reach(w, P.pos[i], P.radius[i])) continue;
+      wo[e] = static_cast<std::uint32_t>(w);
+      ws[e++] = spring_of(i, w);
+    }
+  }
+}
+
 EngineState Simulation::export_state() const {
   EngineState s;
   s.time = time_;
@@ -792,58 +845,6 @@ void Simulation::rebuild() {
     for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
   }
   ++rebuilds_;
-}
-
-bool Simulation::wall_in_reach(std::size_t w, const Vec3& x, double r) const {
-  // A moving wall may close in on a particle by more than the skin between builds: always listed.
-  if (wall_motion(w) >= 0) return true;
-  const double reach = r + skin_;
-  if (w < walls.planes.size()) {
-    // The whole plane, its region ignored: a particle may slide into the region meanwhile.
-    const PlaneWall& pl = walls.planes[w];
-    return reach - dot(x - pl.point, pl.normal) > 0.0;
-  }
-  return wall_contact(walls.cylinders[w - walls.planes.size()], x, reach).overlap > 0.0;
-}
-
-void Simulation::build_wall_list(const std::function<Vec3(std::size_t, std::size_t)>& spring_of) {
-  // Free particles within R + skin of a wall at the build (they move less than skin / 2 before
-  // the next one) have an entry for it, with its spring; entries of a particle in wall order.
-  const Particles& P = particles;
-  const std::size_t n = P.n_owned, nw = walls.size();
-  const int T = threads_;
-  reserve_with_headroom(wall_first_, n + 1);
-  wall_first_.assign(n + 1, 0);
-  std::uint32_t* wf = wall_first_.data();
-  if (nw > 0) {
-#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t c = 0;
-      if (P.is_free(i)) {
-        for (std::size_t w = 0; w < nw; ++w) c += wall_in_reach(w, P.pos[i], P.radius[i]) ? 1u : 0u;
-      }
-      wf[i + 1] = c;
-    }
-    for (std::size_t i = 0; i < n; ++i) wf[i + 1] += wf[i];
-  }
-  const std::size_t m = wf[n];
-  reserve_with_headroom(wall_of_, m);
-  reserve_with_headroom(wall_spring_, m);
-  wall_of_.resize(m);
-  wall_spring_.resize(m);
-  if (m == 0) return;
-  std::uint32_t* wo = wall_of_.data();
-  Vec3* ws = wall_spring_.data();
-#pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t e = wf[i];
-    if (e == wf[i + 1]) continue;
-    for (std::size_t w = 0; w < nw; ++w) {
-      if (!wall_in_reach(w, P.pos[i], P.radius[i])) continue;
-      wo[e] = static_cast<std::uint32_t>(w);
-      ws[e++] = spring_of(i, w);
-    }
-  }
 }
 
 // ------------------------------------------------------------------------------------------------

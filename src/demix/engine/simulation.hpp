@@ -115,7 +115,8 @@ class Simulation {
   /// Whether a particle at x with radius r may touch wall w before the next build.
   bool wall_in_reach(std::size_t w, const Vec3& x, double r) const;
   /// Builds the wall list from the current positions; spring_of(i, w) gives each entry's spring.
-  void build_wall_list(const std::function<Vec3(std::size_t, std::size_t)>& spring_of);
+  template <class SpringOf>
+  void build_wall_list(const SpringOf& spring_of);
   void check_time_step();
   void prepare();
   PairParams params(std::size_t i, std::size_t j) const;
