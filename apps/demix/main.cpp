@@ -1,12 +1,30 @@
 // demix — simulate and analyse segregation in dense granular mixtures.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "demix/core/error.hpp"
 
+namespace {
+
+// OpenMP threads that spin while they wait (libgomp's default) collapse when another process
+// shares the cores: two threads of the chute benchmark ran 30x slower beside one busy process,
+// sleeping waits kept them at the one-thread rate (docs/performance.md). libgomp reads its
+// settings when it is loaded, so the binary restarts itself once with OMP_WAIT_POLICY=passive,
+// unless the user chose a policy (OMP_WAIT_POLICY=active: spinning waits on dedicated cores).
+void prefer_sleeping_openmp_waits(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only if it failed: go on with the default waits
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  prefer_sleeping_openmp_waits(argv);
   CLI::App app{"demix: soft-sphere DEM and analysis of shear-induced segregation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "demix 0.1.0");
