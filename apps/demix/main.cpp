@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <string_view>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -15,8 +16,11 @@ namespace {
 // sleeping waits kept them at the one-thread rate (docs/performance.md). libgomp reads its
 // settings when it is loaded, so the binary restarts itself once with OMP_WAIT_POLICY=passive,
 // unless the user chose a policy (OMP_WAIT_POLICY=active: spinning waits on dedicated cores).
-void prefer_sleeping_openmp_waits(char** argv) {
+// Sleeping waits cost about 20 % on two quiet cores, so `demix bench`, which measures the best
+// configuration on a dedicated machine (as the peers' busy-polling MPI ranks do), keeps spinning.
+void prefer_sleeping_openmp_waits(int argc, char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  if (argc > 1 && std::string_view(argv[1]) == "bench") return;
   if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
   execv("/proc/self/exe", argv);  // returns only if it failed: go on with the default waits
 }
@@ -24,7 +28,7 @@ void prefer_sleeping_openmp_waits(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  prefer_sleeping_openmp_waits(argv);
+  prefer_sleeping_openmp_waits(argc, argv);
   CLI::App app{"demix: soft-sphere DEM and analysis of shear-induced segregation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "demix 0.1.0");
