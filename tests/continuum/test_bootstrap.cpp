@@ -12,22 +12,16 @@
 
 #include "demix/continuum/bootstrap.hpp"
 #include "demix/continuum/fit.hpp"
+#include "synthetic_map.hpp"
 
 namespace dc = demix::continuum;
 
 namespace {
 
-constexpr double kWidth = 0.06, kRho = 1500.0, kA = 5.0, kB = 60.0;
-
-struct Normal {
-  std::mt19937_64 rng;
-  explicit Normal(std::uint64_t seed) : rng(seed) {}
-  double operator()() {
-    const double u1 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    const double u2 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-  }
-};
+using continuum_test::kA;
+using continuum_test::kB;
+using continuum_test::kRho;
+using continuum_test::Normal;
 
 dc::IntegratorOptions coarse(double t_end, int frames) {
   dc::IntegratorOptions opt;
@@ -40,12 +34,8 @@ dc::IntegratorOptions coarse(double t_end, int frames) {
 /// autocorrelation r), independent between cells.
 dc::ConcentrationMap ar1_map(double q, double d, double sigma, double r, std::uint64_t seed,
                              int cells, int frames, double t_end) {
-  dc::ConcentrationMap grid;
-  for (int k = 0; k < frames; ++k) grid.times.push_back(t_end * k / (frames - 1));
-  const double h = kWidth / cells;
-  for (int j = 0; j < cells; ++j) grid.y.push_back(-0.5 * kWidth + (j + 0.5) * h);
-  dc::ConcentrationMap m = dc::model_map(grid, dc::StressProfile::exponential(kA, kB, kRho), kWidth,
-                                         0.5, q, d, coarse(t_end, frames));
+  dc::ConcentrationMap m =
+      continuum_test::model_of(q, d, cells, frames, t_end, coarse(t_end, frames));
   Normal normal(seed);
   for (int j = 0; j < cells; ++j) {
     double e = sigma * normal();

@@ -13,20 +13,13 @@
 #include <random>
 
 #include "demix/continuum/fit2d.hpp"
+#include "synthetic_map.hpp"
 
 namespace dc = demix::continuum;
 
 namespace {
 
-struct Normal {
-  std::mt19937_64 rng;
-  explicit Normal(std::uint64_t seed) : rng(seed) {}
-  double operator()() {
-    const double u1 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    const double u2 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-  }
-};
+using continuum_test::Normal;
 
 /// An r–z cell like the split-bottom annulus (r 95–145 mm, z 2–14 mm): σ^k peaked at a shear band
 /// that leans inward with height, ρ = 1500 kg/m³, and a slow vortex (ψ = 0 on every wall).

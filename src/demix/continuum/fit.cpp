@@ -9,28 +9,14 @@
 #include <sstream>
 
 #include "demix/continuum/csv.hpp"
-#include "demix/continuum/eigen.hpp"
+#include "demix/continuum/fit_common.hpp"
 #include "demix/core/error.hpp"
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <unsupported/Eigen/NonLinearOptimization>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace demix::continuum {
 
 namespace {
 
-/// Distinct sorted values of v (exact comparison: the map's columns come from one writer).
-std::vector<double> distinct(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
-}
+using fit_common::distinct;
 
 std::size_t index_of(const std::vector<double>& sorted, double x) {
   return static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), x) -
@@ -58,8 +44,7 @@ double grid_width(const std::vector<double>& y, double width, const std::string&
   return w;
 }
 
-struct Residuals {
-  using Scalar = double;
+struct Residuals : fit_common::LmFunctor<Residuals> {
   const ConcentrationMap* map;
   const FitSetup* setup;
   double width;
@@ -69,12 +54,7 @@ struct Residuals {
   mutable int evaluations = 0;
 
   int inputs() const { return setup->fit_b ? 3 : 2; }
-  int values() const {
-    int n = 0;
-    for (std::size_t k = first; k < map->times.size(); ++k)
-      for (const double v : map->phi[k]) n += std::isnan(v) ? 0 : 1;
-    return n;
-  }
+  int values() const { return fit_common::defined_in(map->phi, first); }
 
   /// x = (q/q_s, ln D[, B/B_s]) with scales from the starting values.
   void unpack(const Eigen::VectorXd& x, double& q, double& d, double& b) const {
@@ -104,27 +84,7 @@ struct Residuals {
     double q = 0, d = 0, b = 0;
     unpack(x, q, d, b);
     if (!(d > 0.0) || !std::isfinite(d) || !std::isfinite(q)) return -1;
-    try {
-      residual(q, d, b, f);
-    } catch (const SimulationError&) {
-      return -1;
-    }
-    return 0;
-  }
-
-  /// Central-difference Jacobian in the internal variables.
-  int df(const Eigen::VectorXd& x, Eigen::MatrixXd& jac) const {
-    const Eigen::Index m = values();
-    Eigen::VectorXd fp(m), fm(m);
-    for (Eigen::Index p = 0; p < x.size(); ++p) {
-      const double step = 1e-6 * std::max(1.0, std::abs(x[p]));
-      Eigen::VectorXd xp = x, xm = x;
-      xp[p] += step;
-      xm[p] -= step;
-      if ((*this)(xp, fp) != 0 || (*this)(xm, fm) != 0) return -1;
-      jac.col(p) = (fp - fm) / (2.0 * step);
-    }
-    return 0;
+    return fit_common::guarded([&] { residual(q, d, b, f); });
   }
 };
 
@@ -289,53 +249,17 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
     throw InputError("--fit-B needs the analytic profile --sigma-k-exp A B, not a profile table");
   FitResult r;
   r.width = grid_width(map.y, setup.width, "fit map");
-  std::vector<double> initial;
-  double t_start = 0.0;
-  if (setup.from_first_frame) {
-    if (map.times.size() < 2)
-      throw InputError("fit map: starting from the first frame needs at least 2 frames");
-    double s = 0;
-    int n = 0;
-    for (const double v : map.phi.front())
-      if (!std::isnan(v)) {
-        s += v;
-        ++n;
-      }
-    if (n == 0) throw InputError("fit map: the first frame has no data (every cell nan)");
-    r.phi0 = s / n;
-    initial = map.phi.front();
-    for (double& v : initial)
-      if (std::isnan(v)) v = r.phi0;
-    t_start = map.times.front();
-  } else if (setup.phi0 >= 0.0) {
-    if (!(setup.phi0 <= 1.0))
-      throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", setup.phi0));
-    r.phi0 = setup.phi0;
-  } else {
-    double s = 0;
-    int n = 0;
-    for (const auto& row : map.phi)
-      for (const double v : row)
-        if (!std::isnan(v)) {
-          s += v;
-          ++n;
-        }
-    if (n == 0) throw InputError("fit map: every cell is nan (no data)");
-    r.phi0 = s / n;
-  }
-  if (initial.empty()) initial.assign(map.y.size(), r.phi0);
+  const fit_common::Start start =
+      fit_common::model_start(map.times, map.phi, map.y.size(), setup.from_first_frame, setup.phi0,
+                              "fit map", "fit map: the first frame has no data (every cell nan)");
+  r.phi0 = start.phi0;
+  const std::vector<double>& initial = start.initial;
+  const double t_start = start.t_start;
   IntegratorOptions opt = setup.integrator;
-  if (!(opt.dt_max > 0.0)) {
-    // Default step: 1/20 of the smallest frame interval (BDF2, second order in time).
-    double gap = map.times.front() > t_start ? map.times.front() - t_start
-                                             : std::numeric_limits<double>::infinity();
-    for (std::size_t k = 1; k < map.times.size(); ++k)
-      gap = std::min(gap, map.times[k] - map.times[k - 1]);
-    opt.dt_max = std::isfinite(gap) ? gap / 20.0 : 1.0;
-  }
+  if (!(opt.dt_max > 0.0)) opt.dt_max = fit_common::default_dt_max(map.times, t_start);
   FitSetup s = setup;
   s.integrator = opt;
-  Residuals f{&map, &s, r.width, initial, t_start, setup.from_first_frame ? 1U : 0U};
+  Residuals f{{}, &map, &s, r.width, initial, t_start, setup.from_first_frame ? 1U : 0U};
   const int p = f.inputs();
   const int m = f.values();
   if (m <= p)
@@ -344,12 +268,7 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
   x[0] = setup.q0 / f.q_scale();
   x[1] = std::log(setup.d0);
   if (setup.fit_b) x[2] = setup.profile.b() / f.b_scale();
-  Eigen::LevenbergMarquardt<Residuals> lm(f);
-  lm.parameters.xtol = 1e-10;
-  lm.parameters.ftol = 1e-12;
-  lm.parameters.maxfev = 400;
-  const int status = lm.minimize(x);
-  r.converged = status >= 1 && status <= 4;
+  r.converged = fit_common::minimize(f, x);
   double q = 0, d = 0, b = 0;
   f.unpack(x, q, d, b);
   r.names = {"q", "D"};
@@ -359,75 +278,36 @@ FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup) {
     r.values.push_back(b);
   }
   // Jacobian in the physical parameters (q, D[, B]) at the optimum, by central differences.
-  Eigen::VectorXd f0(m), fp(m), fm(m);
+  Eigen::VectorXd f0(m);
   f.residual(q, d, b, f0);
-  Eigen::MatrixXd jac(m, p);
-  for (int k = 0; k < p; ++k) {
-    std::vector<double> hi = r.values, lo = r.values;
-    const double step = 1e-5 * std::max(std::abs(r.values[static_cast<std::size_t>(k)]), 1e-300);
-    hi[static_cast<std::size_t>(k)] += step;
-    lo[static_cast<std::size_t>(k)] -= step;
-    f.residual(hi[0], hi[1], setup.fit_b ? hi[2] : b, fp);
-    f.residual(lo[0], lo[1], setup.fit_b ? lo[2] : b, fm);
-    jac.col(k) = (fp - fm) / (2.0 * step);
-  }
-  r.points = m;
-  r.dof = m - p;
+  const Eigen::MatrixXd jac = fit_common::physical_jacobian(
+      r.values, m,
+      [&](const std::vector<double>& v, Eigen::VectorXd& out) {
+        f.residual(v[0], v[1], setup.fit_b ? v[2] : b, out);
+      },
+      [](int) { return 1e-300; });
   r.fitted_frames = static_cast<int>(map.times.size() - f.first);
   r.missing = r.fitted_frames * static_cast<int>(map.y.size()) - m;
-  r.rss = f0.squaredNorm();
-  r.residual_std = std::sqrt(r.rss / r.dof);
-  r.residual_rms = std::sqrt(r.rss / m);
-  const Eigen::MatrixXd jtj = jac.transpose() * jac;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
-  r.covariance.assign(
-      static_cast<std::size_t>(p),
-      std::vector<double>(static_cast<std::size_t>(p), std::numeric_limits<double>::quiet_NaN()));
-  r.std_errors.assign(static_cast<std::size_t>(p), std::numeric_limits<double>::quiet_NaN());
-  if (lu.isInvertible()) {
-    const Eigen::MatrixXd cov = lu.inverse() * (r.rss / r.dof);
-    for (int i = 0; i < p; ++i) {
-      for (int j = 0; j < p; ++j)
-        r.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = cov(i, j);
-      r.std_errors[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, cov(i, i)));
-    }
-  }
+  fit_common::set_statistics(r, f0, jac);
   r.evaluations = f.evaluations;
   r.model = model_map(map, f.profile_for(b), r.width, initial, t_start, q, d, opt);
   r.residual = map;
   for (std::size_t k = 0; k < map.times.size(); ++k)
     for (std::size_t j = 0; j < map.y.size(); ++j)
-      r.residual.phi[k][j] = k < f.first ? std::numeric_limits<double>::quiet_NaN()
-                                         : map.phi[k][j] - r.model.phi[k][j];
+      r.residual.phi[k][j] = k < f.first ? fit_common::kNaN : map.phi[k][j] - r.model.phi[k][j];
   r.residual_autocorrelation = lag1_autocorrelation(r.residual.phi);
-  const double rho = std::min(r.residual_autocorrelation, 0.999);
-  r.std_error_inflation = rho > 0.0 ? std::sqrt((1.0 + rho) / (1.0 - rho)) : 1.0;
+  r.std_error_inflation = fit_common::std_error_inflation(r.residual_autocorrelation);
   // Moving-block bootstrap over the fitted frames: best-fit model plus resampled residual rows,
   // refitted from the best-fit values (bootstrap.hpp).
-  const auto rows_from = static_cast<std::ptrdiff_t>(f.first);
-  const std::vector<std::vector<double>> model_rows(r.model.phi.begin() + rows_from,
-                                                    r.model.phi.end());
-  const std::vector<std::vector<double>> residual_rows(r.residual.phi.begin() + rows_from,
-                                                       r.residual.phi.end());
   FitSetup again = s;
   again.bootstrap.replicates = 0;
   again.q0 = q;
   again.d0 = d;
   if (setup.fit_b)
     again.profile = StressProfile::exponential(setup.profile.a(), b, setup.profile.rho_constant());
-  r.bootstrap = block_bootstrap(
-      model_rows, residual_rows, setup.bootstrap,
-      [&](const std::vector<std::vector<double>>& rows) -> std::vector<double> {
-        ConcentrationMap rep = map;
-        std::copy(rows.begin(), rows.end(), rep.phi.begin() + rows_from);
-        try {
-          const FitResult fr = fit_map(rep, again);
-          if (!fr.converged) return {};
-          return fr.values;
-        } catch (const SimulationError&) {
-          return {};
-        }
-      });
+  r.bootstrap = fit_common::refit_bootstrap(
+      map, r.model.phi, r.residual.phi, f.first, setup.bootstrap,
+      [&](const ConcentrationMap& rep) { return fit_map(rep, again); });
   return r;
 }
 

@@ -8,29 +8,15 @@
 #include <sstream>
 
 #include "demix/continuum/csv.hpp"
-#include "demix/continuum/eigen.hpp"
+#include "demix/continuum/fit_common.hpp"
 #include "demix/core/error.hpp"
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <unsupported/Eigen/NonLinearOptimization>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace demix::continuum {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::vector<double> distinct(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
-}
+using fit_common::distinct;
+using fit_common::kNaN;
 
 /// Cell index of (x, z) in the grid, or −1 if it is not a cell centre.
 long cell_of(const Grid2D& g, double x, double z) {
@@ -43,8 +29,7 @@ long cell_of(const Grid2D& g, double x, double z) {
   return k * g.nx + i;
 }
 
-struct Residuals2D {
-  using Scalar = double;
+struct Residuals2D : fit_common::LmFunctor<Residuals2D> {
   const Map2D* map;
   const Fit2DSetup* setup;
   std::vector<double> initial;
@@ -54,12 +39,7 @@ struct Residuals2D {
   mutable int evaluations = 0;
 
   int inputs() const { return setup->fit_gravity ? 3 : 2; }
-  int values() const {
-    int n = 0;
-    for (std::size_t k = first; k < map->times.size(); ++k)
-      for (const double v : map->phi[k]) n += std::isnan(v) ? 0 : 1;
-    return n;
-  }
+  int values() const { return fit_common::defined_in(map->phi, first); }
   double q_scale() const { return setup->q0 != 0.0 ? std::abs(setup->q0) : 1.0; }
   double s_scale() const { return setup->s0 != 0.0 ? std::abs(setup->s0) : 1e-3; }
   Model2DParams unpack(const Eigen::VectorXd& x) const {
@@ -82,25 +62,7 @@ struct Residuals2D {
     if (!(p.diffusivity > 0.0) || !std::isfinite(p.diffusivity) || !std::isfinite(p.q) ||
         !std::isfinite(p.gravity_speed))
       return -1;
-    try {
-      residual(p, f);
-    } catch (const SimulationError&) {
-      return -1;
-    }
-    return 0;
-  }
-  int df(const Eigen::VectorXd& x, Eigen::MatrixXd& jac) const {
-    const Eigen::Index m = values();
-    Eigen::VectorXd fp(m), fm(m);
-    for (Eigen::Index p = 0; p < x.size(); ++p) {
-      const double step = 1e-6 * std::max(1.0, std::abs(x[p]));
-      Eigen::VectorXd xp = x, xm = x;
-      xp[p] += step;
-      xm[p] -= step;
-      if ((*this)(xp, fp) != 0 || (*this)(xm, fm) != 0) return -1;
-      jac.col(p) = (fp - fm) / (2.0 * step);
-    }
-    return 0;
+    return fit_common::guarded([&] { residual(p, f); });
   }
 };
 
@@ -311,47 +273,15 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
   for (const auto& row : map.phi)
     if (row.size() != cells) throw InputError("fit2d map: a frame does not match the grid");
   Fit2DResult r;
-  std::vector<double> initial;
-  double t_start = 0.0;
-  auto mean_of = [](const std::vector<std::vector<double>>& rows, std::size_t from) {
-    double s = 0;
-    int n = 0;
-    for (std::size_t k = from; k < rows.size(); ++k)
-      for (const double v : rows[k])
-        if (!std::isnan(v)) {
-          s += v;
-          ++n;
-        }
-    return n > 0 ? s / n : kNaN;
-  };
-  if (setup.from_first_frame) {
-    if (map.times.size() < 2)
-      throw InputError("fit2d map: starting from the first frame needs at least 2 frames");
-    const std::vector<std::vector<double>> first{map.phi.front()};
-    r.phi0 = mean_of(first, 0);
-    if (std::isnan(r.phi0)) throw InputError("fit2d map: the first frame has no data");
-    initial = map.phi.front();
-    for (double& v : initial)
-      if (std::isnan(v)) v = r.phi0;
-    t_start = map.times.front();
-  } else if (setup.phi0 >= 0.0) {
-    if (!(setup.phi0 <= 1.0))
-      throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", setup.phi0));
-    r.phi0 = setup.phi0;
-  } else {
-    r.phi0 = mean_of(map.phi, 0);
-    if (std::isnan(r.phi0)) throw InputError("fit2d map: every cell is nan (no data)");
-  }
-  if (initial.empty()) initial.assign(cells, r.phi0);
+  const fit_common::Start start =
+      fit_common::model_start(map.times, map.phi, cells, setup.from_first_frame, setup.phi0,
+                              "fit2d map", "fit2d map: the first frame has no data");
+  r.phi0 = start.phi0;
+  const std::vector<double>& initial = start.initial;
+  const double t_start = start.t_start;
   IntegratorOptions opt = setup.integrator;
-  if (!(opt.dt_max > 0.0)) {
-    double gap = map.times.front() > t_start ? map.times.front() - t_start
-                                             : std::numeric_limits<double>::infinity();
-    for (std::size_t k = 1; k < map.times.size(); ++k)
-      gap = std::min(gap, map.times[k] - map.times[k - 1]);
-    opt.dt_max = std::isfinite(gap) ? gap / 20.0 : 1.0;
-  }
-  Residuals2D f{&map, &setup, initial, t_start, setup.from_first_frame ? 1U : 0U, opt};
+  if (!(opt.dt_max > 0.0)) opt.dt_max = fit_common::default_dt_max(map.times, t_start);
+  Residuals2D f{{}, &map, &setup, initial, t_start, setup.from_first_frame ? 1U : 0U, opt};
   const int p = f.inputs();
   const int m = f.values();
   if (m <= p)
@@ -360,12 +290,7 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
   x[0] = setup.q0 / f.q_scale();
   x[1] = std::log(setup.d0);
   if (setup.fit_gravity) x[2] = setup.s0 / f.s_scale();
-  Eigen::LevenbergMarquardt<Residuals2D> lm(f);
-  lm.parameters.xtol = 1e-10;
-  lm.parameters.ftol = 1e-12;
-  lm.parameters.maxfev = 400;
-  const int status = lm.minimize(x);
-  r.converged = status >= 1 && status <= 4;
+  r.converged = fit_common::minimize(f, x);
   const Model2DParams best = f.unpack(x);
   r.names = {"q", "D"};
   r.values = {best.q, best.diffusivity};
@@ -382,47 +307,21 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
   };
   // Jacobian in the physical parameters at the optimum, by central differences; s_g may be 0, so
   // its step is relative to its scale.
-  Eigen::VectorXd f0(m), fp(m), fm(m);
+  Eigen::VectorXd f0(m);
   f.residual(best, f0);
-  Eigen::MatrixXd jac(m, p);
-  for (int k = 0; k < p; ++k) {
-    std::vector<double> hi = r.values, lo = r.values;
-    const auto kk = static_cast<std::size_t>(k);
-    const double scale = k == 2 ? std::max(std::abs(r.values[kk]), 1e-3 * f.s_scale())
-                                : std::max(std::abs(r.values[kk]), 1e-300);
-    const double step = 1e-5 * scale;
-    hi[kk] += step;
-    lo[kk] -= step;
-    f.residual(params_of(hi), fp);
-    f.residual(params_of(lo), fm);
-    jac.col(k) = (fp - fm) / (2.0 * step);
-  }
-  r.points = m;
-  r.dof = m - p;
+  const Eigen::MatrixXd jac = fit_common::physical_jacobian(
+      r.values, m,
+      [&](const std::vector<double>& v, Eigen::VectorXd& out) { f.residual(params_of(v), out); },
+      [&](int k) { return k == 2 ? 1e-3 * f.s_scale() : 1e-300; });
   r.fitted_frames = static_cast<int>(map.times.size() - f.first);
   r.missing = r.fitted_frames * static_cast<int>(cells) - m;
-  r.rss = f0.squaredNorm();
-  r.residual_std = std::sqrt(r.rss / r.dof);
-  r.residual_rms = std::sqrt(r.rss / m);
-  const double mean_fitted = mean_of(map.phi, f.first);
+  fit_common::set_statistics(r, f0, jac);
+  const double mean_fitted = fit_common::mean_defined(map.phi, f.first);
   double base = 0;
   for (std::size_t k = f.first; k < map.times.size(); ++k)
     for (const double v : map.phi[k])
       if (!std::isnan(v)) base += (v - mean_fitted) * (v - mean_fitted);
   r.baseline_rms = std::sqrt(base / m);
-  const Eigen::MatrixXd jtj = jac.transpose() * jac;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
-  const auto np = static_cast<std::size_t>(p);
-  r.covariance.assign(np, std::vector<double>(np, kNaN));
-  r.std_errors.assign(np, kNaN);
-  if (lu.isInvertible()) {
-    const Eigen::MatrixXd cov = lu.inverse() * (r.rss / r.dof);
-    for (int i = 0; i < p; ++i) {
-      for (int j = 0; j < p; ++j)
-        r.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = cov(i, j);
-      r.std_errors[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, cov(i, i)));
-    }
-  }
   r.evaluations = f.evaluations;
   r.model = model_map2d(map, setup.grid, setup.fields, best, initial, t_start, opt);
   r.residual = map;
@@ -430,31 +329,18 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
     for (std::size_t c = 0; c < cells; ++c)
       r.residual.phi[k][c] = k < f.first ? kNaN : map.phi[k][c] - r.model.phi[k][c];
   const auto from = static_cast<std::ptrdiff_t>(f.first);
-  const std::vector<std::vector<double>> model_rows(r.model.phi.begin() + from, r.model.phi.end());
-  const std::vector<std::vector<double>> residual_rows(r.residual.phi.begin() + from,
-                                                       r.residual.phi.end());
-  r.residual_autocorrelation = lag1_autocorrelation(residual_rows);
-  const double rho = std::min(r.residual_autocorrelation, 0.999);
-  r.std_error_inflation = rho > 0.0 ? std::sqrt((1.0 + rho) / (1.0 - rho)) : 1.0;
+  r.residual_autocorrelation = lag1_autocorrelation(
+      fit_common::Rows(r.residual.phi.begin() + from, r.residual.phi.end()));
+  r.std_error_inflation = fit_common::std_error_inflation(r.residual_autocorrelation);
   Fit2DSetup again = setup;
   again.integrator = opt;
   again.bootstrap.replicates = 0;
   again.q0 = best.q;
   again.d0 = best.diffusivity;
   if (setup.fit_gravity) again.s0 = best.gravity_speed;
-  r.bootstrap =
-      block_bootstrap(model_rows, residual_rows, setup.bootstrap,
-                      [&](const std::vector<std::vector<double>>& rows) -> std::vector<double> {
-                        Map2D rep = map;
-                        std::copy(rows.begin(), rows.end(), rep.phi.begin() + from);
-                        try {
-                          const Fit2DResult fr = fit_map2d(rep, again);
-                          if (!fr.converged) return {};
-                          return fr.values;
-                        } catch (const SimulationError&) {
-                          return {};
-                        }
-                      });
+  r.bootstrap = fit_common::refit_bootstrap(
+      map, r.model.phi, r.residual.phi, f.first, setup.bootstrap,
+      [&](const Map2D& rep) { return fit_map2d(rep, again); });
   return r;
 }
 
