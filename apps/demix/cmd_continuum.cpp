@@ -286,26 +286,65 @@ int run_solve(const SolveOptions& o) {
   return 0;
 }
 
+/// The bootstrap options of fit and fit2d as given (--bootstrap, --block-length,
+/// --bootstrap-scheme, --bootstrap-seed).
+struct BootstrapCli {
+  int bootstrap = 50, block_length = 0, bootstrap_seed = 1;
+  std::string bootstrap_scheme = "cells";
+
+  /// The block-bootstrap options (bootstrap.hpp), checked.
+  [[nodiscard]] dc::BootstrapOptions options() const {
+    if (bootstrap < 0)
+      throw InputError(fmt::format("--bootstrap {}: the number of replicates must be >= 0 (0: off)", bootstrap));
+    if (block_length < 0)
+      throw InputError(fmt::format("--block-length {}: must be >= 0 frames (0: automatic)", block_length));
+    if (bootstrap_seed < 0) throw InputError(fmt::format("--bootstrap-seed {}: must be >= 0", bootstrap_seed));
+    return {bootstrap, block_length, static_cast<std::uint64_t>(bootstrap_seed),
+            dc::parse_bootstrap_scheme(bootstrap_scheme)};
+  }
+
+  /// The four options of `cmd`, with the help texts of the replicates, block length and seed.
+  void add(CLI::App* cmd, ConfigKeys& keys, const std::string& replicates_help,
+           const std::string& block_length_help, const std::string& seed_help) {
+    keys.add(cmd, "--bootstrap", bootstrap, replicates_help);
+    keys.add(cmd, "--block-length", block_length, block_length_help);
+    keys.add(cmd, "--bootstrap-scheme", bootstrap_scheme,
+             "Bootstrap resampling: cells (default: each cell's whole residual series, random sign) "
+             "or blocks (moving blocks of consecutive frames)",
+             "", {"cells", "blocks"});
+    keys.add(cmd, "--bootstrap-seed", bootstrap_seed, seed_help);
+  }
+};
+
+/// The start of the model shared by fit and fit2d (--phi0, --start-from-first-frame, --dt).
+struct StartCli {
+  double phi0 = -1, dt = 0;
+  bool first_frame = false;
+
+  void check() const {
+    if (first_frame && phi0 >= 0.0)
+      throw InputError("--phi0 and --start-from-first-frame exclude each other (the first frame is the start)");
+  }
+  void check_dt() const {
+    if (dt < 0.0) throw InputError(fmt::format("--dt {}: must be > 0 (s)", dt));
+  }
+  void add(CLI::App* cmd, ConfigKeys& keys) {
+    keys.add(cmd, "--phi0", phi0, "Uniform initial phi_l (default: the map's mean)");
+    keys.flag(cmd, "--start-from-first-frame", first_frame,
+              "Start the model from the map's first frame at its time and fit the later frames");
+    keys.add(cmd, "--dt", dt, "Largest time step, s (default: 1/20 of the frame interval)", "s");
+  }
+};
+
 struct FitOptions {
   ProfileOptions prof;
   std::string map, residuals, species, config;
-  double width = 0, q0 = 0, d0 = 0, phi0 = -1, dt = 0;
-  bool fit_b = false, first_frame = false;
-  int bootstrap = 200, block_length = 0, bootstrap_seed = 1;
-  std::string bootstrap_scheme = "cells";
+  double width = 0, q0 = 0, d0 = 0;
+  bool fit_b = false;
+  StartCli start;
+  BootstrapCli boot;
   ConfigKeys keys;
 };
-
-/// The block-bootstrap options (bootstrap.hpp) of fit and fit2d, checked.
-dc::BootstrapOptions bootstrap_options(int replicates, int block_length, int seed,
-                                       const std::string& scheme) {
-  if (replicates < 0)
-    throw InputError(fmt::format("--bootstrap {}: the number of replicates must be >= 0 (0: off)", replicates));
-  if (block_length < 0)
-    throw InputError(fmt::format("--block-length {}: must be >= 0 frames (0: automatic)", block_length));
-  if (seed < 0) throw InputError(fmt::format("--bootstrap-seed {}: must be >= 0", seed));
-  return {replicates, block_length, static_cast<std::uint64_t>(seed), dc::parse_bootstrap_scheme(scheme)};
-}
 
 /// The bootstrap keys of the fit JSON: <name>_err_bootstrap (null without replicates), the block
 /// length, the replicates used and failed, the seed, the lag-1 autocorrelation and the covariance.
@@ -316,39 +355,15 @@ nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-int run_fit(const FitOptions& o) {
-  o.keys.require("--map", "the concentration map CSV");
-  o.keys.require("--q0", "the starting q, s");
-  o.keys.require("--D0", "the starting D, m^2/s");
-  const dc::MapColumns columns = o.species.empty() ? dc::MapColumns{} : dc::MapColumns::analyze(o.species);
-  const dc::ConcentrationMap map = dc::read_map(o.map, columns);
-  dc::FitSetup s;
-  // ρ(y), σ^k_yy(y): --sigma-k-exp or --profile, else the time averages of an analyze map.
-  std::string profile_source = o.prof.profile.empty() ? "sigma_k_exp" : "profile";
-  if (!o.prof.given() && !o.species.empty()) {
-    s.profile = dc::profile_from_map(o.map, columns, o.prof.rho_material);
-    profile_source = "map";
-  } else {
-    s.profile = o.prof.make();
-  }
-  s.width = o.width;
-  s.phi0 = o.phi0;
-  s.q0 = o.q0;
-  s.d0 = o.d0;
-  s.fit_b = o.fit_b;
-  if (o.first_frame && o.phi0 >= 0.0)
-    throw InputError("--phi0 and --start-from-first-frame exclude each other (the first frame is the start)");
-  s.from_first_frame = o.first_frame;
-  if (o.dt < 0.0) throw InputError(fmt::format("--dt {}: must be > 0 (s)", o.dt));
-  s.integrator.dt_max = o.dt;
-  s.bootstrap = bootstrap_options(o.bootstrap, o.block_length, o.bootstrap_seed, o.bootstrap_scheme);
-  const dc::FitResult r = dc::fit_map(map, s);
-  nlohmann::json out;
+/// The JSON keys fit and fit2d share: each parameter and its <name>_std_error, `parameters`,
+/// `covariance`, the residual statistics, the convergence and the start of the model.
+template <class Result>
+void add_fit_json(nlohmann::json& out, const Result& r, bool first_frame) {
+  nlohmann::json cov = nlohmann::json::array();
   for (std::size_t i = 0; i < r.names.size(); ++i) {
     out[r.names[i]] = r.values[i];
     out[r.names[i] + "_std_error"] = finite_or_null(r.std_errors[i]);
   }
-  nlohmann::json cov = nlohmann::json::array();
   for (const auto& row : r.covariance) {
     nlohmann::json jr = nlohmann::json::array();
     for (const double v : row) jr.push_back(finite_or_null(v));
@@ -367,8 +382,38 @@ int run_fit(const FitOptions& o) {
   out["converged"] = r.converged;
   out["model_evaluations"] = r.evaluations;
   out["phi0"] = r.phi0;
-  out["start"] = o.first_frame ? "first_frame" : "uniform";
+  out["start"] = first_frame ? "first_frame" : "uniform";
   out["fitted_frames"] = r.fitted_frames;
+}
+
+int run_fit(const FitOptions& o) {
+  o.keys.require("--map", "the concentration map CSV");
+  o.keys.require("--q0", "the starting q, s");
+  o.keys.require("--D0", "the starting D, m^2/s");
+  const dc::MapColumns columns = o.species.empty() ? dc::MapColumns{} : dc::MapColumns::analyze(o.species);
+  const dc::ConcentrationMap map = dc::read_map(o.map, columns);
+  dc::FitSetup s;
+  // ρ(y), σ^k_yy(y): --sigma-k-exp or --profile, else the time averages of an analyze map.
+  std::string profile_source = o.prof.profile.empty() ? "sigma_k_exp" : "profile";
+  if (!o.prof.given() && !o.species.empty()) {
+    s.profile = dc::profile_from_map(o.map, columns, o.prof.rho_material);
+    profile_source = "map";
+  } else {
+    s.profile = o.prof.make();
+  }
+  s.width = o.width;
+  s.phi0 = o.start.phi0;
+  s.q0 = o.q0;
+  s.d0 = o.d0;
+  s.fit_b = o.fit_b;
+  o.start.check();
+  s.from_first_frame = o.start.first_frame;
+  o.start.check_dt();
+  s.integrator.dt_max = o.start.dt;
+  s.bootstrap = o.boot.options();
+  const dc::FitResult r = dc::fit_map(map, s);
+  nlohmann::json out;
+  add_fit_json(out, r, o.start.first_frame);
   out["width"] = r.width;
   out["cells"] = map.y.size();
   out["frames"] = map.times.size();
@@ -594,10 +639,10 @@ int run_solve2d(const Solve2dOptions& o) {
 struct Fit2dOptions {
   std::string map, species, sigma = "sigma_k_yy", flow = "projected", residuals, config,
       mobility = "none";
-  double q0 = 0, d0 = 0, s0 = 0, phi0 = -1, dt = 0, rho_material = 2520.0;
-  bool fit_gravity = false, first_frame = false;
-  int bootstrap = 200, block_length = 0, bootstrap_seed = 1;
-  std::string bootstrap_scheme = "cells";
+  double q0 = 0, d0 = 0, s0 = 0, rho_material = 2520.0;
+  bool fit_gravity = false;
+  StartCli start;
+  BootstrapCli boot;
   ConfigKeys keys;
 };
 
@@ -606,9 +651,8 @@ int run_fit2d(const Fit2dOptions& o) {
   o.keys.require("--species", "the species whose phi_<species> the model describes (the large one)");
   o.keys.require("--q0", "the starting q, s");
   o.keys.require("--D0", "the starting D, m^2/s");
-  if (o.first_frame && o.phi0 >= 0.0)
-    throw InputError("--phi0 and --start-from-first-frame exclude each other (the first frame is the start)");
-  if (o.dt < 0.0) throw InputError(fmt::format("--dt {}: must be > 0 (s)", o.dt));
+  o.start.check();
+  o.start.check_dt();
   if (o.flow != "projected" && o.flow != "raw" && o.flow != "none")
     throw InputError(fmt::format("--flow '{}' is unknown; allowed: projected, raw, none", o.flow));
   const dc::GridMapLayout layout = dc::grid_map_layout(o.map);
@@ -644,45 +688,26 @@ int run_fit2d(const Fit2dOptions& o) {
   } else if (o.mobility != "none") {
     throw InputError(fmt::format("--mobility '{}' is unknown; allowed: none, shear", o.mobility));
   }
-  s.phi0 = o.phi0;
-  s.from_first_frame = o.first_frame;
+  s.phi0 = o.start.phi0;
+  s.from_first_frame = o.start.first_frame;
   s.q0 = o.q0;
   s.d0 = o.d0;
   s.s0 = o.s0;
   s.fit_gravity = o.fit_gravity;
-  s.integrator.dt_max = o.dt;
-  s.bootstrap = bootstrap_options(o.bootstrap, o.block_length, o.bootstrap_seed, o.bootstrap_scheme);
+  s.integrator.dt_max = o.start.dt;
+  s.bootstrap = o.boot.options();
   const dc::Fit2DResult r = dc::fit_map2d(map, s);
-  nlohmann::json cov = nlohmann::json::array(), corr = nlohmann::json::array();
+  add_fit_json(out, r, o.start.first_frame);
+  nlohmann::json corr = nlohmann::json::array();
   for (std::size_t i = 0; i < r.names.size(); ++i) {
-    out[r.names[i]] = r.values[i];
-    out[r.names[i] + "_std_error"] = finite_or_null(r.std_errors[i]);
-    nlohmann::json jr = nlohmann::json::array(), jc = nlohmann::json::array();
-    for (std::size_t j = 0; j < r.names.size(); ++j) {
-      jr.push_back(finite_or_null(r.covariance[i][j]));
+    nlohmann::json jc = nlohmann::json::array();
+    for (std::size_t j = 0; j < r.names.size(); ++j)
       jc.push_back(finite_or_null(r.covariance[i][j] / (r.std_errors[i] * r.std_errors[j])));
-    }
-    cov.push_back(jr);
     corr.push_back(jc);
   }
   if (!o.fit_gravity) out["s_g"] = o.s0;  // fixed
-  out["parameters"] = r.names;
-  out["covariance"] = cov;
   out["correlation"] = corr;
-  out["rss"] = r.rss;
-  out["residual_std"] = r.residual_std;
-  out["residual_rms"] = r.residual_rms;
   out["baseline_rms"] = r.baseline_rms;
-  out["points"] = r.points;
-  out["missing_cells"] = r.missing;
-  out["residual_autocorrelation"] = r.residual_autocorrelation;
-  out["std_error_inflation"] = r.std_error_inflation;
-  out["dof"] = r.dof;
-  out["converged"] = r.converged;
-  out["model_evaluations"] = r.evaluations;
-  out["phi0"] = r.phi0;
-  out["start"] = o.first_frame ? "first_frame" : "uniform";
-  out["fitted_frames"] = r.fitted_frames;
   out["frames"] = map.times.size();
   out["grid"] = {{"geometry", axi ? "axisymmetric" : "planar"},
                  {"x", {s.grid.x_min, s.grid.x_max}},
@@ -749,21 +774,12 @@ void add_continuum_command(CLI::App& app, Action& action) {
   fk.add(fit, "--q0", fo->q0, "Starting q, s", "s");
   fk.add(fit, "--D0", fo->d0, "Starting D, m^2/s", "m^2/s");
   fk.flag(fit, "--fit-B", fo->fit_b, "Also fit the exponent B of --sigma-k-exp");
-  fk.add(fit, "--phi0", fo->phi0, "Uniform initial phi_l (default: the map's mean)");
-  fk.flag(fit, "--start-from-first-frame", fo->first_frame,
-          "Start the model from the map's first frame at its time and fit the later frames");
-  fk.add(fit, "--dt", fo->dt, "Largest time step, s (default: 1/20 of the frame interval)", "s");
+  fo->start.add(fit, fk);
   fk.add(fit, "--residuals", fo->residuals, "Write the residual map CSV");
-  fk.add(fit, "--bootstrap", fo->bootstrap,
-         "Moving-block bootstrap replicates over time for the errors (default 200; 0: off)");
-  fk.add(fit, "--block-length", fo->block_length,
-         "Bootstrap block length in frames (default 0: automatic from the residuals' lag-1 "
-         "autocorrelation)");
-  fk.add(fit, "--bootstrap-scheme", fo->bootstrap_scheme,
-          "Bootstrap resampling: cells (default: each cell's whole residual series, random sign) "
-          "or blocks (moving blocks of consecutive frames)",
-          "", {"cells", "blocks"});
-  fk.add(fit, "--bootstrap-seed", fo->bootstrap_seed, "Seed of the bootstrap's block draws (default 1)");
+  fo->boot.add(fit, fk, "Moving-block bootstrap replicates over time for the errors (default 50; 0: off)",
+               "Bootstrap block length in frames (default 0: automatic from the residuals' lag-1 "
+               "autocorrelation)",
+               "Seed of the bootstrap's block draws (default 1)");
   fit->callback([fo, &action] {
     action = [fo] {
       fo->keys.apply(fo->config);
@@ -807,21 +823,12 @@ void add_continuum_command(CLI::App& app, Action& action) {
           "else fixed (default 0)",
           "m/s");
   f2k.flag(fit2d, "--fit-gravity", f2->fit_gravity, "Also fit s_g");
-  f2k.add(fit2d, "--phi0", f2->phi0, "Uniform initial phi_l (default: the map's mean)");
-  f2k.flag(fit2d, "--start-from-first-frame", f2->first_frame,
-           "Start the model from the map's first frame at its time and fit the later frames");
-  f2k.add(fit2d, "--dt", f2->dt, "Largest time step, s (default: 1/20 of the frame interval)", "s");
+  f2->start.add(fit2d, f2k);
   f2k.add(fit2d, "--residuals", f2->residuals,
           "Write the residual map CSV (t, x, z, phi_l_data, phi_l_model, residual)");
-  f2k.add(fit2d, "--bootstrap", f2->bootstrap,
-          "Moving-block bootstrap replicates over time (default 200; 0: off)");
-  f2k.add(fit2d, "--block-length", f2->block_length,
-          "Bootstrap block length in frames (default 0: automatic)");
-  f2k.add(fit2d, "--bootstrap-scheme", f2->bootstrap_scheme,
-          "Bootstrap resampling: cells (default: each cell's whole residual series, random sign) "
-          "or blocks (moving blocks of consecutive frames)",
-          "", {"cells", "blocks"});
-  f2k.add(fit2d, "--bootstrap-seed", f2->bootstrap_seed, "Seed of the bootstrap (default 1)");
+  f2->boot.add(fit2d, f2k, "Moving-block bootstrap replicates over time (default 50; 0: off)",
+               "Bootstrap block length in frames (default 0: automatic)",
+               "Seed of the bootstrap (default 1)");
   fit2d->callback([f2, &action] {
     action = [f2] {
       f2->keys.apply(f2->config);

@@ -23,3 +23,10 @@ demix_test(test_continuum_projection SOURCES test_projection.cpp LABELS unit LIB
 demix_test(test_continuum_bootstrap SOURCES test_bootstrap.cpp LABELS unit LIBS demix_continuum)
 # Fit of the 2-D model (q, D, s_g) to a synthetic r-z map.
 demix_test(test_continuum_fit2d SOURCES test_fit2d.cpp LABELS unit LIBS demix_continuum)
+# The bootstrap of fit and fit2d defaults to 50 replicates (200 made `continuum fit` 30x slower).
+add_test(NAME continuum_cli_fit_bootstrap_default COMMAND demix continuum fit --help)
+set_tests_properties(continuum_cli_fit_bootstrap_default PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "--bootstrap INT [^\n]*\\(default 50; 0: off\\)")
+add_test(NAME continuum_cli_fit2d_bootstrap_default COMMAND demix continuum fit2d --help)
+set_tests_properties(continuum_cli_fit2d_bootstrap_default PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "--bootstrap INT [^\n]*\\(default 50; 0: off\\)")
