@@ -528,14 +528,11 @@ int run_solve2d(const Solve2dOptions& o) {
     fields = dc::read_fields_csv(tf.string("file", "", {}), g, rho_material);
   } else if (tf.has("grid")) {
     // The cells of `demix analyze --grid y,z` (planar) or `r,z` (axisymmetric): σ^k (default
-    // sigma_k_yy), ρ = ρ_m f_mix and, for y–z, the mean flow (v_mix, w_mix) unless flow = false.
+    // sigma_k_yy), ρ = ρ_m f_mix and the mean flow ((v_mix, w_mix) for y–z, (u_r, w_mix) for r–z) unless flow = false.
     const std::string file = tf.string("grid", "", {});
     dc::FieldColumns c = dc::FieldColumns::analyze(g.geometry == dc::Geometry::planar ? "y" : "r",
                                                    tf.string("sigma", "sigma_k_yy", {}));
-    const bool flow = tf.boolean("flow", c.velocity);
-    if (flow && !c.velocity)
-      tf.fail("flow", "analyze writes Cartesian velocities, not the radial one of an r-z grid; allowed: false");
-    c.velocity = flow;
+    c.velocity = tf.boolean("flow", true);
     fields = dc::read_fields_csv(file, g, rho_material, c);
   } else if (tf.has("profile")) {
     // A DEM profile along x (y in the chute or the parallel cell; r in the circular one):
@@ -660,8 +657,6 @@ int run_fit2d(const Fit2dOptions& o) {
   const dc::Map2D map = dc::read_grid_map(o.map, layout, "phi_" + o.species);
   // ρ, σ^k and the mean flow: the map's time averages; the polar (u_r, w) of an r-z grid.
   dc::FieldColumns c = dc::FieldColumns::analyze(axi ? "r" : "y", o.sigma);
-  c.ux = axi ? "u_r" : "v_mix";
-  c.uz = "w_mix";
   c.velocity = o.flow != "none";
   dc::Fit2DSetup s;
   s.grid = layout.grid;

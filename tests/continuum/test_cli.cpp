@@ -317,6 +317,54 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeGrid) {
   EXPECT_NE(e.err.find("cells_empty.csv:3: density 0 kg/m^3 is not > 0"), std::string::npos) << e.err;
 }
 
+TEST_F(ContinuumCli, Solve2dTakesThePolarFlowOfAnRzGrid) {
+  // An analyze --grid r,z file of the circular cell's annulus carries the polar mean flow (u_r,
+  // w_mix), here noisy and compacting: solve2d projects it in the axisymmetric metric (discrete
+  // divergence ≈ 0, no wall flux), conserves ∫φ r dr dz and keeps φ in [0, 1]; flow = false
+  // drops it.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::ostringstream grid;
+  grid << "r_lo,r_hi,r_center,z_lo,z_hi,z_center,f_mix,sigma_k_zz,u_r,u_theta,w_mix\n";
+  for (int i = 0; i < 10; ++i) {
+    const double r = 0.095 + (i + 0.5) * 0.005, sk = 0.01 + 0.5 * std::exp(-(r - 0.12) * (r - 0.12) / 1e-4);
+    for (int k = 0; k < 4; ++k)
+      grid << dc::format17(r - 0.0025) << ',' << dc::format17(r + 0.0025) << ',' << dc::format17(r) << ','
+           << dc::format17(0.002 + 0.003 * k) << ',' << dc::format17(0.005 + 0.003 * k) << ','
+           << dc::format17(0.0035 + 0.003 * k) << ",0.6," << dc::format17(sk) << ','
+           << dc::format17(1e-3 * noise(rng)) << ",0.05," << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
+  }
+  write("rz.csv", grid.str());
+  const std::string base =
+      "[grid]\ngeometry = \"axisymmetric\"\nx = [0.095, 0.145]\nnx = 10\nz = [0.002, 0.014]\nnz = 4\n"
+      "[model]\nq = 0.002\nD = 1e-6\n[fields]\ngrid = \"rz.csv\"\nsigma = \"sigma_k_zz\"\n";
+  write("rzp.toml", base + "[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"rzp.csv\"\nreport = \"rzp.json\"\n");
+  write("rzn.toml", base + "flow = false\n[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"rzn.csv\"\n"
+                           "report = \"rzn.json\"\n");
+  const Result p = run_demix("continuum solve2d --config rzp.toml");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const nlohmann::json jp = nlohmann::json::parse(slurp(test_dir() / "rzp.json"));
+  EXPECT_EQ(jp["flow"], "projected");
+  EXPECT_GT(jp["projection"]["divergence_before"].get<double>(), 0.1);
+  EXPECT_LT(jp["projection"]["divergence_after"].get<double>(), 1e-12);
+  EXPECT_GT(jp["projection"]["removed_fraction"].get<double>(), 0.3);
+  EXPECT_LT(std::abs(jp["relative_mass_change"].get<double>()), 1e-12);
+  EXPECT_GE(jp["phi_min"].get<double>(), 0.0);
+  EXPECT_LE(jp["phi_max"].get<double>(), 1.0);
+  const Result n = run_demix("continuum solve2d --config rzn.toml");
+  ASSERT_EQ(n.code, 0) << n.err;
+  const nlohmann::json jn = nlohmann::json::parse(slurp(test_dir() / "rzn.json"));
+  EXPECT_NE(jn["flow"], "projected");
+  EXPECT_FALSE(jn.contains("projection"));
+  // The flow moves material: the two solutions differ.
+  const dc::CsvTable a = dc::CsvTable::read((test_dir() / "rzp.csv").string());
+  const dc::CsvTable b = dc::CsvTable::read((test_dir() / "rzn.csv").string());
+  ASSERT_EQ(a.rows(), b.rows());
+  double diff = 0.0;
+  for (std::size_t r = 0; r < a.rows(); ++r) diff = std::max(diff, std::abs(a.column("phi_l")[r] - b.column("phi_l")[r]));
+  EXPECT_GT(diff, 1e-6);
+}
+
 TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   // An analyze --grid y,z file with a noisy, compacting mean flow (w < 0, not divergence-free):
   // by default solve2d projects it onto a divergence-free field with no wall flux, reports the

@@ -109,9 +109,10 @@ FieldColumns FieldColumns::analyze(const std::string& axis, const std::string& s
   c.x = axis + "_center";
   c.z = "z_center";
   c.sigma = sigma;
-  c.ux = axis == "y" ? "v_mix" : "";  // analyze's velocities are Cartesian: no radial component
-  c.uz = axis == "y" ? "w_mix" : "";
-  c.velocity = axis == "y";
+  // y–z: the Cartesian mean flow (v, w); r–z: the polar u_r that analyze writes for r–z cells, and w.
+  c.ux = axis == "y" ? "v_mix" : "u_r";
+  c.uz = "w_mix";
+  c.velocity = true;
   return c;
 }
 
