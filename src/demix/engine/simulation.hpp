@@ -2,9 +2,9 @@
 // The time-step loop: ghosts → neighbour list → contact forces (pairs and walls) → integration.
 //
 // A Simulation owns the system (particles, contact model, walls, prescribed motions, periodic
-// domain, gravity) and the working state that makes the step fast (neighbour list, ghost links,
-// tangential springs aligned with the list, per-thread force buffers). Set the public members,
-// call setup(), then step()/run().
+// domain, gravity) and the working state that makes the step fast (neighbour and wall lists,
+// ghost links, tangential springs aligned with the lists, per-thread spill lists). Set the public
+// members, call setup(), then step()/run().
 #include <cstdint>
 #include <functional>
 #include <string>
