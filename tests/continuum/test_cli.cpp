@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
@@ -317,24 +318,36 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeGrid) {
   EXPECT_NE(e.err.find("cells_empty.csv:3: density 0 kg/m^3 is not > 0"), std::string::npos) << e.err;
 }
 
+// The cells of an `analyze --grid` file: 10 × 4 cells of 5 mm from x0 and dz from z0, f_mix 0.6,
+// σ^k(x) and a noisy, compacting mean flow (u_x ~ 1e-3 N(0, 1), w ~ −1e-3 + 1e-3 N(0, 1) m/s,
+// drawn in that order per cell); `between` is written between the two velocity columns.
+std::string noisy_compacting_grid(const std::string& header, double x0, double z0, double dz,
+                                  const std::function<double(double)>& sigma, const std::string& between,
+                                  std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::ostringstream grid;
+  grid << header << '\n';
+  for (int i = 0; i < 10; ++i) {
+    const double x = x0 + (i + 0.5) * 0.005;
+    for (int k = 0; k < 4; ++k)
+      grid << dc::format17(x - 0.0025) << ',' << dc::format17(x + 0.0025) << ',' << dc::format17(x) << ','
+           << dc::format17(z0 + dz * k) << ',' << dc::format17(z0 + dz * (k + 1)) << ','
+           << dc::format17(z0 + dz * (k + 0.5)) << ",0.6," << dc::format17(sigma(x)) << ','
+           << dc::format17(1e-3 * noise(rng)) << between << ',' << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
+  }
+  return grid.str();
+}
+
 TEST_F(ContinuumCli, Solve2dTakesThePolarFlowOfAnRzGrid) {
   // An analyze --grid r,z file of the circular cell's annulus carries the polar mean flow (u_r,
   // w_mix), here noisy and compacting: solve2d projects it in the axisymmetric metric (discrete
   // divergence ≈ 0, no wall flux), conserves ∫φ r dr dz and keeps φ in [0, 1]; flow = false
   // drops it.
   std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::ostringstream grid;
-  grid << "r_lo,r_hi,r_center,z_lo,z_hi,z_center,f_mix,sigma_k_zz,u_r,u_theta,w_mix\n";
-  for (int i = 0; i < 10; ++i) {
-    const double r = 0.095 + (i + 0.5) * 0.005, sk = 0.01 + 0.5 * std::exp(-(r - 0.12) * (r - 0.12) / 1e-4);
-    for (int k = 0; k < 4; ++k)
-      grid << dc::format17(r - 0.0025) << ',' << dc::format17(r + 0.0025) << ',' << dc::format17(r) << ','
-           << dc::format17(0.002 + 0.003 * k) << ',' << dc::format17(0.005 + 0.003 * k) << ','
-           << dc::format17(0.0035 + 0.003 * k) << ",0.6," << dc::format17(sk) << ','
-           << dc::format17(1e-3 * noise(rng)) << ",0.05," << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
-  }
-  write("rz.csv", grid.str());
+  auto sigma = [](double r) { return 0.01 + 0.5 * std::exp(-(r - 0.12) * (r - 0.12) / 1e-4); };
+  const std::string grid = noisy_compacting_grid("r_lo,r_hi,r_center,z_lo,z_hi,z_center,f_mix,sigma_k_zz,u_r,u_theta,w_mix",
+                                                 0.095, 0.002, 0.003, sigma, ",0.05", rng);
+  write("rz.csv", grid);
   const std::string base =
       "[grid]\ngeometry = \"axisymmetric\"\nx = [0.095, 0.145]\nnx = 10\nz = [0.002, 0.014]\nnz = 4\n"
       "[model]\nq = 0.002\nD = 1e-6\n[fields]\ngrid = \"rz.csv\"\nsigma = \"sigma_k_zz\"\n";
@@ -372,17 +385,10 @@ TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   // project_flow = false keeps the raw flow (which spreads φ more).
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0.0, 1.0);
-  std::ostringstream grid;
-  grid << "y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,v_mix,w_mix\n";
-  for (int i = 0; i < 10; ++i) {
-    const double y = -0.025 + (i + 0.5) * 0.005, sk = 0.001 + 0.02 * std::exp(-y * y / 1e-4);
-    for (int k = 0; k < 4; ++k)
-      grid << dc::format17(y - 0.0025) << ',' << dc::format17(y + 0.0025) << ',' << dc::format17(y) << ','
-           << dc::format17(0.002 + 0.002 * k) << ',' << dc::format17(0.004 + 0.002 * k) << ','
-           << dc::format17(0.003 + 0.002 * k) << ",0.6," << dc::format17(sk) << ','
-           << dc::format17(1e-3 * noise(rng)) << ',' << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
-  }
-  write("noisy.csv", grid.str());
+  auto sigma = [](double y) { return 0.001 + 0.02 * std::exp(-y * y / 1e-4); };
+  const std::string grid = noisy_compacting_grid("y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,v_mix,w_mix",
+                                                 -0.025, 0.002, 0.002, sigma, "", rng);
+  write("noisy.csv", grid);
   const std::string base =
       "[grid]\nx = [-0.025, 0.025]\nnx = 10\nz = [0.002, 0.010]\nnz = 4\n[model]\nq = 0.0039\nD = 1e-5\n"
       "[fields]\ngrid = \"noisy.csv\"\n";
