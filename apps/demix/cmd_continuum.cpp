@@ -449,10 +449,34 @@ void add_bootstrap_json(nlohmann::json& out, const std::vector<std::string>& nam
   out["residual_lag1_autocorrelation"] = b.lag1;
 }
 
+// ---- the mobility of the 2-D model, shared by solve2d and fit2d ------------------------------
+
+/// Throws unless `mode` names a mobility of the 2-D model (none | shear); `option` names the
+/// option or key.
+void check_mobility(const std::string& mode, const std::string& option) {
+  if (mode != "none" && mode != "shear")
+    throw InputError(fmt::format("{} '{}' is unknown; allowed: none, shear", option, mode));
+}
+
+/// Sets the mobility of the 2-D model (Fields2D::mobility) named by `mode`: "none" leaves it unset
+/// (w = 1), "shear" sets w = γ̇/γ̇_max from the streamwise mean flow of the analyze grid `path`
+/// (shear_mobility_from_grid_map), so that the model diffuses with D w and segregates under gravity
+/// [6.22] with s_g w; `out` receives `mobility` and, for shear, `shear_rate_max` (1/s). `option`
+/// names the option or key in the error of an unknown mode.
+void apply_mobility(const std::string& mode, const std::string& option, const std::string& path,
+                    const dc::GridMapLayout& layout, dc::Fields2D& fields, nlohmann::json& out) {
+  check_mobility(mode, option);
+  out["mobility"] = mode;
+  if (mode != "shear") return;
+  dc::ShearMobility m = dc::shear_mobility_from_grid_map(path, layout);
+  fields.mobility = std::move(m.w);
+  out["shear_rate_max"] = m.rate_max;
+}
+
 // ---- solve2d: TOML configuration -------------------------------------------------------------
 
 struct Solve2dOptions {
-  std::string config, out;
+  std::string config, out, mobility;  // mobility: the --mobility option (empty: [fields] mobility)
 };
 
 /// Sub-table `key` of `t` checked against `allowed` (an absent table: empty).
@@ -461,6 +485,25 @@ TomlTable section(TomlTable& top, const toml::table& t, const std::string& file,
   TomlTable s = top.table(key);  // fails unless a table
   if (const toml::table* raw = t.get_as<toml::table>(key)) check_keys(*raw, file, key, allowed);
   return s;
+}
+
+/// Throws unless the grid of the analyze file `file` (from its bin edges and centres) is `want`,
+/// the [grid] of the configuration (`where`: its FILE:LINE).
+void check_same_grid(const dc::Grid2D& have, const dc::Grid2D& want, const std::string& file,
+                     const std::string& where) {
+  const double tol = 1e-9 * std::max({std::abs(want.x_max - want.x_min), std::abs(want.z_max - want.z_min)});
+  if (have.geometry == want.geometry && have.nx == want.nx && have.nz == want.nz &&
+      std::abs(have.x_min - want.x_min) <= tol && std::abs(have.x_max - want.x_max) <= tol &&
+      std::abs(have.z_min - want.z_min) <= tol && std::abs(have.z_max - want.z_max) <= tol)
+    return;
+  auto name = [](const dc::Grid2D& g) {
+    return fmt::format("{} x [{}, {}] nx = {}, z [{}, {}] nz = {}",
+                       g.geometry == dc::Geometry::planar ? "planar" : "axisymmetric", g.x_min, g.x_max, g.nx,
+                       g.z_min, g.z_max, g.nz);
+  };
+  throw InputError(fmt::format("{}: the cells of '{}' ({}) are not those of [grid] ({}): give the grid "
+                               "the analyze file was binned on",
+                               where, file, name(have), name(want)));
 }
 
 /// An integer key that must be present.
@@ -488,11 +531,11 @@ int run_solve2d(const Solve2dOptions& o) {
   TomlTable tg = section(top, t, f, "grid", {"geometry", "x", "nx", "z", "nz"});
   TomlTable tm = section(top, t, f, "model", {"q", "D", "phi0"});
   const bool has_gravity = top.has("gravity");
-  TomlTable tgr = section(top, t, f, "gravity", {"g", "incline_deg", "c_D"});
+  TomlTable tgr = section(top, t, f, "gravity", {"g", "incline_deg", "c_D", "s_g"});
   TomlTable tf = section(top, t, f, "fields",
                         {"file", "grid", "profile", "sigma_k_exp", "rho", "rho_material", "sigma", "flow",
-                         "project_flow"});
-  TomlTable tt = section(top, t, f, "time", {"t_end", "t_out", "dt", "scheme"});
+                         "project_flow", "mobility"});
+  TomlTable tt = section(top, t, f, "time", {"t_end", "t_out", "t_first", "dt", "scheme"});
   TomlTable to = section(top, t, f, "output", {"file", "report"});
   dc::Grid2D g;
   const std::string geom = tg.string("geometry", "planar", {"planar", "axisymmetric"});
@@ -505,7 +548,12 @@ int run_solve2d(const Solve2dOptions& o) {
   p.q = tm.number("q", 0.0, -big, big, "s");
   p.diffusivity = tm.required_number("D", 0.0, big, "m^2/s");
   const double phi0 = tm.number("phi0", 0.5, 0.0, 1.0, "-");
-  if (has_gravity) {
+  if (has_gravity && tgr.has("s_g")) {
+    // The speed itself (e.g. fit2d's s_g) instead of g cos(zeta) / c_D.
+    for (const char* key : {"g", "incline_deg", "c_D"})
+      if (tgr.has(key)) tgr.fail(key, "give either s_g or g, incline_deg and c_D, not both");
+    p.gravity_speed = tgr.number("s_g", 0.0, -big, big, "m/s");
+  } else if (has_gravity) {
     const double deg = tgr.number("incline_deg", 0.0, -90.0, 90.0, "degrees");
     p.gravity_speed = dc::gray_thornton_speed(tgr.number("g", 9.81, 0.0, big, "m/s^2"),
                                               deg * std::numbers::pi / 180.0,
@@ -520,20 +568,38 @@ int run_solve2d(const Solve2dOptions& o) {
                                  "grid = \"cells.csv\" (analyze --grid y,z or r,z), profile = \"profile.csv\" "
                                  "(an analyze profile along x, uniform in z) or sigma_k_exp = [A, B] with rho; {} given",
                                  top.where(t.get("fields")), sources));
-  for (const char* key : {"sigma", "flow"})
+  for (const char* key : {"sigma", "flow", "mobility"})
     if (tf.has(key) && !tf.has("grid")) tf.fail(key, "only with grid = \"cells.csv\" (an analyze --grid file)");
+  const std::string mobility =
+      !o.mobility.empty() ? o.mobility : tf.string("mobility", "none", {"none", "shear"});
+  check_mobility(mobility, "--mobility");
+  if (mobility != "none" && !tf.has("grid"))
+    throw InputError(fmt::format("--mobility {}: only with [fields] grid = \"cells.csv\" (the shear rate "
+                                 "comes from an analyze --grid file's streamwise velocity)",
+                                 mobility));
   const auto cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.nz);
   const double xc = 0.5 * (g.x_min + g.x_max), dx = (g.x_max - g.x_min) / g.nx;
+  std::string grid_file;
+  dc::GridMapLayout layout;
   if (tf.has("file")) {
     fields = dc::read_fields_csv(tf.string("file", "", {}), g, rho_material);
   } else if (tf.has("grid")) {
     // The cells of `demix analyze --grid y,z` (planar) or `r,z` (axisymmetric): σ^k (default
     // sigma_k_yy), ρ = ρ_m f_mix and the mean flow ((v_mix, w_mix) for y–z, (u_r, w_mix) for r–z) unless flow = false.
-    const std::string file = tf.string("grid", "", {});
+    // A space-time map (--window: a column t) gives its time averages, exactly as fit2d takes them.
+    grid_file = tf.string("grid", "", {});
     dc::FieldColumns c = dc::FieldColumns::analyze(g.geometry == dc::Geometry::planar ? "y" : "r",
                                                    tf.string("sigma", "sigma_k_yy", {}));
     c.velocity = tf.boolean("flow", true);
-    fields = dc::read_fields_csv(file, g, rho_material, c);
+    layout.grid = g;
+    layout.x_center = g.geometry == dc::Geometry::planar ? "y_center" : "r_center";
+    if (dc::CsvTable::read(grid_file).has("t")) {
+      layout = dc::grid_map_layout(grid_file);
+      check_same_grid(layout.grid, g, grid_file, top.where(t.at_path("fields.grid").node()));
+      fields = dc::fields_from_grid_map(grid_file, layout, rho_material, c);
+    } else {
+      fields = dc::read_fields_csv(grid_file, g, rho_material, c);
+    }
   } else if (tf.has("profile")) {
     // A DEM profile along x (y in the chute or the parallel cell; r in the circular one):
     // σ^k_yy and ρ = ρ_m f_mix interpolated to the cell centres, the same at every height, no flow.
@@ -580,11 +646,19 @@ int run_solve2d(const Solve2dOptions& o) {
         "norm); max cell divergence / max face flux {:.3g} before, {:.3g} after\n",
         pr.removed_fraction, pr.divergence_before, pr.divergence_after);
   }
+  // Optional mobility w = γ̇/γ̇_max of the grid's streamwise flow, scaling D and s_g (as fit2d).
+  apply_mobility(mobility, "--mobility", grid_file, layout, fields, report);
   const dc::Model2D model(g, fields, p);
   const double t_end = tt.required_number("t_end", 0.0, big, "s");
   if (!(t_end > 0.0)) tt.fail("t_end", fmt::format("value {} must be > 0 (s)", t_end));
   const double t_out = tt.number("t_out", t_end / 100.0, 0.0, big, "s");
   if (!(t_out > 0.0)) tt.fail("t_out", fmt::format("value {} must be > 0 (s)", t_out));
+  // Frames at 0, t_out, 2 t_out, …, or with t_first at 0, t_first, t_first + t_out, … (e.g. the
+  // window centres of an analyze --window map, fit2d's model times).
+  const bool has_first = tt.has("t_first");
+  const double t_first = tt.number("t_first", t_out, 0.0, big, "s");
+  if (has_first && (!(t_first > 0.0) || t_first > t_end))
+    tt.fail("t_first", fmt::format("value {} must be > 0 and <= t_end = {} (s)", t_first, t_end));
   dc::IntegratorOptions opt;
   opt.scheme = parse_scheme(tt.string("scheme", "bdf2", {"bdf2", "euler"}));
   opt.dt_max = tt.number("dt", t_out / 10.0, 0.0, big, "s");
@@ -609,9 +683,12 @@ int run_solve2d(const Solve2dOptions& o) {
   };
   const double m0 = dc::total_mass(model.system(), integ.phi());
   frame();
-  const auto frames = static_cast<long>(std::floor(t_end / t_out * (1.0 + 1e-12)));
+  const long frames =
+      has_first ? 1 + static_cast<long>(std::floor((t_end - t_first) / t_out * (1.0 + 1e-12) + 1e-12))
+                : static_cast<long>(std::floor(t_end / t_out * (1.0 + 1e-12)));
   for (long k = 1; k <= frames; ++k) {
-    integ.advance_to(std::min(t_end, static_cast<double>(k) * t_out));
+    integ.advance_to(std::min(t_end, has_first ? t_first + static_cast<double>(k - 1) * t_out
+                                               : static_cast<double>(k) * t_out));
     frame();
   }
   if (integ.time() < t_end * (1.0 - 1e-12)) {
@@ -652,6 +729,7 @@ int run_fit2d(const Fit2dOptions& o) {
   o.start.check_dt();
   if (o.flow != "projected" && o.flow != "raw" && o.flow != "none")
     throw InputError(fmt::format("--flow '{}' is unknown; allowed: projected, raw, none", o.flow));
+  check_mobility(o.mobility, "--mobility");
   const dc::GridMapLayout layout = dc::grid_map_layout(o.map);
   const bool axi = layout.grid.geometry == dc::Geometry::axisymmetric;
   const dc::Map2D map = dc::read_grid_map(o.map, layout, "phi_" + o.species);
@@ -672,17 +750,8 @@ int run_fit2d(const Fit2dOptions& o) {
                          {"divergence_before", pr.divergence_before},
                          {"divergence_after", pr.divergence_after}};
   }
-  // Optional mobility w = γ̇/γ̇_max scaling D and s_g (model2d.hpp).
-  out["mobility"] = o.mobility;
-  if (o.mobility == "shear") {
-    s.fields.mobility = dc::shear_rate_from_grid_map(o.map, layout);
-    const double top = *std::max_element(s.fields.mobility.begin(), s.fields.mobility.end());
-    if (!(top > 0.0)) throw InputError("--mobility shear: the map's mean flow has no shear");
-    for (double& w : s.fields.mobility) w /= top;
-    out["shear_rate_max"] = top;
-  } else if (o.mobility != "none") {
-    throw InputError(fmt::format("--mobility '{}' is unknown; allowed: none, shear", o.mobility));
-  }
+  // Optional mobility w = γ̇/γ̇_max scaling D and s_g (model2d.hpp), as solve2d.
+  apply_mobility(o.mobility, "--mobility", o.map, layout, s.fields, out);
   s.phi0 = o.start.phi0;
   s.from_first_frame = o.start.first_frame;
   s.q0 = o.q0;
@@ -789,6 +858,10 @@ void add_continuum_command(CLI::App& app, Action& action) {
                  "TOML file: [grid] [model] [gravity] [fields] [time] [output]")
       ->required();
   s2->add_option("--out", o2->out, "Output CSV (t, x, z, phi_l, phi_s); overrides output.file");
+  s2->add_option("--mobility", o2->mobility,
+                 "none or shear: D and s_g scaled by gamma_dot/gamma_dot_max of the [fields] grid's "
+                 "time-averaged u_theta (r-z) or u_mix (y-z), as fit2d --mobility; overrides "
+                 "fields.mobility");
   s2->callback([o2, &action] { action = [o2] { return run_solve2d(*o2); }; });
 
   auto f2 = std::make_shared<Fit2dOptions>();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "demix/continuum/csv.hpp"
 #include "demix/continuum/fit.hpp"
 #include "demix/continuum/fit2d.hpp"
+#include "demix/continuum/projection.hpp"
 
 namespace dc = demix::continuum;
 namespace fs = std::filesystem;
@@ -526,4 +528,259 @@ TEST_F(ContinuumCli, Fit2dRecoversTheParametersOfAnAnalyzeGridMap) {
   const Result bad = run_demix("continuum fit2d --map grid.csv --species medium --q0 1e-3 --D0 4e-6");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("no column 'phi_medium'"), std::string::npos) << bad.err;
+}
+
+namespace {
+
+/// The streamwise velocity of the sheared y-z grids below: rigid at -V for cells i <= lo, at +V
+/// for i >= hi, linear in between (the parallel split-bottom cell's halves and its shear band).
+double band_velocity(int i, int lo, int hi, double v) {
+  return v * std::clamp(2.0 * (i - lo) / (hi - lo) - 1.0, -1.0, 1.0);
+}
+
+/// One row of an analyze --grid y,z file (y outer, z inner; 5 mm x 2 mm cells from (y0, 2 mm)):
+/// the bin edges and centres, then `rest`.
+std::string grid_row(double y0, int i, int k, const std::string& rest) {
+  const double y = y0 + (i + 0.5) * 0.005, z = 0.002 + (k + 0.5) * 0.002;
+  return dc::format17(y - 0.0025) + ',' + dc::format17(y + 0.0025) + ',' + dc::format17(y) + ',' +
+         dc::format17(z - 0.001) + ',' + dc::format17(z + 0.001) + ',' + dc::format17(z) + ',' + rest + '\n';
+}
+
+}  // namespace
+
+TEST_F(ContinuumCli, Solve2dShearMobilityFreezesTheRigidPart) {
+  // An analyze --grid y,z file (12 x 4 cells) whose streamwise velocity u_mix rises linearly from 0
+  // over cells 0-6 and is rigid (V) from cell 6 on, no mean flow in y-z, sigma^k only in the band:
+  // with mobility = "shear" (w = gamma_dot/gamma_dot_max, D w and s_g w) every face beyond cell 7
+  // has w = 0 and no sigma^k gradient, so cells 8-11 keep phi0 to round-off while the band
+  // segregates under gravity; without the mobility gravity layers the rigid part too. Mass is
+  // conserved to 1e-12 either way.
+  constexpr double kV = 0.06, kDx = 0.005;
+  std::ostringstream grid;
+  grid << "y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,u_mix,v_mix,w_mix\n";
+  for (int i = 0; i < 12; ++i)
+    for (int k = 0; k < 4; ++k) {
+      const double u = kV * std::min(i, 6) / 6.0;
+      const double sk = 1e-4 + 0.02 * (1.0 - std::min(i, 7) / 7.0) * (1.0 + 0.5 * (3 - k) / 3.0);
+      grid << grid_row(-0.03, i, k, "0.6," + dc::format17(sk) + ',' + dc::format17(u) + ",0,0");
+    }
+  write("shear.csv", grid.str());
+  auto config = [](const std::string& mobility, const std::string& name) {
+    return "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.002, 0.010]\nnz = 4\n[model]\nq = 2e-3\nD = 1e-6\n"
+           "[gravity]\ns_g = 1e-3\n[fields]\ngrid = \"shear.csv\"\nflow = false\n" +
+           mobility + "[time]\nt_end = 20.0\nt_out = 2.0\n[output]\nfile = \"" + name + ".csv\"\nreport = \"" +
+           name + ".json\"\n";
+  };
+  write("mob.toml", config("mobility = \"shear\"\n", "mob"));
+  write("none.toml", config("", "none"));
+  write("cli.toml", config("", "cli"));
+  for (const char* run : {"continuum solve2d --config mob.toml", "continuum solve2d --config none.toml",
+                          "continuum solve2d --config cli.toml --mobility shear"}) {
+    const Result r = run_demix(run);
+    ASSERT_EQ(r.code, 0) << run << ": " << r.err;
+  }
+  const nlohmann::json jm = nlohmann::json::parse(slurp(test_dir() / "mob.json"));
+  EXPECT_EQ(jm["mobility"], "shear");
+  // gamma_dot_max = V / (6 dx): the central differences in cells 1-5 and the one-sided one in cell 0.
+  EXPECT_NEAR(jm["shear_rate_max"].get<double>(), kV / (6.0 * kDx), 1e-12 * kV / kDx);
+  EXPECT_LT(std::abs(jm["relative_mass_change"].get<double>()), 1e-12);
+  const nlohmann::json jn = nlohmann::json::parse(slurp(test_dir() / "none.json"));
+  EXPECT_EQ(jn["mobility"], "none");
+  EXPECT_LT(std::abs(jn["relative_mass_change"].get<double>()), 1e-12);
+  const dc::CsvTable mob = dc::CsvTable::read((test_dir() / "mob.csv").string());
+  const dc::CsvTable none = dc::CsvTable::read((test_dir() / "none.csv").string());
+  const dc::CsvTable cli = dc::CsvTable::read((test_dir() / "cli.csv").string());
+  ASSERT_EQ(mob.rows(), 11U * 48U);
+  ASSERT_EQ(none.rows(), mob.rows());
+  ASSERT_EQ(cli.rows(), mob.rows());
+  double frozen = 0, frozen_none = 0, band_top = 0, cli_diff = 0;
+  const std::vector<double>& x = mob.column("x");
+  const std::vector<double>& z = mob.column("z");
+  for (std::size_t r = 0; r < mob.rows(); ++r) {
+    const double phi = mob.column("phi_l")[r];
+    const auto i = std::lround((x[r] + 0.03) / kDx - 0.5);
+    if (i >= 8) {
+      frozen = std::max(frozen, std::abs(phi - 0.5));
+      frozen_none = std::max(frozen_none, std::abs(none.column("phi_l")[r] - 0.5));
+    }
+    if (i <= 5 && z[r] > 0.008) band_top = std::max(band_top, phi - 0.5);
+    cli_diff = std::max(cli_diff, std::abs(phi - cli.column("phi_l")[r]));
+  }
+  std::printf("shear mobility: rigid cells |phi - phi0| <= %.3g (%.3g without it), band top +%.3g\n", frozen,
+              frozen_none, band_top);
+  EXPECT_LE(frozen, 1e-14);
+  EXPECT_GT(frozen_none, 0.05);
+  EXPECT_GT(band_top, 0.05);
+  EXPECT_EQ(cli_diff, 0.0);  // --mobility shear is the key's value
+  // A grid whose streamwise velocity does not shear has no shear mobility.
+  write("rigid.csv", [&] {
+    std::ostringstream g;
+    g << "y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,u_mix,v_mix,w_mix\n";
+    for (int i = 0; i < 12; ++i)
+      for (int k = 0; k < 4; ++k) g << grid_row(-0.03, i, k, "0.6,1e-4,0.06,0,0");
+    return g.str();
+  }());
+  std::string text = config("mobility = \"shear\"\n", "rigid");
+  text.replace(text.find("shear.csv"), 9, "rigid.csv");
+  write("rigid.toml", text);
+  const Result e = run_demix("continuum solve2d --config rigid.toml");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("does not shear"), std::string::npos) << e.err;
+}
+
+TEST_F(ContinuumCli, Solve2dMobilityBadValueExitsTwo) {
+  // An unknown mobility names the file, line, key, value and the allowed values (exit code 2), on
+  // the command line the option; a mobility without an analyze grid is refused.
+  write("cells.csv", [] {
+    std::ostringstream g;
+    g << "y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,u_mix,v_mix,w_mix\n";
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 2; ++k) g << grid_row(-0.01, i, k, "0.6,1e-3," + dc::format17(0.01 * i) + ",0,0");
+    return g.str();
+  }());
+  const std::string head = "[grid]\nx = [-0.01, 0.01]\nnx = 4\nz = [0.002, 0.006]\nnz = 2\n[model]\nD = 1e-6\n";
+  const std::string tail = "[time]\nt_end = 1.0\n[output]\nfile = \"o.csv\"\n";
+  write("bad.toml", head + "[fields]\ngrid = \"cells.csv\"\nmobility = \"sheer\"\n" + tail);
+  const Result r = run_demix("continuum solve2d --config bad.toml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.toml:10: fields.mobility: 'sheer' is not known; allowed: none, shear"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(test_dir() / "o.csv"));
+  write("good.toml", head + "[fields]\ngrid = \"cells.csv\"\n" + tail);
+  const Result c = run_demix("continuum solve2d --config good.toml --mobility sheer");
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.err.find("--mobility 'sheer' is unknown; allowed: none, shear"), std::string::npos) << c.err;
+  write("prof.toml", head + "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nmobility = \"shear\"\n" + tail);
+  const Result p = run_demix("continuum solve2d --config prof.toml");
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.err.find("prof.toml:11: fields.mobility: only with grid"), std::string::npos) << p.err;
+  const Result f =
+      run_demix("continuum fit2d --map cells.csv --species large --q0 1e-3 --D0 1e-6 --mobility sheer");
+  EXPECT_EQ(f.code, 2);
+  EXPECT_NE(f.err.find("--mobility 'sheer' is unknown; allowed: none, shear"), std::string::npos) << f.err;
+  // [gravity] takes s_g itself or g, incline_deg, c_D, not both.
+  write("both.toml", head + "[gravity]\ns_g = 1e-3\nc_D = 2000.0\n[fields]\ngrid = \"cells.csv\"\n" + tail);
+  const Result b = run_demix("continuum solve2d --config both.toml");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("both.toml:10: gravity.c_D: give either s_g or g, incline_deg and c_D"), std::string::npos)
+      << b.err;
+}
+
+TEST_F(ContinuumCli, Solve2dWithTheFittedShearMobilityReproducesFit2d) {
+  // fit2d --mobility shear on a windowed y-z map (10 x 4 cells, 8 windows of 2 s; rigid halves at
+  // -/+V beside a band, a noisy compacting v, w; phi from the model with w = gamma_dot/gamma_dot_max
+  // plus noise), then solve2d on the same map with the fitted q, D, s_g and mobility = "shear":
+  // the same time-averaged fields, projected flow and mobility, so the same model map (the fit's
+  // residual file) and the same RMS against the data. Without the mobility the RMS is larger.
+  constexpr int kNx = 10, kNz = 4, kW = 8;
+  constexpr double kV = 0.06, kT = 2.0;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<std::vector<std::string>> rest(kW, std::vector<std::string>(kNx * kNz));
+  for (int w = 0; w < kW; ++w)
+    for (int i = 0; i < kNx; ++i)
+      for (int k = 0; k < kNz; ++k) {
+        const double u = band_velocity(i, 2, 7, kV) + 1e-3 * normal(rng);
+        const double band = 1.0 - std::abs(band_velocity(i, 2, 7, 1.0));  // 1 at the centre, 0 outside
+        const double sk = 1e-3 + 0.5 * band * (1.0 + 0.5 * (3 - k) / 3.0);
+        rest[w][static_cast<std::size_t>(k * kNx + i)] =
+            dc::format17(0.6 + 0.01 * normal(rng)) + ',' + dc::format17(sk * (1.0 + 0.1 * normal(rng))) + ',' +
+            dc::format17(u) + ',' + dc::format17(1e-4 * normal(rng)) + ',' +
+            dc::format17(-1e-4 + 1e-4 * normal(rng));
+      }
+  auto write_map = [&](const std::string& name, const dc::Map2D* phi) {
+    std::ostringstream csv;
+    csv << "t,y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,u_mix,v_mix,w_mix,phi_large\n";
+    for (int w = 0; w < kW; ++w)
+      for (int i = 0; i < kNx; ++i)
+        for (int k = 0; k < kNz; ++k) {
+          const auto c = static_cast<std::size_t>(k * kNx + i);
+          const double p = phi == nullptr ? 0.5 : phi->phi[static_cast<std::size_t>(w)][c];
+          csv << dc::format17(kT * (w + 1)) << ','
+              << grid_row(-0.025, i, k, rest[static_cast<std::size_t>(w)][c] + ',' + dc::format17(p));
+        }
+    write(name, csv.str());
+  };
+  // The truth: the model on the map's own time-averaged fields, projected flow and shear mobility.
+  write_map("fields.csv", nullptr);
+  const std::string fields_path = (test_dir() / "fields.csv").string();
+  const dc::GridMapLayout layout = dc::grid_map_layout(fields_path);
+  dc::Fields2D fields =
+      dc::fields_from_grid_map(fields_path, layout, 2520.0, dc::FieldColumns::analyze("y", "sigma_k_yy"));
+  dc::project_fields_flow(layout.grid, fields);
+  fields.mobility = dc::shear_mobility_from_grid_map(fields_path, layout).w;
+  dc::Model2DParams truth;
+  truth.q = 2e-3;
+  truth.diffusivity = 1.5e-6;
+  truth.gravity_speed = 1e-3;
+  dc::Map2D times;
+  for (int w = 0; w < kW; ++w) times.times.push_back(kT * (w + 1));
+  dc::IntegratorOptions opt;
+  opt.dt_max = 0.2;
+  dc::Map2D data = dc::model_map2d(times, layout.grid, fields, truth, std::vector<double>(kNx * kNz, 0.5), 0.0, opt);
+  for (auto& row : data.phi)
+    for (double& v : row) v = std::clamp(v + 0.02 * normal(rng), 0.0, 1.0);
+  write_map("map.csv", &data);
+  const Result fit = run_demix(
+      "continuum fit2d --map map.csv --species large --q0 1e-3 --D0 3e-6 --s0 5e-4 --fit-gravity --mobility shear "
+      "--phi0 0.5 --dt 0.2 --bootstrap 0 --residuals res.csv");
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  const nlohmann::json j = nlohmann::json::parse(fit.out);
+  ASSERT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["mobility"], "shear");
+  for (const char* name : {"q", "D", "s_g"})
+    std::printf("fit2d --mobility shear: %s = %.4e +- %.2e\n", name, j[name].get<double>(),
+                j[std::string(name) + "_std_error"].get<double>());
+  EXPECT_LT(std::abs(j["s_g"].get<double>() - truth.gravity_speed), 3.0 * j["s_g_std_error"].get<double>());
+  auto solve = [&](const std::string& name, const std::string& mobility) {
+    write(name + ".toml", "[grid]\nx = [-0.025, 0.025]\nnx = 10\nz = [0.002, 0.010]\nnz = 4\n[model]\nq = " +
+                              dc::format17(j["q"].get<double>()) + "\nD = " + dc::format17(j["D"].get<double>()) +
+                              "\nphi0 = 0.5\n[gravity]\ns_g = " + dc::format17(j["s_g"].get<double>()) +
+                              "\n[fields]\ngrid = \"map.csv\"\n" + mobility +
+                              "[time]\nt_end = 16.0\nt_out = 2.0\ndt = 0.2\n[output]\nfile = \"" + name +
+                              ".csv\"\nreport = \"" + name + ".json\"\n");
+    const Result r = run_demix("continuum solve2d --config " + name + ".toml");
+    EXPECT_EQ(r.code, 0) << r.err;
+    return dc::CsvTable::read((test_dir() / (name + ".csv")).string());
+  };
+  const dc::CsvTable fwd = solve("fwd", "mobility = \"shear\"\n");
+  const dc::CsvTable res = dc::CsvTable::read((test_dir() / "res.csv").string());
+  ASSERT_EQ(fwd.rows(), static_cast<std::size_t>((kW + 1) * kNx * kNz));  // t = 0 and the 8 windows
+  ASSERT_EQ(res.rows(), static_cast<std::size_t>(kW * kNx * kNz));
+  const std::size_t cells = kNx * kNz;
+  auto rms_against_data = [&](const dc::CsvTable& model, double& max_model_diff) {
+    double rss = 0;
+    max_model_diff = 0;
+    for (std::size_t r = 0; r < res.rows(); ++r) {
+      const std::size_t m = r + cells;  // the model's rows skip the frame at t = 0
+      EXPECT_DOUBLE_EQ(model.column("t")[m], res.column("t")[r]);
+      EXPECT_NEAR(model.column("x")[m], res.column("x")[r], 1e-15);
+      EXPECT_NEAR(model.column("z")[m], res.column("z")[r], 1e-15);
+      max_model_diff = std::max(max_model_diff, std::abs(model.column("phi_l")[m] - res.column("phi_l_model")[r]));
+      const double e = model.column("phi_l")[m] - res.column("phi_l_data")[r];
+      rss += e * e;
+    }
+    return std::sqrt(rss / static_cast<double>(res.rows()));
+  };
+  double diff = 0;
+  const double rms = rms_against_data(fwd, diff);
+  std::printf("solve2d forward: max |phi - fit2d model| = %.3g, RMS %.6g (fit2d %.6g)\n", diff, rms,
+              j["residual_rms"].get<double>());
+  EXPECT_LT(diff, 1e-12);
+  EXPECT_NEAR(rms, j["residual_rms"].get<double>(), 1e-12);
+  const nlohmann::json rep = nlohmann::json::parse(slurp(test_dir() / "fwd.json"));
+  EXPECT_EQ(rep["mobility"], "shear");
+  EXPECT_EQ(rep["flow"], "projected");
+  EXPECT_NEAR(rep["shear_rate_max"].get<double>(), j["shear_rate_max"].get<double>(),
+              1e-14 * j["shear_rate_max"].get<double>());
+  EXPECT_NEAR(rep["projection"]["removed_fraction"].get<double>(), j["projection"]["removed_fraction"].get<double>(),
+              1e-14);
+  EXPECT_LT(std::abs(rep["relative_mass_change"].get<double>()), 1e-12);
+  // The mobility matters: the same q, D, s_g without it fit the map worse.
+  double diff_none = 0;
+  const double rms_none = rms_against_data(solve("plain", ""), diff_none);
+  std::printf("solve2d without the mobility: RMS %.6g\n", rms_none);
+  EXPECT_GT(diff_none, 0.05);
+  EXPECT_GT(rms_none, 1.5 * rms);
 }

@@ -234,6 +234,19 @@ std::vector<double> shear_rate_from_grid_map(const std::string& path, const Grid
   return rate;
 }
 
+ShearMobility shear_mobility_from_grid_map(const std::string& path, const GridMapLayout& layout) {
+  ShearMobility m;
+  m.w = shear_rate_from_grid_map(path, layout);
+  m.rate_max = *std::max_element(m.w.begin(), m.w.end());
+  if (!(m.rate_max > 0.0) || !std::isfinite(m.rate_max))
+    throw InputError(fmt::format(
+        "grid map '{}': the time-averaged streamwise velocity ({}) does not shear (shear rate {} 1/s "
+        "at most): the shear mobility gamma_dot/gamma_dot_max needs a sheared flow",
+        path, layout.grid.geometry == Geometry::axisymmetric ? "u_theta" : "u_mix", m.rate_max));
+  for (double& w : m.w) w /= m.rate_max;
+  return m;
+}
+
 Map2D model_map2d(const Map2D& times, const Grid2D& grid, const Fields2D& fields,
                   const Model2DParams& p, const std::vector<double>& initial, double t_start,
                   const IntegratorOptions& opt) {

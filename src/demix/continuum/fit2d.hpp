@@ -50,6 +50,18 @@ Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layo
 /// edges of the grid.
 std::vector<double> shear_rate_from_grid_map(const std::string& path, const GridMapLayout& layout);
 
+/// The shear mobility of the 2-D model (Fields2D::mobility) on the cells of an analyze grid map,
+/// w = γ̇/γ̇_max with γ̇ of shear_rate_from_grid_map: the model then diffuses with D w and
+/// segregates under gravity [6.22] with s_g w, both vanishing where the bed moves rigidly.
+struct ShearMobility {
+  std::vector<double> w;  ///< per cell (Model2D's index), 0 ≤ w ≤ 1
+  double rate_max = 0.0;  ///< γ̇_max, 1/s
+};
+
+/// The shear mobility of `path` (a windowed or single analyze grid map); an InputError if its
+/// streamwise mean flow does not shear anywhere (γ̇ = 0 in every cell).
+ShearMobility shear_mobility_from_grid_map(const std::string& path, const GridMapLayout& layout);
+
 struct Fit2DSetup {
   Grid2D grid;
   Fields2D fields;     ///< ρ, σ^k and the mean flow (cell velocities or a streamfunction)
