@@ -17,6 +17,7 @@
 // divisions) per contact. Every pair is computed with exactly the operations of
 // evaluate_contact() and rotate_spring_into_plane() and summed in the same order, so the result is
 // bit for bit that of the single-pass loop.
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -46,6 +47,14 @@ struct PairBatch {
   alignas(64) double nsx[kSize], nsy[kSize], nsz[kSize];  // spring after the Coulomb reset
   alignas(64) double vtx[kSize], vty[kSize], vtz[kSize];  // tangential relative velocity
 };
+
+/// s if keep is 1, +0 if it is 0: bit masks, so that the scan has no branch (a select on a bool is
+/// compiled back into one).
+inline Vec3 zero_unless(const Vec3& s, unsigned keep) {
+  const std::uint64_t m = 0 - static_cast<std::uint64_t>(keep);
+  auto masked = [m](double v) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & m); };
+  return {masked(s.x), masked(s.y), masked(s.z)};
+}
 
 /// Pass 3: every pair of the batch. `advance` adds dt v_t to the rotated spring (velocity
 /// Verlet); RK4 stages pass false (their spring is advanced by the integrator).

@@ -29,10 +29,7 @@ struct VerletSprings {
   void store(std::size_t k, const Vec3& s, const Vec3& /*vt*/) const { spring[k] = s; }
   void separated(std::size_t k) const { spring[k] = {}; }
   /// separated(k) unless touching, without a branch.
-  void keep_if(std::size_t k, bool touching) const {
-    const Vec3 s = spring[k];
-    spring[k] = touching ? s : Vec3{};
-  }
+  void keep_if(std::size_t k, unsigned touching) const { spring[k] = detail::zero_unless(spring[k], touching); }
 };
 
 /// RK4 stage: the spring is part of the state, ξ = ξ_0 + h k_prev, and its rate is v_t. The first
@@ -56,12 +53,9 @@ struct StageSprings {
   }
   static constexpr bool kAdvance = false;
   Vec3 unrotated(std::size_t k) const { return first ? base[k] : base[k] + h * slope[k]; }
-  void keep_if(std::size_t k, bool touching) const {
+  void keep_if(std::size_t k, unsigned touching) const {
     rate[k] = {};  // a touching pair's rate is stored after its evaluation
-    if (first) {
-      const Vec3 s = base[k];
-      base[k] = touching ? s : Vec3{};
-    }
+    if (first) base[k] = detail::zero_unless(base[k], touching);
   }
 };
 
@@ -431,21 +425,33 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
       }
       batch.count = 0;
     };
+    // The scan keeps the batch count in a register and resets springs with bit masks: written as
+    // selects, the compiler turns them back into a branch, mispredicted for a third of the entries.
+    std::uint32_t* bi = batch.i;
+    std::uint32_t* bj = batch.j;
+    std::uint32_t* bk = batch.k;
+    int count = 0;
     for (std::size_t i = b; i < e; ++i) {
       const Vec3 xi = pos[i];
       const double ri = rad[i];
-      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-        if (batch.count == detail::PairBatch::kSize) flush();
+      const std::uint32_t k_end = first[i + 1];
+      for (std::uint32_t k = first[i]; k < k_end; ++k) {
+        if (count == detail::PairBatch::kSize) {
+          batch.count = count;
+          flush();
+          count = 0;
+        }
         const std::uint32_t j = other[k];
         const double rsum = ri + rad[j];
-        const bool touching = !(norm2(pos[j] - xi) >= rsum * rsum);
+        const unsigned touching = !(norm2(pos[j] - xi) >= rsum * rsum) ? 1u : 0u;
         ps.keep_if(k, touching);
-        batch.i[batch.count] = static_cast<std::uint32_t>(i);
-        batch.j[batch.count] = j;
-        batch.k[batch.count] = k;
-        batch.count += touching ? 1 : 0;
+        bi[count] = static_cast<std::uint32_t>(i);
+        bj[count] = j;
+        bk[count] = k;
+        count += static_cast<int>(touching);
       }
     }
+    batch.count = count;
     flush();
   }
   for (const std::vector<Spill>& spill : thread_spill_) {

@@ -228,60 +228,56 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
   }
 
   // For each owned particle, scan the 3 × 3 rows of cells around it; along the fastest axis the
-  // three cells of a row are contiguous in `sorted`, so each row is one range.
-  auto scan = [&](std::size_t i, auto&& emit) {
+  // three cells of a row are contiguous in `sorted`, so each row is one range. Most candidates are
+  // rejected, at random: the test has no branch (every candidate is written to the next free
+  // slot, which only advances if it is kept). `seg` only grows, `used` is its filled part.
+  auto scan = [&](std::size_t i, std::vector<std::uint32_t>& seg, std::size_t used) {
     const Vec3 x = pos[i];
     const double ri = rad[i] + skin;
-    const bool free_i = mot[i] == kFreeParticle;
+    const unsigned free_i = mot[i] == kFreeParticle ? 1u : 0u;
     const int c0 = coord(x, a0), c1 = coord(x, a1), c2 = coord(x, a2);
     const int x0 = std::max(0, c0 - 1), x1 = std::min(dim[a0] - 1, c0 + 1);
     for (int u = std::max(0, c2 - 1); u <= std::min(dim[a2] - 1, c2 + 1); ++u) {
       for (int v = std::max(0, c1 - 1); v <= std::min(dim[a1] - 1, c1 + 1); ++v) {
         const std::size_t row = (static_cast<std::size_t>(u) * dim[a1] + v) * dim[a0];
-        const std::uint32_t s_end = start[row + x1 + 1];
-        for (std::uint32_t s = start[row + x0]; s < s_end; ++s) {
+        const std::uint32_t s_begin = start[row + x0], s_end = start[row + x1 + 1];
+        if (used + (s_end - s_begin) > seg.size()) seg.resize(std::max(2 * seg.size(), used + (s_end - s_begin) + 1024));
+        std::uint32_t* dst = seg.data();
+        for (std::uint32_t s = s_begin; s < s_end; ++s) {
           const std::uint32_t j = srt[s];
           const NeighborList::Packed q = packed[s];
-          if (j < n_owned && j <= i) continue;  // owned pairs once (half list)
-          if (!free_i && q.r < 0.0) continue;
           const Vec3 d{q.x - x.x, q.y - x.y, q.z - x.z};
           const double reach = ri + std::fabs(q.r);
-          if (norm2(d) < reach * reach) emit(j);
+          // Owned pairs once (half list); not two prescribed particles; gap below the skin.
+          const unsigned later = (j >= n_owned ? 1u : 0u) | (j > i ? 1u : 0u);
+          const unsigned moving = free_i | (q.r < 0.0 ? 0u : 1u);
+          const unsigned near = norm2(d) < reach * reach ? 1u : 0u;
+          dst[used] = j;
+          used += later & moving & near;
         }
       }
     }
+    return used;
   };
 
-  std::uint32_t* first = out.first.data();
-  if (T == 1) {
-    reserve_with_headroom(out.other, out.other.size());
-    out.other.clear();
-    for (std::size_t i = 0; i < n_owned; ++i) {
-      first[i] = static_cast<std::uint32_t>(out.other.size());
-      scan(i, [&](std::uint32_t j) { out.other.push_back(j); });
-    }
-    first[n_owned] = static_cast<std::uint32_t>(out.other.size());
-    return;
-  }
   // Per-thread segments over static ranges of i, concatenated in thread order.
+  std::uint32_t* first = out.first.data();
   auto& segment = out.scratch.segment;
   if (segment.size() < static_cast<std::size_t>(T)) segment.resize(static_cast<std::size_t>(T));
   auto& block = out.scratch.block;
   reserve_with_headroom(block, static_cast<std::size_t>(T) + 1);
   block.resize(static_cast<std::size_t>(T) + 1);
-#pragma omp parallel num_threads(T)
+#pragma omp parallel num_threads(T) if (T > 1)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t b = chunk(n_owned, t, nt), e = chunk(n_owned, t + 1, nt);
     std::vector<std::uint32_t>& seg = segment[static_cast<std::size_t>(t)];
-    seg.clear();
+    std::size_t used = 0;
     for (std::size_t i = b; i < e; ++i) {
-      first[i] = static_cast<std::uint32_t>(seg.size());
-      scan(i, [&](std::uint32_t j) { seg.push_back(j); });
+      first[i] = static_cast<std::uint32_t>(used);
+      used = scan(i, seg, used);
     }
-    block[static_cast<std::size_t>(t) + 1] = static_cast<std::uint32_t>(seg.size());
-    // Headroom now, so that the segment does not reallocate when the list grows a little.
-    if (seg.capacity() < seg.size() + seg.size() / 8 + 64) seg.reserve(seg.size() + seg.size() / 4 + 256);
+    block[static_cast<std::size_t>(t) + 1] = static_cast<std::uint32_t>(used);
 #pragma omp barrier
 #pragma omp single
     {
@@ -293,7 +289,7 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
     }
     const std::uint32_t off = block[static_cast<std::size_t>(t)];
     for (std::size_t i = b; i < e; ++i) first[i] += off;
-    std::copy(seg.begin(), seg.end(), out.other.begin() + off);
+    std::copy(seg.begin(), seg.begin() + static_cast<std::ptrdiff_t>(used), out.other.begin() + off);
   }
 }
 
