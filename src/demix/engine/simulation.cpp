@@ -331,16 +331,16 @@ int Simulation::wall_motion(std::size_t w) const {
 // Forces
 
 template <class Springs>
-void Simulation::compute_forces(Springs pair_springs, Springs wall_springs) {
+void Simulation::compute_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts, double kick) {
   if (model.law == ContactLaw::hertz_mindlin_tsuji) {
-    pair_forces<HertzMindlinTsuji>(pair_springs, wall_springs);
+    pair_forces<HertzMindlinTsuji>(pair_springs, wall_springs, refresh_ghosts, kick);
   } else {
-    pair_forces<LinearSpringDashpot>(pair_springs, wall_springs);
+    pair_forces<LinearSpringDashpot>(pair_springs, wall_springs, refresh_ghosts, kick);
   }
 }
 
 template <class Law, class Springs>
-void Simulation::pair_forces(Springs ps, Springs ws) {
+void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double kick) {
   Particles& P = particles;
   const std::size_t n = P.n_owned;
   const bool clamp = model.clamp_normal;
@@ -373,6 +373,10 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
   }
   Vec3* F = P.force.data();
   Vec3* M = P.torque.data();
+  const std::size_t n_ghosts = ghosts_.size();
+  const GhostLink* links = ghosts_.data();
+  // One parallel region: ghost refresh, pairs, spilled reactions, walls and gravity, half kick.
+  // Only two barriers inside: thread wake-ups and barriers, not arithmetic, limit two threads.
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
@@ -380,6 +384,19 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
     const std::size_t e = T == 1 ? n : range_begin_[static_cast<std::size_t>(t) + 1];
     std::vector<Spill>* spill = T == 1 ? nullptr : &thread_spill_[static_cast<std::size_t>(t)];
     if (spill) spill->clear();
+    if (refresh_ghosts) {
+      // refresh_ghosts (each ghost written once); the barrier at its end precedes the pair loop.
+      Vec3* xw = P.pos.data();
+      Vec3* vw = P.vel.data();
+      Vec3* ww = P.omega.data();
+#pragma omp for schedule(static)
+      for (std::size_t g = 0; g < n_ghosts; ++g) {
+        const GhostLink& l = links[g];
+        xw[n + g] = l.transform.point(xw[l.owner]);
+        vw[n + g] = l.transform.vector(vw[l.owner]);
+        ww[n + g] = l.transform.vector(ww[l.owner]);
+      }
+    }
     std::fill(F + b, F + e, Vec3{});
     std::fill(M + b, M + e, Vec3{});
     // Touching pairs are evaluated in batches (pair_batch.hpp): scan, gather, evaluate, scatter.
@@ -453,19 +470,37 @@ void Simulation::pair_forces(Springs ps, Springs ws) {
     }
     batch.count = count;
     flush();
-  }
-  for (const std::vector<Spill>& spill : thread_spill_) {
-    for (const Spill& s : spill) {
-      F[s.j] += s.force;
-      M[s.j] += s.torque;
+    if (T > 1) {
+      // Reactions spilled onto this range by the other threads, in thread order (the order of a
+      // serial pass over all spill lists, so the sums do not depend on which thread adds them).
+#pragma omp barrier
+      for (const std::vector<Spill>& list : thread_spill_) {
+        for (const Spill& s : list) {
+          if (s.j < b || s.j >= e) continue;
+          F[s.j] += s.force;
+          M[s.j] += s.torque;
+        }
+      }
+    }
+    walls_and_gravity<Law>(ws, b, e);
+    if (kick != 0.0) {
+      for (std::size_t i = b; i < e; ++i) {
+        if (!P.is_free(i)) continue;
+        P.vel[i] += (kick * P.inv_mass[i]) * P.force[i];
+        P.omega[i] += (kick * P.inv_inertia[i]) * P.torque[i];
+      }
     }
   }
+}
 
-  // Walls and gravity: each particle only touches its own force.
+template <class Law, class Springs>
+void Simulation::walls_and_gravity(Springs ws, std::size_t b, std::size_t e) {
+  // Each particle only touches its own force.
+  Particles& P = particles;
+  const bool clamp = model.clamp_normal;
   const std::size_t n_planes = walls.planes.size();
   const double tf = force_time_;
-#pragma omp parallel for num_threads(T) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = b; i < e; ++i) {
     if (!P.is_free(i)) continue;
     P.force[i] += P.mass[i] * gravity;
     const double ri = P.radius[i];
@@ -507,13 +542,16 @@ void Simulation::move_prescribed(double t, double h, const std::vector<Vec3>* fr
   const std::size_t n = P.n_owned;
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
   for (std::size_t i = 0; i < n; ++i) {
-    if (P.is_free(i)) continue;
-    const Motion& m = motions[static_cast<std::size_t>(P.motion[i])];
-    const Vec3 start = from ? (*from)[i] : P.pos[i];
-    P.pos[i] = m.advance_point(start, t, h);
-    P.vel[i] = m.velocity_at(P.pos[i], t + h);
-    P.omega[i] = m.angular_velocity(t + h);
+    if (!P.is_free(i)) move_one(i, t, h, from ? (*from)[i] : P.pos[i]);
   }
+}
+
+void Simulation::move_one(std::size_t i, double t, double h, const Vec3& start) {
+  Particles& P = particles;
+  const Motion& m = motions[static_cast<std::size_t>(P.motion[i])];
+  P.pos[i] = m.advance_point(start, t, h);
+  P.vel[i] = m.velocity_at(P.pos[i], t + h);
+  P.omega[i] = m.angular_velocity(t + h);
 }
 
 void Simulation::move_walls(double t, double h) {
@@ -566,31 +604,30 @@ void Simulation::step_velocity_verlet() {
   Particles& P = particles;
   const std::size_t n = P.n_owned;
   const double half = 0.5 * dt;
-  // Half kick and drift of the free particles [3.3].
-#pragma omp parallel for num_threads(threads_) schedule(static)
+  // One pass: half kick and drift of the free particles [3.3], the prescribed motion of the
+  // others, and the rebuild check (has any particle moved more than skin / 2 since the build?).
+  const double limit2 = 0.25 * skin_ * skin_;
+  const Vec3* x_build = x_at_build_.data();
+  const double t0 = time_;
+  int moved = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved)
   for (std::size_t i = 0; i < n; ++i) {
-    if (!P.is_free(i)) continue;
-    P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
-    P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
-    P.pos[i] += dt * P.vel[i];
+    if (P.is_free(i)) {
+      P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
+      P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
+      P.pos[i] += dt * P.vel[i];
+    } else {
+      move_one(i, t0, dt, P.pos[i]);
+    }
+    moved |= static_cast<int>(norm2(P.pos[i] - x_build[i]) > limit2);
   }
-  move_prescribed(time_, dt, nullptr);
   move_walls(time_, dt);
   time_ += dt;
   ++step_;
-  if (needs_rebuild()) {
-    rebuild();
-  } else {
-    refresh_ghost_copies();
-  }
+  if (moved != 0) rebuild();
   force_time_ = time_;
-  compute_forces(VerletSprings{spring_.data(), dt}, VerletSprings{wall_spring_.data(), dt});
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!P.is_free(i)) continue;
-    P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
-    P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
-  }
+  // Ghost refresh (unless rebuilt), forces and the second half kick, in one parallel region.
+  compute_forces(VerletSprings{spring_.data(), dt}, VerletSprings{wall_spring_.data(), dt}, moved == 0, half);
 }
 
 void Simulation::step_rk4() {

@@ -101,10 +101,18 @@ class Simulation {
   double steps_per_shortest_contact(double v) const;
 
  private:
+  /// Forces and torques on the owned particles. Optionally first refreshes the ghost copies and
+  /// last applies a kick v += kick F/m, ω += kick M/J to the free particles (velocity Verlet's
+  /// second half kick), all in the same parallel region.
   template <class Law, class Springs>
-  void pair_forces(Springs pair_springs, Springs wall_springs);
+  void pair_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts, double kick);
   template <class Springs>
-  void compute_forces(Springs pair_springs, Springs wall_springs);
+  void compute_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts = false, double kick = 0.0);
+  /// Wall contacts and gravity of the owned particles [b, e) (called inside the force region).
+  template <class Law, class Springs>
+  void walls_and_gravity(Springs wall_springs, std::size_t b, std::size_t e);
+  /// Prescribed motion of particle i from `start` at time t over h.
+  void move_one(std::size_t i, double t, double h, const Vec3& start);
   void step_velocity_verlet();
   void step_rk4();
   void move_prescribed(double t, double h, const std::vector<Vec3>* from);
