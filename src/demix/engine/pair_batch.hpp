@@ -31,6 +31,7 @@ struct PairBatch {
   static constexpr int kSize = 64;
   int count = 0;
   std::uint32_t i[kSize], j[kSize], k[kSize];  // particles and list entry
+  std::uint32_t held[kSize];                    // 1: the stored spring holds, 0: start from zero
   // inputs
   alignas(64) double dx[kSize], dy[kSize], dz[kSize];    // x_j − x_i
   alignas(64) double ri[kSize], rj[kSize];

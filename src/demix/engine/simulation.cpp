@@ -17,9 +17,12 @@ namespace demix {
 namespace {
 
 /// Velocity Verlet: the spring is rotated into the current tangent plane and advanced by v_t dt.
+/// Pair springs come with `touched` (Simulation::touched_): the scan only flags each entry, and a
+/// separated pair's spring is ignored rather than reset (wall springs: touched = nullptr).
 struct VerletSprings {
   static constexpr bool kAdvance = true;  ///< load() adds dt v_t to the rotated spring
   Vec3* spring;
+  std::uint8_t* touched;
   double dt;
   Vec3 load(std::size_t k, const Vec3& n, const Vec3& vt) const {
     return rotate_spring_into_plane(spring[k], n) + dt * vt;
@@ -28,8 +31,13 @@ struct VerletSprings {
   Vec3 unrotated(std::size_t k) const { return spring[k]; }
   void store(std::size_t k, const Vec3& s, const Vec3& /*vt*/) const { spring[k] = s; }
   void separated(std::size_t k) const { spring[k] = {}; }
-  /// separated(k) unless touching, without a branch.
-  void keep_if(std::size_t k, unsigned touching) const { spring[k] = detail::zero_unless(spring[k], touching); }
+  /// The scan's verdict on entry k (1: touching); returns 1 if its stored spring holds (the pair
+  /// touched at the previous evaluation), 0 if it is stale (a new contact starts from zero).
+  unsigned mark(std::size_t k, unsigned touching) const {
+    const unsigned held = touched[k];
+    touched[k] = static_cast<std::uint8_t>(touching);
+    return held;
+  }
 };
 
 /// RK4 stage: the spring is part of the state, ξ = ξ_0 + h k_prev, and its rate is v_t. The first
@@ -53,9 +61,11 @@ struct StageSprings {
   }
   static constexpr bool kAdvance = false;
   Vec3 unrotated(std::size_t k) const { return first ? base[k] : base[k] + h * slope[k]; }
-  void keep_if(std::size_t k, unsigned touching) const {
+  /// Springs of separated pairs are reset (RK4 keeps every spring valid: step_rk4 settles them).
+  unsigned mark(std::size_t k, unsigned touching) const {
     rate[k] = {};  // a touching pair's rate is stored after its evaluation
     if (first) base[k] = detail::zero_unless(base[k], touching);
+    return 1u;
   }
 };
 
@@ -72,7 +82,7 @@ void Simulation::setup() {
   prepare();
   rebuild();
   force_time_ = time_;
-  compute_forces(VerletSprings{spring_.data(), 0.0}, VerletSprings{wall_spring_.data(), 0.0});
+  compute_forces(VerletSprings{spring_.data(), touched_.data(), 0.0}, VerletSprings{wall_spring_.data(), nullptr, 0.0});
   ready_ = true;
 }
 
@@ -127,6 +137,7 @@ void Simulation::prepare() {
   range_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
   p.reserve(2 * n + 64);
   spring_.clear();
+  touched_.clear();
   list_ = NeighborList{};
 }
 
@@ -189,7 +200,8 @@ EngineState Simulation::export_state() const {
   s.step = step_;
   s.rebuilds = rebuilds_;
   s.x_at_build = x_at_build_;
-  s.springs = spring_;
+  s.springs.resize(spring_.size());
+  for (std::size_t k = 0; k < spring_.size(); ++k) s.springs[k] = stored_spring(k);
   s.wall_springs.assign(particles.n_owned * walls.size(), Vec3{});
   for (std::size_t i = 0; i < particles.n_owned; ++i) {
     for (std::uint32_t e = wall_first_[i]; e < wall_first_[i + 1]; ++e) {
@@ -248,6 +260,7 @@ void Simulation::resume(const EngineState& s) {
   refresh_ghosts(P, ghosts_);
   x_at_build_ = s.x_at_build;
   spring_.assign(list_.size(), {});
+  touched_.assign(list_.size(), 1);  // the saved springs are settled: zero where stale
   std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t e = list_.first[i]; e < list_.first[i + 1]; ++e, ++k) {
@@ -411,7 +424,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
         batch.vjx[c] = vel[j].x, batch.vjy[c] = vel[j].y, batch.vjz[c] = vel[j].z;
         batch.wix[c] = omg[i].x, batch.wiy[c] = omg[i].y, batch.wiz[c] = omg[i].z;
         batch.wjx[c] = omg[j].x, batch.wjy[c] = omg[j].y, batch.wjz[c] = omg[j].z;
-        const Vec3 s = ps.unrotated(batch.k[c]);
+        const Vec3 s = detail::zero_unless(ps.unrotated(batch.k[c]), batch.held[c]);
         batch.sx[c] = s.x, batch.sy[c] = s.y, batch.sz[c] = s.z;
         PairParams pp;
         if (table) {
@@ -442,11 +455,12 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
       }
       batch.count = 0;
     };
-    // The scan keeps the batch count in a register and resets springs with bit masks: written as
-    // selects, the compiler turns them back into a branch, mispredicted for a third of the entries.
+    // The scan keeps the batch count in a register and has no branch (written as selects, the
+    // compiler turns the touching test back into one, mispredicted for a third of the entries).
     std::uint32_t* bi = batch.i;
     std::uint32_t* bj = batch.j;
     std::uint32_t* bk = batch.k;
+    std::uint32_t* bh = batch.held;
     int count = 0;
     for (std::size_t i = b; i < e; ++i) {
       const Vec3 xi = pos[i];
@@ -461,7 +475,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
         const std::uint32_t j = other[k];
         const double rsum = ri + rad[j];
         const unsigned touching = !(norm2(pos[j] - xi) >= rsum * rsum) ? 1u : 0u;
-        ps.keep_if(k, touching);
+        bh[count] = ps.mark(k, touching);
         bi[count] = static_cast<std::uint32_t>(i);
         bj[count] = j;
         bk[count] = k;
@@ -627,7 +641,8 @@ void Simulation::step_velocity_verlet() {
   if (moved != 0) rebuild();
   force_time_ = time_;
   // Ghost refresh (unless rebuilt), forces and the second half kick, in one parallel region.
-  compute_forces(VerletSprings{spring_.data(), dt}, VerletSprings{wall_spring_.data(), dt}, moved == 0, half);
+  compute_forces(VerletSprings{spring_.data(), touched_.data(), dt}, VerletSprings{wall_spring_.data(), nullptr, dt},
+                 moved == 0, half);
 }
 
 void Simulation::step_rk4() {
@@ -635,6 +650,11 @@ void Simulation::step_rk4() {
   Particles& P = particles;
   const std::size_t n = P.n_owned;
   const double t0 = time_;
+  // RK4 keeps every spring valid (its stages sum rates over all entries): zero the stale ones.
+  for (std::size_t k = 0; k < spring_.size(); ++k) {
+    if (!touched_[k]) spring_[k] = {};
+    touched_[k] = 1;
+  }
   x0_.assign(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
   v0_.assign(P.vel.begin(), P.vel.begin() + static_cast<long>(n));
   w0_.assign(P.omega.begin(), P.omega.begin() + static_cast<long>(n));
@@ -776,11 +796,12 @@ void Simulation::rebuild() {
     const std::uint32_t* other = list_.other.data();
     const std::int64_t* id = P.id.data();
     const Vec3* spr = spring_.data();
+    const std::uint8_t* touched = touched_.data();
     of[0] = 0;
 #pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t c = 0;
-      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) c += spr[k] == Vec3{} ? 0u : 1u;
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) c += touched[k] && spr[k] != Vec3{} ? 1u : 0u;
       of[i + 1] = c;
     }
     for (std::size_t i = 0; i < n; ++i) of[i + 1] += of[i];
@@ -796,7 +817,7 @@ void Simulation::rebuild() {
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t e = of[i];
       for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-        if (spr[k] == Vec3{}) continue;
+        if (!touched[k] || spr[k] == Vec3{}) continue;
         partner[e] = static_cast<std::uint32_t>(id[other[k]]);
         ospr[e++] = spr[k];
       }
@@ -843,7 +864,9 @@ void Simulation::rebuild() {
   //    (id_j, id_i) of j's owner negated. A pair that does not overlap now would have its spring
   //    reset by this step's force evaluation anyway: only overlapping pairs need their history.
   if (spring_.capacity() < list_.size()) spring_.reserve(list_.other.capacity());
+  if (touched_.capacity() < list_.size()) touched_.reserve(list_.other.capacity());
   spring_.resize(list_.size());
+  touched_.resize(list_.size());
   {
     const std::uint32_t* first = list_.first.data();
     const std::uint32_t* other = list_.other.data();
@@ -856,6 +879,7 @@ void Simulation::rebuild() {
     const double* rad = P.radius.data();
     const std::int64_t* id = P.id.data();
     Vec3* spr = spring_.data();
+    std::uint8_t* touched = touched_.data();
     auto find = [&](std::uint32_t owner_old, std::uint32_t partner_id) -> const Vec3* {
       for (std::uint32_t e = ofirst[owner_old]; e < ofirst[owner_old + 1]; ++e) {
         if (partner[e] == partner_id) return &ospring[e];
@@ -868,7 +892,9 @@ void Simulation::rebuild() {
         Vec3 s{};
         const std::size_t j = other[k];
         const double rs = rad[i] + rad[j];
-        if (have_list && norm2(pos[j] - pos[i]) < rs * rs) {
+        const bool overlap = norm2(pos[j] - pos[i]) < rs * rs;  // the next scan's verdict
+        touched[k] = overlap ? 1 : 0;
+        if (have_list && overlap) {
           const auto a = static_cast<std::uint32_t>(id[i]), b = static_cast<std::uint32_t>(id[j]);
           if (const Vec3* f = find(oi[i], b)) {
             s = *f;
@@ -946,10 +972,10 @@ std::vector<ContactRecord> Simulation::contacts() const {
                         (P.vel[i] + cross(P.omega[i], P.radius[i] * nrm));
       // Force with the stored spring (already advanced this step).
       const ContactForce c = model.law == ContactLaw::hertz_mindlin_tsuji
-                                 ? evaluate_contact<HertzMindlinTsuji>(params(i, j), delta, nrm, vrel, spring_[k], model.clamp_normal)
-                                 : evaluate_contact<LinearSpringDashpot>(params(i, j), delta, nrm, vrel, spring_[k], model.clamp_normal);
+                                 ? evaluate_contact<HertzMindlinTsuji>(params(i, j), delta, nrm, vrel, stored_spring(k), model.clamp_normal)
+                                 : evaluate_contact<LinearSpringDashpot>(params(i, j), delta, nrm, vrel, stored_spring(k), model.clamp_normal);
       out.push_back({P.id[i], P.id[j], i, j, delta, nrm, c.force,
-                     P.pos[i] + (P.radius[i] - 0.5 * delta) * nrm, d, spring_[k]});
+                     P.pos[i] + (P.radius[i] - 0.5 * delta) * nrm, d, stored_spring(k)});
     }
     for (std::size_t w = 0; w < walls.size(); ++w) {
       const WallContact g = wall_geometry(w, P.pos[i], P.radius[i]);
@@ -1008,8 +1034,8 @@ Vec3 Simulation::spring_between(std::int64_t id_a, std::int64_t id_b) const {
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
       const std::int64_t a = P.id[i], b = P.id[list_.other[k]];
-      if (a == id_a && b == id_b) return spring_[k];
-      if (a == id_b && b == id_a) return -spring_[k];
+      if (a == id_a && b == id_b) return stored_spring(k);
+      if (a == id_b && b == id_a) return -stored_spring(k);
     }
   }
   return {};
@@ -1031,7 +1057,7 @@ std::size_t Simulation::memory_bytes() const {
   b += held(list_.first) + held(list_.other) + held(L.cell_of) + held(L.cell_start) + held(L.sorted) + held(L.hist) +
        held(L.block) + held(L.packed);
   for (const auto& seg : L.segment) b += held(seg);
-  b += held(ghosts_) + held(spring_) + held(wall_spring_) + held(wall_first_) + held(wall_of_) + held(old_wall_first_) +
+  b += held(ghosts_) + held(spring_) + held(touched_) + held(wall_spring_) + held(wall_first_) + held(wall_of_) + held(old_wall_first_) +
        held(old_wall_of_) + held(old_wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
        held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_);
   for (const auto& s : thread_spill_) b += held(s);

@@ -143,7 +143,12 @@ class Simulation {
 
   NeighborList list_;
   std::vector<GhostLink> ghosts_;
-  std::vector<Vec3> spring_;        ///< aligned with list_.other
+  std::vector<Vec3> spring_;        ///< aligned with list_.other; valid where touched_ is 1
+  /// Per list entry: 1 if the pair touched at the last force evaluation (so spring_ holds its
+  /// spring), 0 if its spring is stale and counts as zero. Flagging costs the pair scan a byte per
+  /// entry where resetting springs cost a 24-byte read and write.
+  std::vector<std::uint8_t> touched_;
+  Vec3 stored_spring(std::size_t k) const { return touched_[k] ? spring_[k] : Vec3{}; }
   // Wall list: free particles within reach of a wall at the last build (wall_first_ indexes
   // wall_of_, the wall, and wall_spring_, its tangential spring). Far fewer entries than
   // particles × walls: most particles are nowhere near a wall, and fixed ones never need one.
