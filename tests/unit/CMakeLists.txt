@@ -1,3 +1,4 @@
 demix_test(test_contact_params SOURCES test_contact_params.cpp LABELS unit)
 demix_test(test_neighbors SOURCES test_neighbors.cpp LABELS unit)
 demix_test(test_pair_batch SOURCES test_pair_batch.cpp LABELS unit)
+demix_test(test_contact_history SOURCES test_contact_history.cpp LABELS unit)
