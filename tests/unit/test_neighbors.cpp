@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <random>
 #include <set>
 
 #include "demix/boundary/periodic.hpp"
+#include "demix/neighbor/candidate_scan.hpp"
 #include "demix/neighbor/verlet_list.hpp"
 
 using namespace demix;
@@ -138,4 +140,73 @@ TEST(NeighborList, FindsEveryPairThroughSectorImages) {
   for (std::size_t g = 0; g < links.size(); ++g) {
     EXPECT_NEAR(norm(p.pos[p.n_owned + g]), norm(p.pos[links[g].owner]), 1e-15);
   }
+}
+
+namespace {
+
+/// The definition of a kept candidate, slot by slot, for slots [b, rows).
+std::vector<std::uint32_t> kept_by_definition(const std::vector<double>& x, const std::vector<double>& y,
+                                              const std::vector<double>& z, const std::vector<double>& r,
+                                              const std::vector<std::uint32_t>& index, std::uint32_t b,
+                                              const detail::ScanParticle& self) {
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t s = b; s < index.size(); ++s) {
+    const std::uint32_t j = index[s];
+    if (j < self.n_owned && j <= self.i) continue;  // half list
+    if (!self.free && r[s] < 0.0) continue;          // two prescribed particles
+    const double reach = self.reach + std::fabs(r[s]);
+    const Vec3 d{x[s] - self.x.x, y[s] - self.x.y, z[s] - self.x.z};
+    if (norm2(d) < reach * reach) kept.push_back(j);
+  }
+  return kept;
+}
+
+}  // namespace
+
+TEST(NeighborList, CandidateTestKeepsExactlyTheListedPairsInRowOrder) {
+  // keep_candidates (the SIMD version where the CPU has AVX-512, and the scalar one) against the
+  // definition: rows of 0..40 candidates around a particle, a third of them within reach, with
+  // ghosts, earlier owned particles and prescribed ones on either side.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t kept_total = 0, candidates = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const auto m = static_cast<std::uint32_t>(u(rng) * 41);
+    std::vector<double> x(m), y(m), z(m), r(m);
+    std::vector<std::uint32_t> index(m);
+    const detail::ScanParticle self{{u(rng), u(rng), u(rng)}, 1e-3 + 3e-4, static_cast<std::uint32_t>(u(rng) * 100),
+                                    100, u(rng) < 0.8};
+    for (std::uint32_t s = 0; s < m; ++s) {
+      const double dist = 4e-3 * u(rng), a = 2 * M_PI * u(rng), b = std::acos(2 * u(rng) - 1);
+      x[s] = self.x.x + dist * std::sin(b) * std::cos(a);
+      y[s] = self.x.y + dist * std::sin(b) * std::sin(a);
+      z[s] = self.x.z + dist * std::cos(b);
+      r[s] = (u(rng) < 0.5 ? 1e-3 : 1.5e-3) * (u(rng) < 0.2 ? -1.0 : 1.0);
+      index[s] = static_cast<std::uint32_t>(u(rng) * 140);  // >= 100: ghosts
+    }
+    const detail::CandidateRows rows{x.data(), y.data(), z.data(), r.data(), index.data()};
+    const auto b = static_cast<std::uint32_t>(u(rng) * m);  // a row that starts inside the arrays
+    const std::vector<std::uint32_t> all = kept_by_definition(x, y, z, r, index, 0, self);
+    const std::vector<std::uint32_t> tail = kept_by_definition(x, y, z, r, index, b, self);
+    for (const bool simd : {true, false}) {
+      auto keep = [&](std::uint32_t from, std::uint32_t* dst, std::size_t used) {
+        return simd ? detail::keep_candidates<true>(rows, from, m, self, dst, used)
+                    : detail::keep_candidates<false>(rows, from, m, self, dst, used);
+      };
+      std::vector<std::uint32_t> out(3 + m, 7u);
+      const std::size_t n = keep(0, out.data(), 3);
+      ASSERT_EQ(n - 3, all.size()) << trial;
+      EXPECT_TRUE(std::equal(all.begin(), all.end(), out.begin() + 3)) << trial;
+      EXPECT_EQ(out[2], 7u);  // slots before `used` are left alone
+      const std::size_t nt = keep(b, out.data(), 0);
+      ASSERT_EQ(nt, tail.size()) << trial;
+      EXPECT_TRUE(std::equal(tail.begin(), tail.end(), out.begin())) << trial;
+    }
+    kept_total += all.size();
+    candidates += m;
+  }
+  std::printf("AVX-512 candidate test compiled: %s; kept %zu of %zu candidates\n",
+              detail::kSimdCandidates ? "yes" : "no", kept_total, candidates);
+  EXPECT_GT(kept_total, candidates / 10);
+  EXPECT_LT(kept_total, candidates / 2);
 }

@@ -112,6 +112,18 @@ void Simulation::prepare() {
       throw InputError(fmt::format("particle id {} is out of range [0, 2^31)", p.id[i]));
     }
   }
+  // Pair parameters by (species, prescribed?) of both particles, for the force loop: a pair of
+  // two prescribed particles is never listed (its slot holds the free-fixed entry).
+  const std::size_t ns = static_cast<std::size_t>(model.n_species());
+  pair_table_.assign(4 * ns * ns, {});
+  for (std::size_t a = 0; a < 2 * ns; ++a) {
+    for (std::size_t b = 0; b < 2 * ns; ++b) {
+      const int sa = static_cast<int>(a % ns), sb = static_cast<int>(b % ns);
+      const bool fixed_a = a >= ns, fixed_b = b >= ns;
+      pair_table_[a * 2 * ns + b] = fixed_a && !fixed_b ? model.table_params(sb, sa, true)
+                                                        : model.table_params(sa, sb, fixed_b);
+    }
+  }
   wall_slot_.clear();
   for (std::size_t w = 0; w < walls.size(); ++w) {
     wall_slot_.push_back(model.wall_slot(wall_material(w)));
@@ -362,8 +374,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
   const std::uint32_t* other = list_.other.data();
   const bool table = !model.per_contact_radii;
   const std::size_t ns = static_cast<std::size_t>(model.n_species());
-  const PairParams* free_table = &model.table_params(0, 0, false);
-  const PairParams* fixed_table = &model.table_params(0, 0, true);
+  const PairParams* pair_table = pair_table_.data();
   const Vec3* pos = P.pos.data();
   const Vec3* vel = P.vel.data();
   const Vec3* omg = P.omega.data();
@@ -428,9 +439,10 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
         batch.sx[c] = s.x, batch.sy[c] = s.y, batch.sz[c] = s.z;
         PairParams pp;
         if (table) {
-          const bool free_i = mot[i] == kFreeParticle, free_j = mot[j] == kFreeParticle;
-          pp = free_i ? (free_j ? free_table : fixed_table)[static_cast<std::size_t>(spc[i]) * ns + static_cast<std::size_t>(spc[j])]
-                      : fixed_table[static_cast<std::size_t>(spc[j]) * ns + static_cast<std::size_t>(spc[i])];
+          // Row and column of pair_table_: species, + n_species if prescribed (no branch).
+          const std::size_t ti = static_cast<std::size_t>(spc[i]) + (mot[i] == kFreeParticle ? 0 : ns);
+          const std::size_t tj = static_cast<std::size_t>(spc[j]) + (mot[j] == kFreeParticle ? 0 : ns);
+          pp = pair_table[ti * 2 * ns + tj];
         } else {
           pp = params(i, j);
         }
@@ -1055,9 +1067,9 @@ std::size_t Simulation::memory_bytes() const {
                   held(P.scratch.i64) + held(P.scratch.i32) + held(P.scratch.f64) + held(P.scratch.v3);
   const NeighborList::Scratch& L = list_.scratch;
   b += held(list_.first) + held(list_.other) + held(L.cell_of) + held(L.cell_start) + held(L.sorted) + held(L.hist) +
-       held(L.block) + held(L.packed);
+       held(L.block) + held(L.px) + held(L.py) + held(L.pz) + held(L.pr);
   for (const auto& seg : L.segment) b += held(seg);
-  b += held(ghosts_) + held(spring_) + held(touched_) + held(wall_spring_) + held(wall_first_) + held(wall_of_) + held(old_wall_first_) +
+  b += held(ghosts_) + held(spring_) + held(touched_) + held(pair_table_) + held(wall_spring_) + held(wall_first_) + held(wall_of_) + held(old_wall_first_) +
        held(old_wall_of_) + held(old_wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
        held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_);
   for (const auto& s : thread_spill_) b += held(s);

@@ -157,6 +157,8 @@ class Simulation {
   std::vector<std::uint32_t> old_wall_first_, old_wall_of_;  ///< previous build's, for the hand-over
   std::vector<Vec3> old_wall_spring_;
   std::vector<int> wall_slot_;      ///< material slot of each wall
+  /// Table pair parameters indexed by (species + n_species × prescribed) of i and of j.
+  std::vector<PairParams> pair_table_;
   std::vector<Vec3> x_at_build_;
   /// T > 1: each thread owns a contiguous range of particles (balanced by list entries) and writes
   /// their forces directly; the reaction on a particle of another range is kept as a spill and

@@ -1,6 +1,7 @@
 #include "demix/neighbor/verlet_list.hpp"
 
 #include "demix/core/buffers.hpp"
+#include "demix/neighbor/candidate_scan.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -217,24 +218,27 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
   const std::uint32_t* start = cell_start.data();
   const std::uint32_t* srt = sorted.data();
   // Positions and radii in cell order: the scan below reads them contiguously.
-  auto& packed_v = out.scratch.packed;
-  reserve_with_headroom(packed_v, n);
-  packed_v.resize(n);
-  NeighborList::Packed* packed = packed_v.data();
+  auto& S = out.scratch;
+  for (std::vector<double>* v : {&S.px, &S.py, &S.pz, &S.pr}) {
+    reserve_with_headroom(*v, n);
+    v->resize(n);
+  }
+  double *px = S.px.data(), *py = S.py.data(), *pz = S.pz.data(), *pr = S.pr.data();
 #pragma omp parallel for num_threads(T) schedule(static)
   for (std::size_t s = 0; s < n; ++s) {
     const std::uint32_t j = srt[s];
-    packed[s] = {pos[j].x, pos[j].y, pos[j].z, mot[j] == kFreeParticle ? rad[j] : -rad[j]};
+    px[s] = pos[j].x, py[s] = pos[j].y, pz[s] = pos[j].z;
+    pr[s] = mot[j] == kFreeParticle ? rad[j] : -rad[j];
   }
+  const detail::CandidateRows rows{px, py, pz, pr, srt};
 
   // For each owned particle, scan the 3 × 3 rows of cells around it; along the fastest axis the
-  // three cells of a row are contiguous in `sorted`, so each row is one range. Most candidates are
-  // rejected, at random: the test has no branch (every candidate is written to the next free
-  // slot, which only advances if it is kept). `seg` only grows, `used` is its filled part.
+  // three cells of a row are contiguous in `sorted`, so each row is one range, tested by
+  // keep_candidates (candidate_scan.hpp). `seg` only grows, `used` is its filled part.
   auto scan = [&](std::size_t i, std::vector<std::uint32_t>& seg, std::size_t used) {
     const Vec3 x = pos[i];
-    const double ri = rad[i] + skin;
-    const unsigned free_i = mot[i] == kFreeParticle ? 1u : 0u;
+    const detail::ScanParticle self{x, rad[i] + skin, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n_owned),
+                                    mot[i] == kFreeParticle};
     const int c0 = coord(x, a0), c1 = coord(x, a1), c2 = coord(x, a2);
     const int x0 = std::max(0, c0 - 1), x1 = std::min(dim[a0] - 1, c0 + 1);
     for (int u = std::max(0, c2 - 1); u <= std::min(dim[a2] - 1, c2 + 1); ++u) {
@@ -242,19 +246,7 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
         const std::size_t row = (static_cast<std::size_t>(u) * dim[a1] + v) * dim[a0];
         const std::uint32_t s_begin = start[row + x0], s_end = start[row + x1 + 1];
         if (used + (s_end - s_begin) > seg.size()) seg.resize(std::max(2 * seg.size(), used + (s_end - s_begin) + 1024));
-        std::uint32_t* dst = seg.data();
-        for (std::uint32_t s = s_begin; s < s_end; ++s) {
-          const std::uint32_t j = srt[s];
-          const NeighborList::Packed q = packed[s];
-          const Vec3 d{q.x - x.x, q.y - x.y, q.z - x.z};
-          const double reach = ri + std::fabs(q.r);
-          // Owned pairs once (half list); not two prescribed particles; gap below the skin.
-          const unsigned later = (j >= n_owned ? 1u : 0u) | (j > i ? 1u : 0u);
-          const unsigned moving = free_i | (q.r < 0.0 ? 0u : 1u);
-          const unsigned near = norm2(d) < reach * reach ? 1u : 0u;
-          dst[used] = j;
-          used += later & moving & near;
-        }
+        used = detail::keep_candidates<detail::kSimdCandidates>(rows, s_begin, s_end, self, seg.data(), used);
       }
     }
     return used;

@@ -25,13 +25,10 @@ struct NeighborList {
   std::size_t size() const { return other.size(); }
 
   /// Scratch arrays of the cell grid, kept so that rebuilds do not allocate in steady state.
-  /// A particle in cell order for the scan: position and radius (negative: prescribed motion).
-  struct Packed {
-    double x, y, z, r;
-  };
   struct Scratch {
     std::vector<std::uint32_t> cell_of, cell_start, sorted, hist, block;
-    std::vector<Packed> packed;  ///< particle sorted[s] at slot s
+    /// Particle sorted[s] at slot s, for the scan: position and radius (negative: prescribed).
+    std::vector<double> px, py, pz, pr;
     std::vector<std::vector<std::uint32_t>> segment;  ///< per-thread list segments
   } scratch;
 };
