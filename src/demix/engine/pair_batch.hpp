@@ -4,8 +4,8 @@
 // The pair loop runs in three passes over batches of touching pairs instead of one branchy pass
 // over list entries:
 //   1. scan    — for each list entry, is the pair touching (|x_j − x_i| < R_i + R_j)? The index
-//                of a touching entry is appended without a branch; the spring of a separated
-//                entry is reset (a select, no branch).
+//                of a touching entry is appended without a branch, and the entry is flagged
+//                (velocity Verlet: a separated pair's spring is then stale, not reset).
 //   2. gather  — the state of each touching pair is copied into the structure-of-arrays batch;
 //   3. evaluate — one loop without branches over the batch computes the contact geometry, the
 //                relative velocity [3.10], the rotated spring [3.12] and the Hertz–Mindlin force
@@ -55,6 +55,39 @@ inline Vec3 zero_unless(const Vec3& s, unsigned keep) {
   const std::uint64_t m = 0 - static_cast<std::uint64_t>(keep);
   auto masked = [m](double v) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & m); };
   return {masked(s.x), masked(s.y), masked(s.z)};
+}
+
+/// Pass 1 for the list entries [k_begin, k_end) of owned particle i (velocity Verlet's springs):
+/// touched[k] becomes 1 if the pair overlaps, |x_j − x_i| < R_i + R_j, else 0; a touching entry
+/// is appended to the batch with held = the previous flag (its stored spring is valid). `flush`
+/// empties a full batch (it is called with b.count set and must leave it 0).
+/// (An AVX-512 version with gathered positions was 10 % slower on the chute: a particle has only
+/// about four entries, and eight-wide gathers cost more than four scalar loads.)
+template <class Flush>
+inline void scan_entries(const Vec3* pos, const double* rad, const std::uint32_t* other, std::uint8_t* touched,
+                         std::uint32_t i, std::uint32_t k_begin, std::uint32_t k_end, PairBatch& b, Flush&& flush) {
+  int count = b.count;
+  // The count stays in a register and nothing branches on the verdict (written as selects, the
+  // compiler turns the touching test back into a branch, mispredicted for a third of the entries).
+  const Vec3 xi = pos[i];
+  const double r_i = rad[i];
+  for (std::uint32_t k = k_begin; k < k_end; ++k) {
+    if (count == PairBatch::kSize) {
+      b.count = count;
+      flush();
+      count = 0;
+    }
+    const std::uint32_t j = other[k];
+    const double rsum = r_i + rad[j];
+    const unsigned touching = !(norm2(pos[j] - xi) >= rsum * rsum) ? 1u : 0u;
+    b.held[count] = touched[k];
+    touched[k] = static_cast<std::uint8_t>(touching);
+    b.i[count] = i;
+    b.j[count] = j;
+    b.k[count] = k;
+    count += static_cast<int>(touching);
+  }
+  b.count = count;
 }
 
 /// Pass 3: every pair of the batch. `advance` adds dt v_t to the rotated spring (velocity

@@ -21,6 +21,7 @@ namespace {
 /// separated pair's spring is ignored rather than reset (wall springs: touched = nullptr).
 struct VerletSprings {
   static constexpr bool kAdvance = true;  ///< load() adds dt v_t to the rotated spring
+  static constexpr bool kFlagsTouching = true;  ///< the pair scan only flags entries (scan_entries)
   Vec3* spring;
   std::uint8_t* touched;
   double dt;
@@ -60,6 +61,7 @@ struct StageSprings {
     if (first) base[k] = {};
   }
   static constexpr bool kAdvance = false;
+  static constexpr bool kFlagsTouching = false;  ///< the pair scan calls mark() for every entry
   Vec3 unrotated(std::size_t k) const { return first ? base[k] : base[k] + h * slope[k]; }
   /// Springs of separated pairs are reset (RK4 keeps every spring valid: step_rk4 settles them).
   unsigned mark(std::size_t k, unsigned touching) const {
@@ -467,34 +469,30 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
       }
       batch.count = 0;
     };
-    // The scan keeps the batch count in a register and has no branch (written as selects, the
-    // compiler turns the touching test back into one, mispredicted for a third of the entries).
-    std::uint32_t* bi = batch.i;
-    std::uint32_t* bj = batch.j;
-    std::uint32_t* bk = batch.k;
-    std::uint32_t* bh = batch.held;
-    int count = 0;
-    for (std::size_t i = b; i < e; ++i) {
-      const Vec3 xi = pos[i];
-      const double ri = rad[i];
-      const std::uint32_t k_end = first[i + 1];
-      for (std::uint32_t k = first[i]; k < k_end; ++k) {
-        if (count == detail::PairBatch::kSize) {
-          batch.count = count;
-          flush();
-          count = 0;
+    if constexpr (Springs::kFlagsTouching) {
+      std::uint8_t* touched = ps.touched;
+      for (std::size_t i = b; i < e; ++i) {
+        detail::scan_entries(pos, rad, other, touched, static_cast<std::uint32_t>(i), first[i], first[i + 1], batch, flush);
+      }
+    } else {
+      // RK4 stages: the springs' own bookkeeping for each verdict (mark), one entry at a time.
+      for (std::size_t i = b; i < e; ++i) {
+        const Vec3 xi = pos[i];
+        const double ri = rad[i];
+        for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+          if (batch.count == detail::PairBatch::kSize) flush();
+          const std::uint32_t j = other[k];
+          const double rsum = ri + rad[j];
+          const unsigned touching = !(norm2(pos[j] - xi) >= rsum * rsum) ? 1u : 0u;
+          const int c = batch.count;
+          batch.held[c] = ps.mark(k, touching);
+          batch.i[c] = static_cast<std::uint32_t>(i);
+          batch.j[c] = j;
+          batch.k[c] = k;
+          batch.count = c + static_cast<int>(touching);
         }
-        const std::uint32_t j = other[k];
-        const double rsum = ri + rad[j];
-        const unsigned touching = !(norm2(pos[j] - xi) >= rsum * rsum) ? 1u : 0u;
-        bh[count] = ps.mark(k, touching);
-        bi[count] = static_cast<std::uint32_t>(i);
-        bj[count] = j;
-        bk[count] = k;
-        count += static_cast<int>(touching);
       }
     }
-    batch.count = count;
     flush();
     if (T > 1) {
       // Reactions spilled onto this range by the other threads, in thread order (the order of a
