@@ -245,21 +245,32 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
       for (int v = std::max(0, c1 - 1); v <= std::min(dim[a1] - 1, c1 + 1); ++v) {
         const std::size_t row = (static_cast<std::size_t>(u) * dim[a1] + v) * dim[a0];
         const std::uint32_t s_begin = start[row + x0], s_end = start[row + x1 + 1];
-        if (used + (s_end - s_begin) > seg.size()) seg.resize(std::max(2 * seg.size(), used + (s_end - s_begin) + 1024));
+        if (used + (s_end - s_begin) > seg.size()) seg.resize(std::max(seg.size() + seg.size() / 4, used + (s_end - s_begin) + 1024));
         used = detail::keep_candidates<detail::kSimdCandidates>(rows, s_begin, s_end, self, seg.data(), used);
       }
     }
     return used;
   };
 
-  // Per-thread segments over static ranges of i, concatenated in thread order.
+  // Per-thread segments over static ranges of i, concatenated in thread order (one thread scans
+  // straight into the list: no second buffer as large as the list).
   std::uint32_t* first = out.first.data();
+  if (T == 1) {
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < n_owned; ++i) {
+      first[i] = static_cast<std::uint32_t>(used);
+      used = scan(i, out.other, used);
+    }
+    out.other.resize(used);
+    first[n_owned] = static_cast<std::uint32_t>(used);
+    return;
+  }
   auto& segment = out.scratch.segment;
   if (segment.size() < static_cast<std::size_t>(T)) segment.resize(static_cast<std::size_t>(T));
   auto& block = out.scratch.block;
   reserve_with_headroom(block, static_cast<std::size_t>(T) + 1);
   block.resize(static_cast<std::size_t>(T) + 1);
-#pragma omp parallel num_threads(T) if (T > 1)
+#pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t b = chunk(n_owned, t, nt), e = chunk(n_owned, t + 1, nt);
