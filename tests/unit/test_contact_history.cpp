@@ -38,15 +38,21 @@ Simulation oblique_pair(Integrator integrator) {
   return sim;
 }
 
-/// A new simulation of the same spheres in the state of `sim` (positions, velocities, spins), with
-/// no contact history.
-Simulation fresh_copy(const Simulation& sim) {
+/// An empty simulation with the contact model and numerics of `sim` (one thread).
+Simulation same_settings(const Simulation& sim) {
   Simulation c;
   c.model = sim.model;
   c.integrator = sim.integrator;
   c.dt = sim.dt;
   c.skin = sim.skin;
   c.threads = 1;
+  return c;
+}
+
+/// A new simulation of the same spheres in the state of `sim` (positions, velocities, spins), with
+/// no contact history.
+Simulation fresh_copy(const Simulation& sim) {
+  Simulation c = same_settings(sim);
   const Particles& P = sim.particles;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     c.particles.add(P.id[i], P.species[i], P.radius[i], P.mass[i], P.pos[i], P.vel[i]);
@@ -116,12 +122,7 @@ TEST_P(ContactHistory, CheckpointBetweenContactsResumesBitForBit) {
   run_until_separated(sim);
   for (std::size_t i = 0; i < 2; ++i) sim.particles.vel[i] = -1.0 * sim.particles.vel[i];
   // Resume a copy from the exported state: it has no stale flags, only settled springs.
-  Simulation copy;
-  copy.model = sim.model;
-  copy.integrator = sim.integrator;
-  copy.dt = sim.dt;
-  copy.skin = sim.skin;
-  copy.threads = 1;
+  Simulation copy = same_settings(sim);
   copy.particles = sim.particles;
   copy.resume(sim.export_state());
   for (int s = 0; s < 2000; ++s) {
