@@ -340,6 +340,21 @@ std::string noisy_compacting_grid(const std::string& header, double x0, double z
   return grid.str();
 }
 
+/// The report of a solve2d run on one of the noisy, compacting grids: the flow was projected (a
+/// divergence above 0.1 before, below 1e-12 after, 30–100 % of it removed), ∫φ kept to 1e-12 and
+/// φ in [0, 1].
+void expect_projected_conservative_and_bounded(const nlohmann::json& report) {
+  EXPECT_EQ(report["flow"], "projected");
+  const double removed = report["projection"]["removed_fraction"].get<double>();
+  EXPECT_GT(removed, 0.3);
+  EXPECT_LT(removed, 1.0);
+  EXPECT_GT(report["projection"]["divergence_before"].get<double>(), 0.1);
+  EXPECT_LT(report["projection"]["divergence_after"].get<double>(), 1e-12);
+  EXPECT_LT(std::abs(report["relative_mass_change"].get<double>()), 1e-12);
+  EXPECT_GE(report["phi_min"].get<double>(), 0.0);
+  EXPECT_LE(report["phi_max"].get<double>(), 1.0);
+}
+
 TEST_F(ContinuumCli, Solve2dTakesThePolarFlowOfAnRzGrid) {
   // An analyze --grid r,z file of the circular cell's annulus carries the polar mean flow (u_r,
   // w_mix), here noisy and compacting: solve2d projects it in the axisymmetric metric (discrete
@@ -359,13 +374,7 @@ TEST_F(ContinuumCli, Solve2dTakesThePolarFlowOfAnRzGrid) {
   const Result p = run_demix("continuum solve2d --config rzp.toml");
   ASSERT_EQ(p.code, 0) << p.err;
   const nlohmann::json jp = nlohmann::json::parse(slurp(test_dir() / "rzp.json"));
-  EXPECT_EQ(jp["flow"], "projected");
-  EXPECT_GT(jp["projection"]["divergence_before"].get<double>(), 0.1);
-  EXPECT_LT(jp["projection"]["divergence_after"].get<double>(), 1e-12);
-  EXPECT_GT(jp["projection"]["removed_fraction"].get<double>(), 0.3);
-  EXPECT_LT(std::abs(jp["relative_mass_change"].get<double>()), 1e-12);
-  EXPECT_GE(jp["phi_min"].get<double>(), 0.0);
-  EXPECT_LE(jp["phi_max"].get<double>(), 1.0);
+  expect_projected_conservative_and_bounded(jp);
   const Result n = run_demix("continuum solve2d --config rzn.toml");
   ASSERT_EQ(n.code, 0) << n.err;
   const nlohmann::json jn = nlohmann::json::parse(slurp(test_dir() / "rzn.json"));
@@ -401,15 +410,7 @@ TEST_F(ContinuumCli, Solve2dProjectsANoisyAnalyzeGridFlow) {
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_NE(p.err.find("solve2d: flow projection removed"), std::string::npos) << p.err;
   const nlohmann::json jp = nlohmann::json::parse(slurp(test_dir() / "np.json"));
-  EXPECT_EQ(jp["flow"], "projected");
-  const double removed = jp["projection"]["removed_fraction"].get<double>();
-  EXPECT_GT(removed, 0.3);
-  EXPECT_LT(removed, 1.0);
-  EXPECT_GT(jp["projection"]["divergence_before"].get<double>(), 0.1);
-  EXPECT_LT(jp["projection"]["divergence_after"].get<double>(), 1e-12);
-  EXPECT_LT(std::abs(jp["relative_mass_change"].get<double>()), 1e-12);
-  EXPECT_GE(jp["phi_min"].get<double>(), 0.0);
-  EXPECT_LE(jp["phi_max"].get<double>(), 1.0);
+  expect_projected_conservative_and_bounded(jp);
   const Result r = run_demix("continuum solve2d --config nr.toml");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("flow projection"), std::string::npos) << r.err;
