@@ -400,7 +400,6 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
   Vec3* F = P.force.data();
   Vec3* M = P.torque.data();
   const std::size_t n_ghosts = ghosts_.size();
-  const GhostLink* links = ghosts_.data();
   // One parallel region: ghost refresh, pairs, spilled reactions, walls and gravity, half kick.
   // Only two barriers inside: thread wake-ups and barriers, not arithmetic, limit two threads.
 #pragma omp parallel num_threads(T)
@@ -411,17 +410,9 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
     std::vector<Spill>* spill = T == 1 ? nullptr : &thread_spill_[static_cast<std::size_t>(t)];
     if (spill) spill->clear();
     if (refresh_ghosts) {
-      // refresh_ghosts (each ghost written once); the barrier at its end precedes the pair loop.
-      Vec3* xw = P.pos.data();
-      Vec3* vw = P.vel.data();
-      Vec3* ww = P.omega.data();
+      // The barrier at the end of the loop precedes the pair loop.
 #pragma omp for schedule(static)
-      for (std::size_t g = 0; g < n_ghosts; ++g) {
-        const GhostLink& l = links[g];
-        xw[n + g] = l.transform.point(xw[l.owner]);
-        vw[n + g] = l.transform.vector(vw[l.owner]);
-        ww[n + g] = l.transform.vector(ww[l.owner]);
-      }
+      for (std::size_t g = 0; g < n_ghosts; ++g) refresh_ghost(g);
     }
     std::fill(F + b, F + e, Vec3{});
     std::fill(M + b, M + e, Vec3{});
@@ -629,9 +620,7 @@ void Simulation::step_velocity_verlet() {
   const std::size_t n = P.n_owned;
   const double half = 0.5 * dt;
   // One pass: half kick and drift of the free particles [3.3], the prescribed motion of the
-  // others, and the rebuild check (has any particle moved more than skin / 2 since the build?).
-  const double limit2 = 0.25 * skin_ * skin_;
-  const Vec3* x_build = x_at_build_.data();
+  // others, and the rebuild check.
   const double t0 = time_;
   int moved = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved)
@@ -643,7 +632,7 @@ void Simulation::step_velocity_verlet() {
     } else {
       move_one(i, t0, dt, P.pos[i]);
     }
-    moved |= static_cast<int>(norm2(P.pos[i] - x_build[i]) > limit2);
+    moved |= static_cast<int>(moved_past_half_skin(i));
   }
   move_walls(time_, dt);
   time_ += dt;
@@ -742,31 +731,18 @@ void Simulation::step_rk4() {
 
 bool Simulation::needs_rebuild() const {
   // A reduction over all particles (no early exit: the loop vectorises and splits over threads).
-  const double limit2 = 0.25 * skin_ * skin_;
-  const Vec3* x = particles.pos.data();
-  const Vec3* x0 = x_at_build_.data();
   const std::size_t n = particles.n_owned;
   int moved = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved) if (threads_ > 1)
-  for (std::size_t i = 0; i < n; ++i) moved |= static_cast<int>(norm2(x[i] - x0[i]) > limit2);
+  for (std::size_t i = 0; i < n; ++i) moved |= static_cast<int>(moved_past_half_skin(i));
   return moved != 0;
 }
 
 void Simulation::refresh_ghost_copies() {
   // refresh_ghosts, split over the engine's threads (each ghost is written once).
-  Particles& P = particles;
-  const std::size_t n0 = P.n_owned, ng = ghosts_.size();
-  const GhostLink* links = ghosts_.data();
-  Vec3* pos = P.pos.data();
-  Vec3* vel = P.vel.data();
-  Vec3* omg = P.omega.data();
+  const std::size_t ng = ghosts_.size();
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
-  for (std::size_t g = 0; g < ng; ++g) {
-    const GhostLink& l = links[g];
-    pos[n0 + g] = l.transform.point(pos[l.owner]);
-    vel[n0 + g] = l.transform.vector(vel[l.owner]);
-    omg[n0 + g] = l.transform.vector(omg[l.owner]);
-  }
+  for (std::size_t g = 0; g < ng; ++g) refresh_ghost(g);
 }
 
 void Simulation::rebuild() {

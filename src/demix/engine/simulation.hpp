@@ -120,6 +120,19 @@ class Simulation {
   bool needs_rebuild() const;
   void rebuild();
   void refresh_ghost_copies();  ///< refresh_ghosts on the engine's threads
+  /// Ghost g takes its owner's position, velocity and spin through its image transform.
+  void refresh_ghost(std::size_t g) {
+    Particles& P = particles;
+    const GhostLink& l = ghosts_[g];
+    const std::size_t copy = P.n_owned + g;
+    P.pos[copy] = l.transform.point(P.pos[l.owner]);
+    P.vel[copy] = l.transform.vector(P.vel[l.owner]);
+    P.omega[copy] = l.transform.vector(P.omega[l.owner]);
+  }
+  /// The rebuild criterion for owned particle i: moved more than skin / 2 since the list was built.
+  bool moved_past_half_skin(std::size_t i) const {
+    return norm2(particles.pos[i] - x_at_build_[i]) > 0.25 * skin_ * skin_;
+  }
   /// Whether a particle at x with radius r may touch wall w before the next build.
   bool wall_in_reach(std::size_t w, const Vec3& x, double r) const;
   /// Builds the wall list from the current positions; spring_of(i, w) gives each entry's spring.
