@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -22,6 +23,7 @@ struct BenchOptions {
   double skin = 3e-4;
   std::uint64_t seed = 1;
   bool json = false;
+  bool profile = false;
   std::string lammps_dir;
   std::string state;
 };
@@ -35,6 +37,48 @@ double mean_fall_velocity(const Simulation& sim) {
     ++n;
   }
   return n ? v / static_cast<double>(n) : 0.0;
+}
+
+/// The step profile in microseconds per step: per phase and thread, work and wait.
+nlohmann::json profile_json(const StepProfile& p) {
+  const double per_step = p.steps > 0 ? 1e6 / static_cast<double>(p.steps) : 0.0;
+  nlohmann::json phases = nlohmann::json::object();
+  for (int f = 0; f < StepProfile::n_phases; ++f) {
+    nlohmann::json work = nlohmann::json::array(), wait = nlohmann::json::array();
+    for (int t = 0; t < p.threads; ++t) {
+      work.push_back(p.work[static_cast<std::size_t>(t)][f] * per_step);
+      wait.push_back(p.wait[static_cast<std::size_t>(t)][f] * per_step);
+    }
+    phases[StepProfile::phase_names[static_cast<std::size_t>(f)]] = {{"work_us_per_step", work}, {"wait_us_per_step", wait}};
+  }
+  nlohmann::json wake = nlohmann::json::array();
+  for (double w : p.wake) wake.push_back(w * per_step);
+  nlohmann::json rebuild = nlohmann::json::object();
+  for (int r = 0; r < StepProfile::n_parts; ++r) {
+    rebuild[StepProfile::part_names[static_cast<std::size_t>(r)]] = p.rebuild[static_cast<std::size_t>(r)] * per_step;
+  }
+  return {{"steps", p.steps}, {"rebuilds", p.rebuilds}, {"phases", phases}, {"wake_us_per_step", wake},
+          {"rebuild_us_per_step", rebuild}};
+}
+
+void print_profile(const StepProfile& p, std::ostream& os) {
+  const double per_step = p.steps > 0 ? 1e6 / static_cast<double>(p.steps) : 0.0;
+  os << fmt::format("profile, microseconds per step ({} steps, {} rebuilds); per thread work / wait:\n", p.steps, p.rebuilds);
+  for (int f = 0; f < StepProfile::n_phases; ++f) {
+    os << fmt::format("  {:<20}", StepProfile::phase_names[static_cast<std::size_t>(f)]);
+    for (int t = 0; t < p.threads; ++t) {
+      os << fmt::format("  {:8.2f} / {:7.2f}", p.work[static_cast<std::size_t>(t)][f] * per_step,
+                        p.wait[static_cast<std::size_t>(t)][f] * per_step);
+    }
+    os << '\n';
+  }
+  os << fmt::format("  {:<20}", "wake-up");
+  for (double w : p.wake) os << fmt::format("  {:8.2f}          ", w * per_step);
+  os << "\n  rebuild (master):";
+  for (int r = 0; r < StepProfile::n_parts; ++r) {
+    os << fmt::format(" {} {:.2f}", StepProfile::part_names[static_cast<std::size_t>(r)], p.rebuild[static_cast<std::size_t>(r)] * per_step);
+  }
+  os << '\n';
 }
 
 constexpr long kBoxParticles = 8080;  // the thesis box (40 mm deep)
@@ -96,6 +140,8 @@ int run_bench(const BenchOptions& o) {
   }
   if (!o.lammps_dir.empty()) write_lammps_workload(*sim, ref.info.rough_species, o.lammps_dir, o.steps, o.skin);
 
+  sim->profile = o.profile;
+  sim->reset_profile();
   const std::int64_t rebuilds0 = sim->rebuild_count();
   const auto t0 = std::chrono::steady_clock::now();
   sim->run(o.steps);
@@ -108,7 +154,7 @@ int run_bench(const BenchOptions& o) {
   // Work per particle of the pair loop: list entries scanned and contacts evaluated (final state).
   const double entries = static_cast<double>(sim->neighbor_list().size());
   const double touching = static_cast<double>(sim->contact_count());
-  const nlohmann::json out = {
+  nlohmann::json out = {
       {"particles", ref.info.flowing},
       {"fixed_particles", ref.info.rough},
       {"copies", copies},
@@ -131,6 +177,7 @@ int run_bench(const BenchOptions& o) {
       {"list_entries_per_particle", entries / all},
       {"contacts_per_particle", touching / all},
       {"projected_thesis_chute_hours", 8080.0 * 1e8 / rate / 3600.0}};
+  if (o.profile) out["profile"] = profile_json(sim->step_profile());
   if (o.json) {
     std::cout << out.dump(2) << '\n';
   } else {
@@ -139,6 +186,7 @@ int run_bench(const BenchOptions& o) {
               << " rebuilds in " << o.steps << " steps, mean fall velocity " << mean_fall_velocity(*sim)
               << " m/s; projected thesis chute (8080 particles, 1000 s): " << 8080.0 * 1e8 / rate / 3600.0
               << " h\n";
+    if (o.profile) print_profile(sim->step_profile(), std::cout);
   }
   return 0;
 }
@@ -160,6 +208,8 @@ void add_bench_command(CLI::App& app, Action& action) {
   cmd->add_option("--state", o->state,
                   "Cache of the warmed-up state (of the thesis box when tiling): loaded if the file exists (no warm-up), else written");
   cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->add_flag("--profile", o->profile,
+                "Also report where each step's time goes: per phase and thread, work and barrier wait (microseconds per step), and the rebuild's parts");
   cmd->callback([o, &action] { action = [o] { return run_bench(*o); }; });
 }
 

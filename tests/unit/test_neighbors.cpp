@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <array>
 #include <algorithm>
 #include <random>
 #include <set>
@@ -209,4 +210,31 @@ TEST(NeighborList, CandidateTestKeepsExactlyTheListedPairsInRowOrder) {
               detail::kSimdCandidates ? "yes" : "no", kept_total, candidates);
   EXPECT_GT(kept_total, candidates / 10);
   EXPECT_LT(kept_total, candidates / 2);
+}
+
+TEST(SpatialOrder, SlowestAxisIsTheLongOrAWalledOne) {
+  // Thread ranges are contiguous in this order: they meet across planes normal to the slowest axis.
+  const double chute[3] = {0.040, 0.050, 0.050};
+  using Axes = std::array<int, 3>;
+  EXPECT_EQ(grid_axes(chute, {true, false, true}), (Axes{0, 2, 1}));  // walls at ±y: one plane
+  EXPECT_EQ(grid_axes(chute, {true, true, true}), (Axes{0, 1, 2}));   // all periodic: z
+  EXPECT_EQ(grid_axes(chute, {false, false, false}), (Axes{0, 1, 2}));  // longest, z on a tie
+  const double replicated[3] = {4.96, 0.050, 0.050};
+  EXPECT_EQ(grid_axes(replicated, {true, false, true}), (Axes{1, 2, 0}));  // the long axis first
+  const double slab[3] = {0.050, 0.080, 0.060};
+  EXPECT_EQ(grid_axes(slab, {false, false, false}), (Axes{0, 2, 1}));
+
+  // The order itself: y varies slowest for the walled chute, cell by cell.
+  Particles p = random_particles(3000, {0, -0.025, 0}, {0.040, 0.025, 0.050}, 7, 0.0);
+  std::vector<std::size_t> order;
+  NeighborList::Scratch scratch;
+  const double edge = 3.3e-3;
+  spatial_order(p, edge, order, scratch, {true, false, true}, 2);
+  double lo_y = 1.0;
+  for (std::size_t i = 0; i < p.n_owned; ++i) lo_y = std::min(lo_y, p.pos[i].y);
+  auto y_cell = [&](std::size_t i) { return static_cast<long>((p.pos[i].y - lo_y) / edge); };
+  long worst_step_back = 0;
+  for (std::size_t k = 1; k < order.size(); ++k) worst_step_back = std::max(worst_step_back, y_cell(order[k - 1]) - y_cell(order[k]));
+  EXPECT_EQ(worst_step_back, 0);
+  EXPECT_GT(y_cell(order.back()), 10);
 }

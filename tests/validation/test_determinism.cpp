@@ -10,8 +10,9 @@ using namespace demix;
 
 namespace {
 
-Simulation dense_box(int threads) {
+Simulation dense_box(int threads, bool profile = false) {
   Simulation sim;
+  sim.profile = profile;
   sim.model = test_support::glass_model(0.9, 0.4);
   test_support::fill_lattice(sim, 7, 17e-3, 0.2, 50.0, 99);
   sim.gravity = {0, 0, -9.81};
@@ -44,6 +45,34 @@ TEST(Determinism, ThreadCountsAgreeToRoundOff) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.particles.n_owned; ++i) worst = std::max(worst, norm(a.particles.pos[i] - b.particles.pos[i]));
   EXPECT_LT(worst, 1e-9);
+}
+
+TEST(StepProfile, ChangesNoBitAndAccountsForAllTimeOfEveryThread) {
+  for (int threads : {1, 2}) {
+    const Simulation plain = dense_box(threads), timed = dense_box(threads, true);
+    EXPECT_TRUE(same_bits(plain.particles.pos, timed.particles.pos)) << threads;
+    EXPECT_TRUE(same_bits(plain.particles.vel, timed.particles.vel)) << threads;
+    const StepProfile& p = timed.step_profile();
+    ASSERT_EQ(p.threads, threads);
+    EXPECT_EQ(p.steps, 3000);
+    EXPECT_EQ(p.rebuilds, timed.rebuild_count());  // the set-up's build included
+    // Every thread is in each parallel region from the master's fork to its join: its wake-up,
+    // work and waits add up to the same time for every thread.
+    std::vector<double> total(static_cast<std::size_t>(threads), 0.0);
+    for (std::size_t t = 0; t < total.size(); ++t) {
+      total[t] = p.wake[t];
+      for (int f = 0; f < StepProfile::n_phases; ++f) {
+        EXPECT_GE(p.work[t][f], 0.0);
+        EXPECT_GE(p.wait[t][f], 0.0);
+        total[t] += p.work[t][f] + p.wait[t][f];
+      }
+    }
+    EXPECT_GT(p.work[0][StepProfile::pairs], 0.0);
+    EXPECT_NEAR(total.back(), total.front(), 1e-9 * total.front()) << threads;
+    double rebuild = 0.0;
+    for (double r : p.rebuild) rebuild += r;
+    EXPECT_GT(rebuild, 0.0);
+  }
 }
 
 TEST(ContactHistory, SurvivesRebuildsReorderingAndWrapping) {

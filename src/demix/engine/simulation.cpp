@@ -149,6 +149,8 @@ void Simulation::prepare() {
   thread_spill_.assign(threads_ > 1 ? threads_ : 0, {});
   for (auto& s : thread_spill_) s.reserve(n / 4 + 1024);  // pairs across range boundaries: far fewer
   range_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+  prof_.reset(threads_);
+  phase_end_.assign(static_cast<std::size_t>(threads_), 0.0);
   p.reserve(2 * n + 64);
   spring_.clear();
   touched_.clear();
@@ -285,6 +287,7 @@ void Simulation::resume(const EngineState& s) {
     }
   }
   if (k != s.spring_keys.size()) throw InputError("the saved neighbour list has more entries than the rebuilt one");
+  split_ranges();
   ready_ = true;  // forces and torques are those saved with the particles
 }
 
@@ -386,34 +389,51 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
   double advance = 0.0;  // dt of the spring update inside the pair loop (velocity Verlet)
   if constexpr (Springs::kAdvance) advance = ps.dt;
 
-  // Particle pairs: thread t handles the particles of its range [b, e) and writes their forces
-  // directly; the reaction on a particle outside the range is spilled and added afterwards.
-  if (T > 1) {
-    const std::uint64_t total = first[n];
-    range_begin_[0] = 0;
-    range_begin_[static_cast<std::size_t>(T)] = n;
-    for (int t = 1; t < T; ++t) {
-      const auto target = static_cast<std::uint32_t>(total * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(T));
-      range_begin_[static_cast<std::size_t>(t)] = static_cast<std::size_t>(std::lower_bound(first, first + n, target) - first);
-    }
-  }
+  // Particle pairs: thread t handles the particles of its range [b, e) (split_ranges) and writes
+  // their forces directly; the reaction on a particle outside the range is spilled and added
+  // afterwards.
   Vec3* F = P.force.data();
   Vec3* M = P.torque.data();
-  const std::size_t n_ghosts = ghosts_.size();
+  const std::uint32_t* ghost_order = ghost_order_.data();
+  const double fork = clock();
   // One parallel region: ghost refresh, pairs, spilled reactions, walls and gravity, half kick.
   // Only two barriers inside: thread wake-ups and barriers, not arithmetic, limit two threads.
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
+    StepProfile::Phase phase = StepProfile::ghosts;
+    double mark = clock();
+    if (profile) prof_.wake[static_cast<std::size_t>(t)] += mark - fork;
+    // Closes a phase of this thread: its work up to now, then (barrier = true) its wait there.
+    auto close_phase = [&](StepProfile::Phase next, bool barrier) {
+      if (profile) {
+        const double done = clock();
+        prof_.work[static_cast<std::size_t>(t)][phase] += done - mark;
+        mark = done;
+      }
+      if (barrier) {
+#pragma omp barrier
+        if (profile) {
+          const double left = clock();
+          prof_.wait[static_cast<std::size_t>(t)][phase] += left - mark;
+          mark = left;
+        }
+      }
+      phase = next;
+    };
     const std::size_t b = T == 1 ? 0 : range_begin_[static_cast<std::size_t>(t)];
     const std::size_t e = T == 1 ? n : range_begin_[static_cast<std::size_t>(t) + 1];
     std::vector<Spill>* spill = T == 1 ? nullptr : &thread_spill_[static_cast<std::size_t>(t)];
     if (spill) spill->clear();
     if (refresh_ghosts) {
-      // The barrier at the end of the loop precedes the pair loop.
-#pragma omp for schedule(static)
-      for (std::size_t g = 0; g < n_ghosts; ++g) refresh_ghost(g);
+      // Each thread refreshes the ghosts of its own particles (their data is in its cache); the
+      // barrier that closes the refresh precedes the pair loop.
+      for (std::uint32_t k = ghost_begin_[static_cast<std::size_t>(t)]; k < ghost_begin_[static_cast<std::size_t>(t) + 1]; ++k) {
+        refresh_ghost(ghost_order[k]);
+      }
+      close_phase(StepProfile::pairs, T > 1);
     }
+    phase = StepProfile::pairs;
     std::fill(F + b, F + e, Vec3{});
     std::fill(M + b, M + e, Vec3{});
     // Touching pairs are evaluated in batches (pair_batch.hpp): scan, gather, evaluate, scatter.
@@ -488,7 +508,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
     if (T > 1) {
       // Reactions spilled onto this range by the other threads, in thread order (the order of a
       // serial pass over all spill lists, so the sums do not depend on which thread adds them).
-#pragma omp barrier
+      close_phase(StepProfile::spills, true);
       for (const std::vector<Spill>& list : thread_spill_) {
         for (const Spill& s : list) {
           if (s.j < b || s.j >= e) continue;
@@ -497,6 +517,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
         }
       }
     }
+    close_phase(StepProfile::walls_kick, false);
     walls_and_gravity<Law>(ws, b, e);
     if (kick != 0.0) {
       for (std::size_t i = b; i < e; ++i) {
@@ -505,6 +526,13 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
         P.omega[i] += (kick * P.inv_inertia[i]) * P.torque[i];
       }
     }
+    close_phase(StepProfile::walls_kick, false);
+    phase_end_[static_cast<std::size_t>(t)] = mark;
+  }
+  if (profile) {
+    // The wait at the region's closing barrier: from each thread's end to the join.
+    const double join = clock();
+    for (int t = 0; t < T; ++t) prof_.wait[static_cast<std::size_t>(t)][StepProfile::walls_kick] += join - phase_end_[static_cast<std::size_t>(t)];
   }
 }
 
@@ -617,22 +645,37 @@ void Simulation::step() {
 
 void Simulation::step_velocity_verlet() {
   Particles& P = particles;
-  const std::size_t n = P.n_owned;
   const double half = 0.5 * dt;
   // One pass: half kick and drift of the free particles [3.3], the prescribed motion of the
   // others, and the rebuild check.
   const double t0 = time_;
   int moved = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (P.is_free(i)) {
-      P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
-      P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
-      P.pos[i] += dt * P.vel[i];
-    } else {
-      move_one(i, t0, dt, P.pos[i]);
+  const double fork = clock();
+#pragma omp parallel num_threads(threads_) reduction(| : moved)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const double start = clock();
+    // The pair loop's ranges: each thread updates the particles whose forces it computed.
+    for (std::size_t i = range_begin_[t]; i < range_begin_[t + 1]; ++i) {
+      if (P.is_free(i)) {
+        P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
+        P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
+        P.pos[i] += dt * P.vel[i];
+      } else {
+        move_one(i, t0, dt, P.pos[i]);
+      }
+      moved |= static_cast<int>(moved_past_half_skin(i));
     }
-    moved |= static_cast<int>(moved_past_half_skin(i));
+    phase_end_[t] = clock();
+    if (profile) {
+      prof_.wake[t] += start - fork;
+      prof_.work[t][StepProfile::drift] += phase_end_[t] - start;
+    }
+  }
+  if (profile) {
+    const double join = clock();
+    for (int t = 0; t < threads_; ++t) prof_.wait[static_cast<std::size_t>(t)][StepProfile::drift] += join - phase_end_[static_cast<std::size_t>(t)];
+    ++prof_.steps;
   }
   move_walls(time_, dt);
   time_ += dt;
@@ -752,6 +795,13 @@ void Simulation::rebuild() {
   const std::size_t n = P.n_owned;
   const int T = threads_;
   const bool have_list = list_.first.size() == n + 1;
+  double mark = clock();
+  auto part_done = [&](StepProfile::RebuildPart part) {
+    if (!profile) return;
+    const double now = clock();
+    prof_.rebuild[part] += now - mark;
+    mark = now;
+  };
 
   // 1. Wrap owned particles into the primary cell. A rotated particle (sector) carries its own
   //    springs along: they are stored in its frame.
@@ -771,6 +821,8 @@ void Simulation::rebuild() {
       }
     }
   }
+
+  part_done(StepProfile::wrap);
 
   // 2. Keep the loaded springs of the previous list for the hand-over, compacted per particle:
   //    [old_first_[i], old_first_[i+1]) holds the global id of the partner and the spring.
@@ -814,12 +866,13 @@ void Simulation::rebuild() {
   old_wall_first_.swap(wall_first_);
   old_wall_of_.swap(wall_of_);
   old_wall_spring_.swap(wall_spring_);
+  part_done(StepProfile::keep_springs);
 
   // 3. Reorder in space (locality of the force loop), then ghosts and the new list.
   P.drop_ghosts();
   const bool reorder = sort_every > 0 && rebuilds_ % sort_every == 0;
   if (reorder) {
-    spatial_order(P, cutoff_, order_, list_.scratch, T);
+    spatial_order(P, cutoff_, order_, list_.scratch, domain.periodic, T);
     P.permute(order_, T);
   }
   if (have_list) {
@@ -830,8 +883,11 @@ void Simulation::rebuild() {
 #pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
     for (std::size_t k = 0; k < n; ++k) oi[k] = static_cast<std::uint32_t>(reorder ? order[k] : k);
   }
+  part_done(StepProfile::sort);
   make_ghosts(P, domain, cutoff_, ghosts_);
+  part_done(StepProfile::make_ghosts);
   build_neighbor_list(P, skin_, list_, T);
+  part_done(StepProfile::neighbor_list);
   {
     const std::uint32_t* ofirst = old_wall_first_.data();
     const std::uint32_t* owall = old_wall_of_.data();
@@ -845,6 +901,7 @@ void Simulation::rebuild() {
       return Vec3{};
     });
   }
+  part_done(StepProfile::wall_list);
 
   // 4. Springs of pairs that persist: the previous entry (id_i, id_j) of i, or the reverse entry
   //    (id_j, id_i) of j's owner negated. A pair that does not overlap now would have its spring
@@ -899,8 +956,53 @@ void Simulation::rebuild() {
 #pragma omp parallel for num_threads(T) schedule(static) if (T > 1)
     for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
   }
+  split_ranges();
+  part_done(StepProfile::hand_over);
+  if (profile) ++prof_.rebuilds;
   ++rebuilds_;
 }
+
+void Simulation::split_ranges() {
+  // Contiguous ranges of owned particles of equal cost, from the list alone (so that they, and the
+  // summation order of the spills, depend on nothing else). The cost of particles [0, i) is
+  // first[i] + i: one unit per list entry (pair loop) and one per particle (drift, gravity, kick),
+  // their measured costs on one thread being about equal (11 and 13 ns in the chute).
+  const std::size_t n = particles.n_owned;
+  const auto T = static_cast<std::size_t>(threads_);
+  const std::uint32_t* first = list_.first.data();
+  const std::uint64_t total = std::uint64_t{first[n]} + n;
+  range_begin_[0] = 0;
+  range_begin_[T] = n;
+  for (std::size_t t = 1; t < T; ++t) {
+    const std::uint64_t target = total * t / T;
+    std::size_t lo = 0, hi = n;  // the first i with first[i] + i >= target
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (std::uint64_t{first[mid]} + mid < target) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    range_begin_[t] = lo;
+  }
+  // Ghosts grouped by the range of their owner, in ghost order (a stable counting sort).
+  const std::size_t ng = ghosts_.size();
+  ghost_begin_.assign(T + 1, 0);
+  reserve_with_headroom(ghost_order_, ng);
+  ghost_order_.resize(ng);
+  auto range_of = [&](std::size_t i) {
+    return static_cast<std::size_t>(std::upper_bound(range_begin_.begin() + 1, range_begin_.begin() + static_cast<long>(T), i) -
+                                    (range_begin_.begin() + 1));
+  };
+  for (std::size_t g = 0; g < ng; ++g) ++ghost_begin_[range_of(ghosts_[g].owner) + 1];
+  for (std::size_t t = 0; t < T; ++t) ghost_begin_[t + 1] += ghost_begin_[t];
+  std::vector<std::uint32_t>& fill = ghost_fill_;
+  fill.assign(ghost_begin_.begin(), ghost_begin_.end() - 1);
+  for (std::size_t g = 0; g < ng; ++g) ghost_order_[fill[range_of(ghosts_[g].owner)]++] = static_cast<std::uint32_t>(g);
+}
+
+double Simulation::clock() const { return profile ? omp_get_wtime() : 0.0; }
 
 // ------------------------------------------------------------------------------------------------
 // Diagnostics
@@ -1047,7 +1149,7 @@ std::size_t Simulation::memory_bytes() const {
        held(old_wall_of_) + held(old_wall_spring_) + held(wall_slot_) + held(x_at_build_) + held(old_first_) +
        held(old_partner_) + held(old_index_) + held(old_spring_) + held(order_);
   for (const auto& s : thread_spill_) b += held(s);
-  b += held(range_begin_);
+  b += held(range_begin_) + held(ghost_order_) + held(ghost_begin_) + held(ghost_fill_);
   b += held(x0_) + held(v0_) + held(w0_) + held(sum_x_) + held(sum_v_) + held(sum_w_);
   for (const StageArrays* s : {&pair_stage_, &wall_stage_}) b += held(s->slope) + held(s->rate) + held(s->sum);
   return b;

@@ -15,6 +15,7 @@
 #include "demix/boundary/walls.hpp"
 #include "demix/contact/contact_model.hpp"
 #include "demix/core/particles.hpp"
+#include "demix/engine/step_profile.hpp"
 #include "demix/neighbor/verlet_list.hpp"
 
 namespace demix {
@@ -63,6 +64,7 @@ class Simulation {
   double warn_steps_per_contact = 20;  ///< fewer steps per shortest contact: warning
   double min_steps_per_contact = 8;    ///< fewer: refused (InputError), unless 0
   std::function<void(const std::string&)> warn;  ///< receives warnings (default: stderr)
+  bool profile = false;  ///< time the phases of each velocity-Verlet step per thread (step_profile())
 
   /// Validates the system, builds ghosts and the neighbour list and computes the initial forces.
   void setup();
@@ -83,6 +85,9 @@ class Simulation {
   /// Bytes held by the particle arrays and the engine's working arrays (capacities, scratch
   /// included): the engine's own memory, without code and libraries.
   std::size_t memory_bytes() const;
+  /// Per-thread phase times since setup() or the last reset_profile() (with `profile` set).
+  const StepProfile& step_profile() const { return prof_; }
+  void reset_profile() { prof_.reset(threads_); }
 
   // ---- diagnostics (owned particles) ----
   double kinetic_energy() const;      ///< translational, free particles, J
@@ -182,6 +187,10 @@ class Simulation {
   };
   std::vector<std::vector<Spill>> thread_spill_;
   std::vector<std::size_t> range_begin_;
+  /// Ghosts by the range of their owner: thread t refreshes ghost_order_[ghost_begin_[t] …).
+  std::vector<std::uint32_t> ghost_order_, ghost_begin_, ghost_fill_;
+  /// Sets range_begin_ (equal list entries per thread) and the ghost groups, after a list build.
+  void split_ranges();
   // Spring hand-over at a rebuild: the loaded springs of the previous list with their partner's
   // id, compacted per particle, and the previous local index of each particle.
   std::vector<std::uint32_t> old_first_, old_partner_, old_index_;
@@ -195,6 +204,9 @@ class Simulation {
   StageArrays pair_stage_, wall_stage_;
   std::vector<Vec3> plane_point0_, plane_normal0_, cyl_point0_, cyl_dir0_;
   double force_time_ = 0.0;
+  StepProfile prof_;
+  std::vector<double> phase_end_;  ///< per thread: when it finished its part of the region
+  double clock() const;            ///< seconds (0 without a profile: no clock is read)
 };
 
 }  // namespace demix

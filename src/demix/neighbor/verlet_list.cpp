@@ -16,12 +16,20 @@ double max_radius(const Particles& p) {
   return r;
 }
 
-std::array<int, 3> grid_axes(const double extent[3]) {
+std::array<int, 3> grid_axes(const double extent[3], const std::array<bool, 3>& periodic) {
+  auto with_last = [](int k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    return std::array<int, 3>{std::min(a, b), std::max(a, b), k};
+  };
   for (int k = 0; k < 3; ++k) {
     const int a = (k + 1) % 3, b = (k + 2) % 3;
-    if (extent[k] > 2.0 * extent[a] && extent[k] > 2.0 * extent[b]) return {std::min(a, b), std::max(a, b), k};
+    if (extent[k] > 2.0 * extent[a] && extent[k] > 2.0 * extent[b]) return with_last(k);
   }
-  return {0, 1, 2};
+  int slowest = 2;
+  for (int k = 1; k >= 0; --k) {
+    if (!periodic[static_cast<std::size_t>(k)] && (periodic[static_cast<std::size_t>(slowest)] || extent[k] > extent[slowest])) slowest = k;
+  }
+  return with_last(slowest);
 }
 
 namespace {
@@ -131,7 +139,7 @@ void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& ou
 }
 
 void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order, NeighborList::Scratch& s,
-                   int threads) {
+                   const std::array<bool, 3>& periodic, int threads) {
   const int T = std::max(1, threads);
   const std::size_t n = p.n_owned;
   order.resize(n);
@@ -145,7 +153,7 @@ void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& or
     for (int k = 0; k < 3; ++k) dim[k] = static_cast<std::size_t>((hi[k] - lo[k]) / edge) + 1;
   }
   const double extent[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
-  const std::array<int, 3> a = grid_axes(extent);
+  const std::array<int, 3> a = grid_axes(extent, periodic);
   const std::size_t n_cells = dim[0] * dim[1] * dim[2];
   reserve_with_headroom(s.cell_of, n);
   reserve_with_headroom(s.cell_start, 4 * n + 65);
@@ -187,7 +195,7 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
   for (int k = 0; k < 3; ++k) dim[k] = static_cast<int>(std::floor((hi[k] - lo[k]) / edge)) + 1;
   const std::size_t n_cells = static_cast<std::size_t>(dim[0]) * dim[1] * dim[2];
   const double extent[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
-  const std::array<int, 3> ax = grid_axes(extent);  // ax[0]: along the contiguous rows
+  const std::array<int, 3> ax = grid_axes(extent, {true, true, true});  // ax[0]: along the contiguous rows
   const int a0 = ax[0], a1 = ax[1], a2 = ax[2];
 
   // Counting sort of particles into cells.

@@ -41,16 +41,21 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
 void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& out);
 
 /// An order of the owned particles by the cell (edge `edge`) that holds them, so that particles
-/// close in space are close in memory: x fastest, unless one axis is more than twice as long as
-/// the others (a replicated box), which then varies slowest. Stable: equal cells keep their
-/// order, and an already sorted system maps to the identity. Same result for every thread count.
-/// `scratch` is a list's scratch (shared: the list build overwrites it).
+/// close in space are close in memory, with the axes of grid_axes(extent, periodic). Stable: equal
+/// cells keep their order, and an already sorted system maps to the identity. Same result for
+/// every thread count. `scratch` is a list's scratch (shared: the list build overwrites it).
+///
+/// Threads take contiguous ranges of this order, so the slowest axis decides where their ranges
+/// meet, and each meeting plane costs cache lines that cross between cores every step: across a
+/// wall-bounded axis two threads meet on one plane, across a periodic axis on two (one of them
+/// through the periodic images).
 void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& order, NeighborList::Scratch& scratch,
-                   int threads = 1);
+                   const std::array<bool, 3>& periodic = {true, true, true}, int threads = 1);
 
-/// Axes of a cell grid from fastest to slowest varying index for a box of these extents: x, y, z,
-/// unless one axis is more than twice as long as each other one, which then goes last.
-std::array<int, 3> grid_axes(const double extent[3]);
+/// Axes of a cell grid from fastest to slowest varying index for a box of these extents. The slowest
+/// is an axis more than twice as long as each other one (a replicated box), else the longest axis
+/// that is not periodic (z on a tie), else z; the other two follow in index order.
+std::array<int, 3> grid_axes(const double extent[3], const std::array<bool, 3>& periodic);
 
 /// Largest radius over owned and ghost particles.
 double max_radius(const Particles& p);
