@@ -518,14 +518,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
       }
     }
     close_phase(StepProfile::walls_kick, false);
-    walls_and_gravity<Law>(ws, b, e);
-    if (kick != 0.0) {
-      for (std::size_t i = b; i < e; ++i) {
-        if (!P.is_free(i)) continue;
-        P.vel[i] += (kick * P.inv_mass[i]) * P.force[i];
-        P.omega[i] += (kick * P.inv_inertia[i]) * P.torque[i];
-      }
-    }
+    walls_and_gravity<Law>(ws, b, e, kick);
     close_phase(StepProfile::walls_kick, false);
     phase_end_[static_cast<std::size_t>(t)] = mark;
   }
@@ -537,8 +530,9 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
 }
 
 template <class Law, class Springs>
-void Simulation::walls_and_gravity(Springs ws, std::size_t b, std::size_t e) {
-  // Each particle only touches its own force.
+void Simulation::walls_and_gravity(Springs ws, std::size_t b, std::size_t e, double kick) {
+  // Each particle only touches its own force, which is complete once its walls are added: the
+  // kick follows in the same pass.
   Particles& P = particles;
   const bool clamp = model.clamp_normal;
   const std::size_t n_planes = walls.planes.size();
@@ -573,6 +567,10 @@ void Simulation::walls_and_gravity(Springs ws, std::size_t b, std::size_t e) {
       ws.store(k, c.spring, vt);
       P.force[i] += c.force;
       P.torque[i] += cross(ri * g.normal, c.tangential);
+    }
+    if (kick != 0.0) {  // after the walls: they see the velocity before the kick
+      P.vel[i] += (kick * P.inv_mass[i]) * P.force[i];
+      P.omega[i] += (kick * P.inv_inertia[i]) * P.torque[i];
     }
   }
 }

@@ -113,9 +113,10 @@ class Simulation {
   void pair_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts, double kick);
   template <class Springs>
   void compute_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts = false, double kick = 0.0);
-  /// Wall contacts and gravity of the owned particles [b, e) (called inside the force region).
+  /// Wall contacts and gravity of the owned particles [b, e), then the kick v += kick F/m,
+  /// ω += kick M/J of each (called inside the force region; kick 0: none).
   template <class Law, class Springs>
-  void walls_and_gravity(Springs wall_springs, std::size_t b, std::size_t e);
+  void walls_and_gravity(Springs wall_springs, std::size_t b, std::size_t e, double kick);
   /// Prescribed motion of particle i from `start` at time t over h.
   void move_one(std::size_t i, double t, double h, const Vec3& start);
   void step_velocity_verlet();
