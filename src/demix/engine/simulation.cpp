@@ -482,7 +482,22 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
     };
     if constexpr (Springs::kFlagsTouching) {
       std::uint8_t* touched = ps.touched;
+      const Vec3* spring = ps.spring;
+      const std::size_t ahead = lookahead_;
       for (std::size_t i = b; i < e; ++i) {
+        // The sweep meets a partner j > i first from particle ≈ j − lookahead_ on: fetch that
+        // front's data now (with a large system it comes from memory, ahead of what the hardware
+        // prefetcher fetches), and the springs a few particles ahead.
+        if (const std::size_t a = i + ahead; a < n) {
+          __builtin_prefetch(&pos[a]);
+          __builtin_prefetch(&vel[a]);
+          __builtin_prefetch(&omg[a]);
+          if (a < e) {  // forces of another range are that thread's (reactions go to spills)
+            __builtin_prefetch(&F[a], 1);
+            __builtin_prefetch(&M[a], 1);
+          }
+        }
+        __builtin_prefetch(&spring[first[std::min(i + 8, n)]], 1);
         detail::scan_entries(pos, rad, other, touched, static_cast<std::uint32_t>(i), first[i], first[i + 1], batch, flush);
       }
     } else {
@@ -983,6 +998,23 @@ void Simulation::split_ranges() {
       }
     }
     range_begin_[t] = lo;
+  }
+  // How far ahead of the sweep over i its owned partners lie: twice the mean over particles of
+  // the largest j − i, so that most partners' data has been fetched when the sweep first meets
+  // them (at 1 M particles: the mean, 476, gave 122–125 ns per particle-step, twice it 96–106,
+  // three times 100–112).
+  {
+    const std::uint32_t* other = list_.other.data();
+    std::uint64_t reach = 0, counted = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t far = 0;
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) far = other[k] < n ? std::max(far, other[k]) : far;
+      if (far > i) {
+        reach += far - i;
+        ++counted;
+      }
+    }
+    lookahead_ = counted > 0 ? static_cast<std::size_t>(2 * reach / counted) : 0;
   }
   // Ghosts grouped by the range of their owner, in ghost order (a stable counting sort).
   const std::size_t ng = ghosts_.size();
