@@ -497,7 +497,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
             __builtin_prefetch(&M[a], 1);
           }
         }
-        __builtin_prefetch(&spring[first[std::min(i + 8, n)]], 1);
+        if (spring != nullptr) __builtin_prefetch(spring + first[std::min(i + 8, n)], 1);  // at most one past the end
         detail::scan_entries(pos, rad, other, touched, static_cast<std::uint32_t>(i), first[i], first[i + 1], batch, flush);
       }
     } else {
