@@ -288,6 +288,7 @@ void Simulation::resume(const EngineState& s) {
   }
   if (k != s.spring_keys.size()) throw InputError("the saved neighbour list has more entries than the rebuilt one");
   split_ranges();
+  measure_lookahead();
   ready_ = true;  // forces and torques are those saved with the particles
 }
 
@@ -970,6 +971,7 @@ void Simulation::rebuild() {
     for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
   }
   split_ranges();
+  measure_lookahead();
   part_done(StepProfile::hand_over);
   if (profile) ++prof_.rebuilds;
   ++rebuilds_;
@@ -999,23 +1001,6 @@ void Simulation::split_ranges() {
     }
     range_begin_[t] = lo;
   }
-  // How far ahead of the sweep over i its owned partners lie: twice the mean over particles of
-  // the largest j − i, so that most partners' data has been fetched when the sweep first meets
-  // them (at 1 M particles: the mean, 476, gave 122–125 ns per particle-step, twice it 96–106,
-  // three times 100–112).
-  {
-    const std::uint32_t* other = list_.other.data();
-    std::uint64_t reach = 0, counted = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t far = 0;
-      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) far = other[k] < n ? std::max(far, other[k]) : far;
-      if (far > i) {
-        reach += far - i;
-        ++counted;
-      }
-    }
-    lookahead_ = counted > 0 ? static_cast<std::size_t>(2 * reach / counted) : 0;
-  }
   // Ghosts grouped by the range of their owner, in ghost order (a stable counting sort).
   const std::size_t ng = ghosts_.size();
   ghost_begin_.assign(T + 1, 0);
@@ -1030,6 +1015,26 @@ void Simulation::split_ranges() {
   std::vector<std::uint32_t>& fill = ghost_fill_;
   fill.assign(ghost_begin_.begin(), ghost_begin_.end() - 1);
   for (std::size_t g = 0; g < ng; ++g) ghost_order_[fill[range_of(ghosts_[g].owner)]++] = static_cast<std::uint32_t>(g);
+}
+
+void Simulation::measure_lookahead() {
+  const std::size_t n = particles.n_owned;
+  const std::uint32_t* first = list_.first.data();
+  // How far ahead of the sweep over i its owned partners lie: twice the mean over particles of
+  // the largest j − i, so that most partners' data has been fetched when the sweep first meets
+  // them (at 1 M particles: the mean, 476, gave 122–125 ns per particle-step, twice it 96–106,
+  // three times 100–112).
+  const std::uint32_t* other = list_.other.data();
+  std::uint64_t reach = 0, counted = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t far = 0;
+    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) far = other[k] < n ? std::max(far, other[k]) : far;
+    if (far > i) {
+      reach += far - i;
+      ++counted;
+    }
+  }
+  lookahead_ = counted > 0 ? static_cast<std::size_t>(2 * reach / counted) : 0;
 }
 
 double Simulation::clock() const { return profile ? omp_get_wtime() : 0.0; }

@@ -190,9 +190,11 @@ class Simulation {
   std::vector<std::size_t> range_begin_;
   /// Ghosts by the range of their owner: thread t refreshes ghost_order_[ghost_begin_[t] …).
   std::vector<std::uint32_t> ghost_order_, ghost_begin_, ghost_fill_;
-  /// Sets range_begin_ (equal cost per thread), the ghost groups and lookahead_, after a list build.
+  /// Sets range_begin_ (equal cost per thread) and the ghost groups, after a list build.
   void split_ranges();
-  std::size_t lookahead_ = 0;  ///< mean distance in index from a particle to its farthest owned partner
+  /// Sets lookahead_ from the list, after a list build.
+  void measure_lookahead();
+  std::size_t lookahead_ = 0;  ///< how far ahead of the sweep the pair loop prefetches (particles)
   // Spring hand-over at a rebuild: the loaded springs of the previous list with their partner's
   // id, compacted per particle, and the previous local index of each particle.
   std::vector<std::uint32_t> old_first_, old_partner_, old_index_;
