@@ -171,8 +171,9 @@ bool Simulation::wall_in_reach(std::size_t w, const Vec3& x, double r) const {
 
 template <class SpringOf>
 void Simulation::build_wall_list(const SpringOf& spring_of) {
-  // Free particles within R + skin of a wall at the build (they move less than skin / 2 before
-  // the next one) have an entry for it, with its spring; entries of a particle in wall order.
+  // Free particles within R + skin of a wall at the build (they move less than the skin before
+  // the next one: rebuild_check.hpp) have an entry for it, with its spring; entries of a
+  // particle in wall order.
   const Particles& P = particles;
   const std::size_t n = P.n_owned, nw = walls.size();
   const int T = threads_;
@@ -663,9 +664,10 @@ void Simulation::step_velocity_verlet() {
   // One pass: half kick and drift of the free particles [3.3], the prescribed motion of the
   // others, and the rebuild check.
   const double t0 = time_;
-  int moved = 0;
+  DisplacementBounds moved;  // since the build (rebuild_check.hpp)
+  const Vec3* x0 = x_at_build_.data();
   const double fork = clock();
-#pragma omp parallel num_threads(threads_) reduction(| : moved)
+#pragma omp parallel num_threads(threads_) reduction(merge_bounds : moved)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const double start = clock();
@@ -678,7 +680,7 @@ void Simulation::step_velocity_verlet() {
       } else {
         move_one(i, t0, dt, P.pos[i]);
       }
-      moved |= static_cast<int>(moved_past_half_skin(i));
+      moved.add(P.pos[i] - x0[i]);
     }
     phase_end_[t] = clock();
     if (profile) {
@@ -694,11 +696,12 @@ void Simulation::step_velocity_verlet() {
   move_walls(time_, dt);
   time_ += dt;
   ++step_;
-  if (moved != 0) rebuild();
+  const bool expired = lists_expired(moved);
+  if (expired) rebuild();
   force_time_ = time_;
   // Ghost refresh (unless rebuilt), forces and the second half kick, in one parallel region.
   compute_forces(VerletSprings{spring_.data(), touched_.data(), dt}, VerletSprings{wall_spring_.data(), nullptr, dt},
-                 moved == 0, half);
+                 !expired, half);
 }
 
 void Simulation::step_rk4() {
@@ -789,10 +792,25 @@ void Simulation::step_rk4() {
 bool Simulation::needs_rebuild() const {
   // A reduction over all particles (no early exit: the loop vectorises and splits over threads).
   const std::size_t n = particles.n_owned;
-  int moved = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved) if (threads_ > 1)
-  for (std::size_t i = 0; i < n; ++i) moved |= static_cast<int>(moved_past_half_skin(i));
-  return moved != 0;
+  const Vec3* x = particles.pos.data();
+  const Vec3* x0 = x_at_build_.data();
+  DisplacementBounds moved;  // rebuild_check.hpp
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(merge_bounds : moved) if (threads_ > 1)
+  for (std::size_t i = 0; i < n; ++i) moved.add(x[i] - x0[i]);
+  return lists_expired(moved);
+}
+
+bool Simulation::lists_expired(const DisplacementBounds& moved) const {
+  return demix::lists_expired(moved, skin_, !domain.has_sector(), [&] {
+    const std::size_t n = particles.n_owned;
+    const Vec3* x = particles.pos.data();
+    const Vec3* x0 = x_at_build_.data();
+    const Vec3 w = moved.centre();
+    double far2 = 0.0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : far2) if (threads_ > 1)
+    for (std::size_t i = 0; i < n; ++i) far2 = std::max(far2, norm2(x[i] - x0[i] - w));
+    return far2;
+  });
 }
 
 void Simulation::refresh_ghost_copies() {

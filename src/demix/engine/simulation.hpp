@@ -15,6 +15,7 @@
 #include "demix/boundary/walls.hpp"
 #include "demix/contact/contact_model.hpp"
 #include "demix/core/particles.hpp"
+#include "demix/engine/rebuild_check.hpp"
 #include "demix/engine/step_profile.hpp"
 #include "demix/neighbor/verlet_list.hpp"
 
@@ -124,6 +125,8 @@ class Simulation {
   void move_prescribed(double t, double h, const std::vector<Vec3>* from);
   void move_walls(double t, double h);
   bool needs_rebuild() const;
+  /// Whether the lists may miss a contact, given the displacements' bounds (rebuild_check.hpp).
+  bool lists_expired(const DisplacementBounds& moved) const;
   void rebuild();
   void refresh_ghost_copies();  ///< refresh_ghosts on the engine's threads
   /// Ghost g takes its owner's position, velocity and spin through its image transform.
@@ -134,10 +137,6 @@ class Simulation {
     P.pos[copy] = l.transform.point(P.pos[l.owner]);
     P.vel[copy] = l.transform.vector(P.vel[l.owner]);
     P.omega[copy] = l.transform.vector(P.omega[l.owner]);
-  }
-  /// The rebuild criterion for owned particle i: moved more than skin / 2 since the list was built.
-  bool moved_past_half_skin(std::size_t i) const {
-    return norm2(particles.pos[i] - x_at_build_[i]) > 0.25 * skin_ * skin_;
   }
   /// Whether a particle at x with radius r may touch wall w before the next build.
   bool wall_in_reach(std::size_t w, const Vec3& x, double r) const;

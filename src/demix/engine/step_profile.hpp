@@ -3,7 +3,7 @@
 //
 // A step has two parallel regions: the drift (half kick, drift, prescribed motion, rebuild check)
 // and the force region (ghost refresh, pair loop, spilled reactions, walls + gravity + half kick),
-// with a rebuild between them when a particle has moved half the skin. Each thread's time in a
+// with a rebuild between them when the lists expire (rebuild_check.hpp). Each thread's time in a
 // phase is split into work (its own share) and wait (at the barrier that closes the phase, for
 // the slowest thread), and the time from the master's fork to a thread's first instruction in a
 // region is its wake-up. The rebuild runs on the master with parallel loops inside; its parts are

@@ -4,8 +4,9 @@
 // Pairs (i, j) whose surface gap |x_i − x_j| − R_i − R_j is below the skin are listed once per
 // owned particle i: for owned j only when j > i (a half list; the pair's force is applied to both),
 // and for every ghost j (one-sided: the ghost's owner lists its own copy of the pair). Pairs of
-// two prescribed-motion particles are never listed. The list stays valid while no particle has
-// moved more than half the skin since it was built.
+// two prescribed-motion particles are never listed. The list stays valid while no two particles
+// have moved by more than the skin relative to each other since it was built (the engine's check:
+// engine/rebuild_check.hpp).
 //
 // Threads: binning is a counting sort with per-thread histograms, and the list is built in
 // per-thread segments (static ranges of i) concatenated by a prefix sum. Both give exactly the
