@@ -20,7 +20,7 @@ struct BenchOptions {
   long steps = 2000;
   int threads = 1;
   double warmup_time = 0.4;
-  double skin = 3e-4;
+  double skin = 4e-4;  // the bench skin of every code (bench/run, docs/performance.md)
   std::uint64_t seed = 1;
   bool json = false;
   bool profile = false;
@@ -202,7 +202,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   cmd->add_option("--steps", o->steps, "Timed steps");
   cmd->add_option("--threads", o->threads, "OpenMP threads");
   cmd->add_option("--warmup-time", o->warmup_time, "Simulated seconds of flow before timing (default 0.4)");
-  cmd->add_option("--skin", o->skin, "Neighbour skin, m (default 3e-4)");
+  cmd->add_option("--skin", o->skin, "Neighbour skin, m (default 4e-4)");
   cmd->add_option("--seed", o->seed, "Random seed of the placement");
   cmd->add_option("--write-lammps", o->lammps_dir, "Also write the warmed-up state and a LAMMPS input here");
   cmd->add_option("--state", o->state,
