@@ -1,6 +1,7 @@
 #include "demix/engine/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
@@ -19,6 +20,13 @@ namespace {
 /// Velocity Verlet: the spring is rotated into the current tangent plane and advanced by v_t dt.
 /// Pair springs come with `touched` (Simulation::touched_): the scan only flags each entry, and a
 /// separated pair's spring is ignored rather than reset (wall springs: touched = nullptr).
+/// Tells the core that this is a spin-wait loop (x86: pause; elsewhere nothing).
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 struct VerletSprings {
   static constexpr bool kAdvance = true;  ///< load() adds dt v_t to the rotated spring
   static constexpr bool kFlagsTouching = true;  ///< the pair scan only flags entries (scan_entries)
@@ -149,6 +157,8 @@ void Simulation::prepare() {
   thread_spill_.assign(threads_ > 1 ? threads_ : 0, {});
   for (auto& s : thread_spill_) s.reserve(n / 4 + 1024);  // pairs across range boundaries: far fewer
   range_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+  spill_end_.assign(static_cast<std::size_t>(threads_), 0);
+  pairs_done_.assign(static_cast<std::size_t>(threads_) * kFlagStride, 0);
   prof_.reset(threads_);
   phase_end_.assign(static_cast<std::size_t>(threads_), 0.0);
   p.reserve(2 * n + 64);
@@ -397,6 +407,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
   Vec3* F = P.force.data();
   Vec3* M = P.torque.data();
   const std::uint32_t* ghost_order = ghost_order_.data();
+  const std::int64_t epoch = ++force_evaluations_;
   const double fork = clock();
   // One parallel region: ghost refresh, pairs, spilled reactions, walls and gravity, half kick.
   // Only two barriers inside: thread wake-ups and barriers, not arithmetic, limit two threads.
@@ -406,15 +417,15 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
     StepProfile::Phase phase = StepProfile::ghosts;
     double mark = clock();
     if (profile) prof_.wake[static_cast<std::size_t>(t)] += mark - fork;
-    // Closes a phase of this thread: its work up to now, then (barrier = true) its wait there.
-    auto close_phase = [&](StepProfile::Phase next, bool barrier) {
+    // Closes a phase of this thread: its work up to now, then its wait in wait() (a barrier, the
+    // lower ranges' flags, or nothing).
+    auto close_phase = [&](StepProfile::Phase next, auto&& wait) {
       if (profile) {
         const double done = clock();
         prof_.work[static_cast<std::size_t>(t)][phase] += done - mark;
         mark = done;
       }
-      if (barrier) {
-#pragma omp barrier
+      if (wait()) {
         if (profile) {
           const double left = clock();
           prof_.wait[static_cast<std::size_t>(t)][phase] += left - mark;
@@ -423,6 +434,11 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
       }
       phase = next;
     };
+    auto barrier = [] {
+#pragma omp barrier
+      return true;
+    };
+    auto no_wait = [] { return false; };
     const std::size_t b = T == 1 ? 0 : range_begin_[static_cast<std::size_t>(t)];
     const std::size_t e = T == 1 ? n : range_begin_[static_cast<std::size_t>(t) + 1];
     std::vector<Spill>* spill = T == 1 ? nullptr : &thread_spill_[static_cast<std::size_t>(t)];
@@ -433,7 +449,11 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
       for (std::uint32_t k = ghost_begin_[static_cast<std::size_t>(t)]; k < ghost_begin_[static_cast<std::size_t>(t) + 1]; ++k) {
         refresh_ghost(ghost_order[k]);
       }
-      close_phase(StepProfile::pairs, T > 1);
+      if (T > 1) {
+        close_phase(StepProfile::pairs, barrier);
+      } else {
+        close_phase(StepProfile::pairs, no_wait);
+      }
     }
     phase = StepProfile::pairs;
     std::fill(F + b, F + e, Vec3{});
@@ -523,20 +543,38 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
     }
     flush();
     if (T > 1) {
-      // Reactions spilled onto this range by the other threads, in thread order (the order of a
-      // serial pass over all spill lists, so the sums do not depend on which thread adds them).
-      close_phase(StepProfile::spills, true);
-      for (const std::vector<Spill>& list : thread_spill_) {
-        for (const Spill& s : list) {
-          if (s.j < b || s.j >= e) continue;
+      // This thread's pair loop and spill list are done: tell the higher ranges.
+      const auto tu = static_cast<std::size_t>(t);
+      std::atomic_ref<std::int64_t>(pairs_done_[tu * kFlagStride]).store(epoch, std::memory_order_release);
+      // Its particles that no lower range touches are complete: walls, gravity, kick, while the
+      // lower ranges may still be in their pair loops (they read only [b, spill_end_[t])).
+      const std::size_t s_end = spill_end_[tu];
+      close_phase(StepProfile::walls_kick, no_wait);
+      walls_and_gravity<Law>(ws, s_end, e, kick);
+      // Reactions spilled onto this range by the lower ranges, once their pair loops are done, in
+      // thread order (the order of a serial pass over all spill lists, so the sums do not depend
+      // on which thread adds them), then walls, gravity and kick of those particles.
+      close_phase(StepProfile::spills, [&] {
+        for (std::size_t u = 0; u < tu; ++u) {
+          std::atomic_ref<std::int64_t> done(pairs_done_[u * kFlagStride]);
+          while (done.load(std::memory_order_acquire) != epoch) cpu_relax();
+        }
+        return tu > 0;
+      });
+      for (std::size_t u = 0; u < tu; ++u) {
+        for (const Spill& s : thread_spill_[u]) {
+          if (s.j < b || s.j >= s_end) continue;
           F[s.j] += s.force;
           M[s.j] += s.torque;
         }
       }
+      close_phase(StepProfile::walls_kick, no_wait);
+      walls_and_gravity<Law>(ws, b, s_end, kick);
+    } else {
+      close_phase(StepProfile::walls_kick, no_wait);
+      walls_and_gravity<Law>(ws, b, e, kick);
     }
-    close_phase(StepProfile::walls_kick, false);
-    walls_and_gravity<Law>(ws, b, e, kick);
-    close_phase(StepProfile::walls_kick, false);
+    close_phase(StepProfile::walls_kick, no_wait);
     phase_end_[static_cast<std::size_t>(t)] = mark;
   }
   if (profile) {
@@ -1019,15 +1057,25 @@ void Simulation::split_ranges() {
     }
     range_begin_[t] = lo;
   }
+  auto range_of = [&](std::size_t i) {
+    return static_cast<std::size_t>(std::upper_bound(range_begin_.begin() + 1, range_begin_.begin() + static_cast<long>(T), i) -
+                                    (range_begin_.begin() + 1));
+  };
+  // The particles of each range that lower ranges list as partners (they receive spills).
+  const std::uint32_t* other = list_.other.data();
+  for (std::size_t t = 0; t < T; ++t) spill_end_[t] = range_begin_[t];
+  for (std::size_t t = 0; t + 1 < T; ++t) {
+    const std::size_t higher = range_begin_[t + 1];
+    for (std::uint32_t k = first[range_begin_[t]]; k < first[higher]; ++k) {
+      const std::size_t j = other[k];
+      if (j >= higher && j < n) spill_end_[range_of(j)] = std::max(spill_end_[range_of(j)], j + 1);
+    }
+  }
   // Ghosts grouped by the range of their owner, in ghost order (a stable counting sort).
   const std::size_t ng = ghosts_.size();
   ghost_begin_.assign(T + 1, 0);
   reserve_with_headroom(ghost_order_, ng);
   ghost_order_.resize(ng);
-  auto range_of = [&](std::size_t i) {
-    return static_cast<std::size_t>(std::upper_bound(range_begin_.begin() + 1, range_begin_.begin() + static_cast<long>(T), i) -
-                                    (range_begin_.begin() + 1));
-  };
   for (std::size_t g = 0; g < ng; ++g) ++ghost_begin_[range_of(ghosts_[g].owner) + 1];
   for (std::size_t t = 0; t < T; ++t) ghost_begin_[t + 1] += ghost_begin_[t];
   std::vector<std::uint32_t>& fill = ghost_fill_;

@@ -187,9 +187,18 @@ class Simulation {
   };
   std::vector<std::vector<Spill>> thread_spill_;
   std::vector<std::size_t> range_begin_;
+  /// Per range t: its particles [range_begin_[t], spill_end_[t]) may receive spills (they are
+  /// partners of lower ranges: half list, j > i); the others only get forces from their own thread.
+  std::vector<std::size_t> spill_end_;
+  /// Per thread, on its own 128-byte stretch: the number of the last force evaluation whose pair
+  /// loop (and spill list) it has finished. A higher range waits for the lower ones' flags before
+  /// it adds their spills: a point-to-point wait instead of a barrier of all threads.
+  static constexpr std::size_t kFlagStride = 16;
+  std::vector<std::int64_t> pairs_done_;
+  std::int64_t force_evaluations_ = 0;
   /// Ghosts by the range of their owner: thread t refreshes ghost_order_[ghost_begin_[t] …).
   std::vector<std::uint32_t> ghost_order_, ghost_begin_, ghost_fill_;
-  /// Sets range_begin_ (equal cost per thread) and the ghost groups, after a list build.
+  /// Sets range_begin_ (equal cost per thread), spill_end_ and the ghost groups, after a list build.
   void split_ranges();
   /// Sets lookahead_ from the list, after a list build.
   void measure_lookahead();
