@@ -20,6 +20,12 @@ namespace {
 /// Velocity Verlet: the spring is rotated into the current tangent plane and advanced by v_t dt.
 /// Pair springs come with `touched` (Simulation::touched_): the scan only flags each entry, and a
 /// separated pair's spring is ignored rather than reset (wall springs: touched = nullptr).
+/// How far ahead the drift and the kick ask for the lines of particles that lower ranges read
+/// with intent to write. Those lines are shared with another core after its pair loop, and a store
+/// to them waits for the other copy's invalidation (about 270 ns on the 2-core development VM);
+/// fetched ahead, the invalidations overlap.
+constexpr std::size_t kWriteAhead = 24;
+
 /// Tells the core that this is a spin-wait loop (x86: pause; elsewhere nothing).
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -569,7 +575,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
         }
       }
       close_phase(StepProfile::walls_kick, no_wait);
-      walls_and_gravity<Law>(ws, b, s_end, kick);
+      walls_and_gravity<Law>(ws, b, s_end, kick, true);
     } else {
       close_phase(StepProfile::walls_kick, no_wait);
       walls_and_gravity<Law>(ws, b, e, kick);
@@ -585,7 +591,7 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
 }
 
 template <class Law, class Springs>
-void Simulation::walls_and_gravity(Springs ws, std::size_t b, std::size_t e, double kick) {
+void Simulation::walls_and_gravity(Springs ws, std::size_t b, std::size_t e, double kick, bool shared) {
   // Each particle only touches its own force, which is complete once its walls are added: the
   // kick follows in the same pass.
   Particles& P = particles;
@@ -593,6 +599,10 @@ void Simulation::walls_and_gravity(Springs ws, std::size_t b, std::size_t e, dou
   const std::size_t n_planes = walls.planes.size();
   const double tf = force_time_;
   for (std::size_t i = b; i < e; ++i) {
+    if (shared && i + kWriteAhead < e) {
+      __builtin_prefetch(&P.vel[i + kWriteAhead], 1);
+      __builtin_prefetch(&P.omega[i + kWriteAhead], 1);
+    }
     if (!P.is_free(i)) continue;
     P.force[i] += P.mass[i] * gravity;
     const double ri = P.radius[i];
@@ -710,7 +720,14 @@ void Simulation::step_velocity_verlet() {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const double start = clock();
     // The pair loop's ranges: each thread updates the particles whose forces it computed.
-    for (std::size_t i = range_begin_[t]; i < range_begin_[t + 1]; ++i) {
+    const std::size_t e = range_begin_[t + 1];
+    const std::size_t shared_end = spill_end_[t];  // lower ranges read [range_begin_[t], shared_end)
+    for (std::size_t i = range_begin_[t]; i < e; ++i) {
+      if (i + kWriteAhead < shared_end) {
+        __builtin_prefetch(&P.pos[i + kWriteAhead], 1);
+        __builtin_prefetch(&P.vel[i + kWriteAhead], 1);
+        __builtin_prefetch(&P.omega[i + kWriteAhead], 1);
+      }
       if (P.is_free(i)) {
         P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
         P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];

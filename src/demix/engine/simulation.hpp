@@ -115,9 +115,10 @@ class Simulation {
   template <class Springs>
   void compute_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts = false, double kick = 0.0);
   /// Wall contacts and gravity of the owned particles [b, e), then the kick v += kick F/m,
-  /// ω += kick M/J of each (called inside the force region; kick 0: none).
+  /// ω += kick M/J of each (called inside the force region; kick 0: none). shared: lower ranges
+  /// read these particles (their lines are fetched for writing ahead of the loop).
   template <class Law, class Springs>
-  void walls_and_gravity(Springs wall_springs, std::size_t b, std::size_t e, double kick);
+  void walls_and_gravity(Springs wall_springs, std::size_t b, std::size_t e, double kick, bool shared = false);
   /// Prescribed motion of particle i from `start` at time t over h.
   void move_one(std::size_t i, double t, double h, const Vec3& start);
   void step_velocity_verlet();
