@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <iostream>
 #include <omp.h>
+#include <thread>
 
 #include "demix/contact/laws.hpp"
 #include "demix/contact/time_step.hpp"
@@ -25,6 +26,9 @@ namespace {
 /// to them waits for the other copy's invalidation (about 270 ns on the 2-core development VM);
 /// fetched ahead, the invalidations overlap.
 constexpr std::size_t kWriteAhead = 24;
+
+/// Spins of a point-to-point wait before it yields the core (a pause is tens of cycles).
+constexpr int kSpinsBeforeYield = 2000;
 
 /// Tells the core that this is a spin-wait loop (x86: pause; elsewhere nothing).
 inline void cpu_relax() {
@@ -563,7 +567,15 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
       close_phase(StepProfile::spills, [&] {
         for (std::size_t u = 0; u < tu; ++u) {
           std::atomic_ref<std::int64_t> done(pairs_done_[u * kFlagStride]);
-          while (done.load(std::memory_order_acquire) != epoch) cpu_relax();
+          for (int spins = 0; done.load(std::memory_order_acquire) != epoch; ++spins) {
+            // Spin briefly (waits are microseconds), then give the core away: with more threads
+            // than free cores the thread we wait for may need it.
+            if (spins < kSpinsBeforeYield) {
+              cpu_relax();
+            } else {
+              std::this_thread::yield();
+            }
+          }
         }
         return tu > 0;
       });
