@@ -104,6 +104,49 @@ TEST(NeighborList, FindsEveryPairThroughCartesianImages) {
   EXPECT_EQ(ghost_entries % 2, 0u);
 }
 
+TEST(NeighborList, HalfStencilAfterTheSpatialOrderListsExactlyTheFullStencilsEntries) {
+  // Once the owned particles are in the grid's cell order (spatial_order, as the engine sorts at
+  // every rebuild), the build skips owned candidates of earlier cells; the list must be the full
+  // stencil's entry for entry, and hold every pair within reach through the periodic images.
+  const double L = 0.02, skin = 3e-4;
+  Domain d;
+  d.periodic = {true, false, true};
+  d.lo = {0, 0, 0};
+  d.hi = {L, 1.5 * L, L};
+  for (std::uint64_t seed : {3u, 4u}) {
+    Particles p = random_particles(900, d.lo, d.hi, seed);
+    const double cutoff = 2 * max_radius(p) + skin;
+    NeighborList scratch;
+    std::vector<std::size_t> order;
+    spatial_order(p, cutoff, order, scratch.scratch, d.periodic);
+    p.permute(order);
+    std::vector<GhostLink> links;
+    make_ghosts(p, d, cutoff, links);
+    NeighborList half, full, slow;
+    build_neighbor_list(p, skin, half, 1, d.periodic);
+    full.allow_half_stencil = false;
+    build_neighbor_list(p, skin, full, 1, d.periodic);
+    EXPECT_TRUE(half.half_stencil);
+    EXPECT_FALSE(full.half_stencil);
+    EXPECT_EQ(half.first, full.first);
+    EXPECT_EQ(half.other, full.other);
+    NeighborList two_threads;
+    build_neighbor_list(p, skin, two_threads, 2, d.periodic);
+    EXPECT_TRUE(two_threads.half_stencil);
+    EXPECT_EQ(two_threads.other, full.other);
+    brute_force_neighbor_list(p, skin, slow);
+    EXPECT_EQ(canonical(half), canonical(slow));
+    std::size_t ghost_entries = 0;
+    for (std::uint32_t j : half.other) ghost_entries += j >= p.n_owned;
+    EXPECT_GT(ghost_entries, 10u);
+  }
+  // Out of cell order (as generated), the build falls back to the full stencil.
+  Particles p = random_particles(300, d.lo, d.hi, 5);
+  NeighborList l;
+  build_neighbor_list(p, skin, l, 1, d.periodic);
+  EXPECT_FALSE(l.half_stencil);
+}
+
 TEST(NeighborList, FindsEveryPairThroughSectorImages) {
   const double theta = M_PI / 10, r_in = 0.06, r_out = 0.1, skin = 3e-4;
   Domain d;

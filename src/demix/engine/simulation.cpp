@@ -286,7 +286,7 @@ void Simulation::resume(const EngineState& s) {
   const std::vector<Vec3> now(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
   std::copy(s.x_at_build.begin(), s.x_at_build.end(), P.pos.begin());
   make_ghosts(P, domain, cutoff_, ghosts_);
-  build_neighbor_list(P, skin_, list_, threads_);
+  build_neighbor_list(P, skin_, list_, threads_, domain.periodic);
   const std::size_t nw = walls.size();
   build_wall_list([&](std::size_t i, std::size_t w) { return s.wall_springs[i * nw + w]; });
   std::size_t loaded = 0, kept = 0;
@@ -985,7 +985,7 @@ void Simulation::rebuild() {
   part_done(StepProfile::sort);
   make_ghosts(P, domain, cutoff_, ghosts_);
   part_done(StepProfile::make_ghosts);
-  build_neighbor_list(P, skin_, list_, T);
+  build_neighbor_list(P, skin_, list_, T, domain.periodic);
   part_done(StepProfile::neighbor_list);
   {
     const std::uint32_t* ofirst = old_wall_first_.data();

@@ -170,7 +170,8 @@ void spatial_order(const Particles& p, double edge, std::vector<std::size_t>& or
   counting_sort(cell, n, n_cells, 4 * n + 65, s.cell_start.data(), order.data(), s.hist, s.block, T);
 }
 
-void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int threads) {
+void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int threads,
+                         const std::array<bool, 3>& periodic) {
   const int T = std::max(1, threads);
   const std::size_t n = p.size();
   const std::size_t n_owned = p.n_owned;
@@ -181,21 +182,33 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
     return;
   }
 
-  Vec3 lo, hi;
-  bounds(p.pos.data(), n, T, lo, hi);
+  // The grid starts at the owned particles' lower corner `lo` (spatial_order's), with `shift`
+  // whole cells added below it for the ghosts.
+  Vec3 lo, hi, all_lo, all_hi;
+  const std::size_t n_grid = n_owned > 0 ? n_owned : n;
+  bounds(p.pos.data(), n_grid, T, lo, hi);
+  all_lo = lo, all_hi = hi;
+  if (n > n_grid) {
+    Vec3 glo, ghi;
+    bounds(p.pos.data() + n_grid, n - n_grid, T, glo, ghi);
+    for (int k = 0; k < 3; ++k) all_lo[k] = std::min(all_lo[k], glo[k]), all_hi[k] = std::max(all_hi[k], ghi[k]);
+  }
   double edge = 2.0 * max_radius(p) + skin;
+  int dim[3], shift[3];
   // Keep the grid at most a few cells per particle, even if one particle strayed far away.
   auto cells_for = [&](double e) {
     double c = 1.0;
-    for (int k = 0; k < 3; ++k) c *= std::floor((hi[k] - lo[k]) / e) + 1.0;
+    for (int k = 0; k < 3; ++k) {
+      shift[k] = static_cast<int>(std::ceil((lo[k] - all_lo[k]) / e));
+      dim[k] = shift[k] + static_cast<int>(std::floor((all_hi[k] - lo[k]) / e)) + 1;
+      c *= dim[k];
+    }
     return c;
   };
   while (cells_for(edge) > 4.0 * static_cast<double>(n) + 64.0) edge *= 1.25;
-  int dim[3];
-  for (int k = 0; k < 3; ++k) dim[k] = static_cast<int>(std::floor((hi[k] - lo[k]) / edge)) + 1;
   const std::size_t n_cells = static_cast<std::size_t>(dim[0]) * dim[1] * dim[2];
   const double extent[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
-  const std::array<int, 3> ax = grid_axes(extent, {true, true, true});  // ax[0]: along the contiguous rows
+  const std::array<int, 3> ax = grid_axes(extent, periodic);  // ax[0]: along the contiguous rows
   const int a0 = ax[0], a1 = ax[1], a2 = ax[2];
 
   // Counting sort of particles into cells.
@@ -212,8 +225,10 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
   const Vec3* pos = p.pos.data();
   const double* rad = p.radius.data();
   const int* mot = p.motion.data();
+  // For an owned particle exactly spatial_order's cell coordinate (same lo, edge and expression),
+  // plus the shift.
   auto coord = [&](const Vec3& x, int k) {
-    return std::min(dim[k] - 1, static_cast<int>((x[k] - lo[k]) / edge));
+    return std::clamp(shift[k] + static_cast<int>(std::floor((x[k] - lo[k]) / edge)), 0, dim[k] - 1);
   };
   std::uint32_t* cell = cell_of.data();
 #pragma omp parallel for num_threads(T) schedule(static)
@@ -225,6 +240,28 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
   counting_sort(cell, n, n_cells, 4 * n + 65, cell_start.data(), sorted.data(), out.scratch.hist, out.scratch.block, T);
   const std::uint32_t* start = cell_start.data();
   const std::uint32_t* srt = sorted.data();
+  // Half stencil if the owned particles are in cell order; then, per cell, where its ghosts start
+  // (the counting sort is stable: a cell's owned particles come first).
+  int in_order = 1;
+  if (out.allow_half_stencil) {
+#pragma omp parallel for num_threads(T) schedule(static) reduction(min : in_order)
+    for (std::size_t i = 1; i < n_owned; ++i) in_order = std::min(in_order, cell[i] >= cell[i - 1] ? 1 : 0);
+  }
+  const bool half = out.allow_half_stencil && in_order == 1;
+  out.half_stencil = half;
+  auto& ghost_start = out.scratch.ghost_start;
+  if (half) {
+    reserve_with_headroom(ghost_start, 4 * n + 65);
+    ghost_start.resize(n_cells);
+    std::uint32_t* gs = ghost_start.data();
+#pragma omp parallel for num_threads(T) schedule(static)
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      std::uint32_t s = start[c];
+      while (s < start[c + 1] && srt[s] < n_owned) ++s;
+      gs[c] = s;
+    }
+  }
+  const std::uint32_t* gs = ghost_start.data();
   // Positions and radii in cell order: the scan below reads them contiguously.
   auto& S = out.scratch;
   for (std::vector<double>* v : {&S.px, &S.py, &S.pz, &S.pr}) {
@@ -242,19 +279,31 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
 
   // For each owned particle, scan the 3 × 3 rows of cells around it; along the fastest axis the
   // three cells of a row are contiguous in `sorted`, so each row is one range, tested by
-  // keep_candidates (candidate_scan.hpp). `seg` only grows, `used` is its filled part.
+  // keep_candidates (candidate_scan.hpp). With the half stencil, rows before i's and the cell
+  // before i's hold owned particles j < i only: just their ghosts are tested, and the kept entries
+  // are the same in the same order. `seg` only grows, `used` is its filled part.
   auto scan = [&](std::size_t i, std::vector<std::uint32_t>& seg, std::size_t used) {
     const Vec3 x = pos[i];
     const detail::ScanParticle self{x, rad[i] + skin, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n_owned),
                                     mot[i] == kFreeParticle};
+    auto keep = [&](std::uint32_t s_begin, std::uint32_t s_end) {
+      if (s_end <= s_begin) return;
+      if (used + (s_end - s_begin) > seg.size()) seg.resize(std::max(seg.size() + seg.size() / 4, used + (s_end - s_begin) + 1024));
+      used = detail::keep_candidates<detail::kSimdCandidates>(rows, s_begin, s_end, self, seg.data(), used);
+    };
     const int c0 = coord(x, a0), c1 = coord(x, a1), c2 = coord(x, a2);
     const int x0 = std::max(0, c0 - 1), x1 = std::min(dim[a0] - 1, c0 + 1);
     for (int u = std::max(0, c2 - 1); u <= std::min(dim[a2] - 1, c2 + 1); ++u) {
       for (int v = std::max(0, c1 - 1); v <= std::min(dim[a1] - 1, c1 + 1); ++v) {
         const std::size_t row = (static_cast<std::size_t>(u) * dim[a1] + v) * dim[a0];
-        const std::uint32_t s_begin = start[row + x0], s_end = start[row + x1 + 1];
-        if (used + (s_end - s_begin) > seg.size()) seg.resize(std::max(seg.size() + seg.size() / 4, used + (s_end - s_begin) + 1024));
-        used = detail::keep_candidates<detail::kSimdCandidates>(rows, s_begin, s_end, self, seg.data(), used);
+        if (half && (u < c2 || (u == c2 && v < c1))) {
+          for (int w = x0; w <= x1; ++w) keep(gs[row + w], start[row + w + 1]);
+        } else if (half && u == c2 && v == c1) {
+          if (x0 < c0) keep(gs[row + x0], start[row + x0 + 1]);
+          keep(start[row + c0], start[row + x1 + 1]);
+        } else {
+          keep(start[row + x0], start[row + x1 + 1]);
+        }
       }
     }
     return used;

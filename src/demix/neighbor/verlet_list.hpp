@@ -11,6 +11,13 @@
 // Threads: binning is a counting sort with per-thread histograms, and the list is built in
 // per-thread segments (static ranges of i) concatenated by a prefix sum. Both give exactly the
 // order of the serial build, so the list is the same for every thread count.
+//
+// Half stencil: the grid starts at the owned particles' lower corner (whole cells added below it
+// for ghosts) with the axes of grid_axes(owned extent, periodic) — the grid of spatial_order. When
+// the owned particles are in that grid's cell order (the engine sorts them at every rebuild), every
+// owned particle of an earlier cell has a smaller index and fails the half list's j > i: the scan
+// then visits only the ghosts of the cells before i's (about half the candidates fewer), and the
+// list is the very same, entry for entry, as with the full stencil.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -24,10 +31,15 @@ struct NeighborList {
   std::vector<std::uint32_t> first;  ///< entries of owned particle i: [first[i], first[i+1])
   std::vector<std::uint32_t> other;  ///< local index of the partner j
   std::size_t size() const { return other.size(); }
+  /// Whether the last build used the half stencil (the owned particles were in cell order).
+  bool half_stencil = false;
+  /// Allows the half stencil (tests compare it with the full one).
+  bool allow_half_stencil = true;
 
   /// Scratch arrays of the cell grid, kept so that rebuilds do not allocate in steady state.
   struct Scratch {
     std::vector<std::uint32_t> cell_of, cell_start, sorted, hist, block;
+    std::vector<std::uint32_t> ghost_start;  ///< per cell: the first slot of a ghost (owned come first)
     /// Particle sorted[s] at slot s, for the scan: position and radius (negative: prescribed).
     std::vector<double> px, py, pz, pr;
     std::vector<std::vector<std::uint32_t>> segment;  ///< per-thread list segments
@@ -35,8 +47,10 @@ struct NeighborList {
 };
 
 /// Builds the list with a cell grid whose cell edge is at least 2 R_max + skin, on `threads`
-/// OpenMP threads (the result does not depend on the thread count).
-void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int threads = 1);
+/// OpenMP threads (the result does not depend on the thread count). `periodic` picks the grid's
+/// axes as in spatial_order (pass the domain's, so that the half stencil applies after a sort).
+void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int threads = 1,
+                         const std::array<bool, 3>& periodic = {true, true, true});
 
 /// O(N²) reference: the same pairs, found by testing every pair. Used by tests.
 void brute_force_neighbor_list(const Particles& p, double skin, NeighborList& out);
