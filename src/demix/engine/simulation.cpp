@@ -420,7 +420,8 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
   const std::int64_t epoch = ++force_evaluations_;
   const double fork = clock();
   // One parallel region: ghost refresh, pairs, spilled reactions, walls and gravity, half kick.
-  // Only two barriers inside: thread wake-ups and barriers, not arithmetic, limit two threads.
+  // One barrier inside (after the ghost refresh) and point-to-point waits for the spills: thread
+  // wake-ups and waits, not arithmetic, limit two threads.
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
