@@ -1,6 +1,7 @@
 // Restart: N steps, save, resume in a fresh Simulation, N steps equals 2N steps bit for bit
 // (issue: scenarios, test 3), for a walled periodic box and a rotating sector cell, with both
 // integrators and 1 and 2 threads.
+// Also: each velocity-Verlet kick uses the complete force (the kick runs inside the force region).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -150,4 +151,41 @@ TEST(Restart, CheckpointFileRoundTripIsBitExact) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
+}
+
+TEST(VelocityVerlet, EachKickUsesTheCompleteForce) {
+  // The second half kick runs in the force region, particle by particle, as soon as that
+  // particle's force is complete (spills of other threads included): a step must be exactly
+  // velocity Verlet's two half kicks [3.3] with the forces before and after it, bit for bit, with
+  // ghosts, rebuilds and reordering, prescribed motion, a moving wall, and two threads.
+  const std::vector<std::pair<const char*, std::function<void(Simulation&)>>> systems = {
+      {"walled periodic box", walled_box}, {"rotating sector", rotating_sector}};
+  for (const auto& [name, build] : systems) {
+    for (int threads : {1, 2}) {
+      Simulation sim;
+      build(sim);
+      sim.dt = 2e-6;
+      sim.threads = threads;
+      sim.setup();
+      std::size_t exact = 0, free = 0;
+      for (int step = 0; step < 600; ++step) {
+        const Particles before = sim.particles;
+        sim.step();
+        const Particles& P = sim.particles;
+        for (std::size_t k = 0; k < before.n_owned; ++k) {
+          const auto i = static_cast<std::size_t>(sim.local_index(before.id[k]));  // a rebuild may reorder
+          if (!P.is_free(i)) continue;
+          ++free;
+          const double h = 0.5 * sim.dt * P.inv_mass[i];
+          const double hr = 0.5 * sim.dt * P.inv_inertia[i];
+          const Vec3 v = (before.vel[k] + h * before.force[k]) + h * P.force[i];
+          const Vec3 w = (before.omega[k] + hr * before.torque[k]) + hr * P.torque[i];
+          exact += std::memcmp(&v, &P.vel[i], sizeof(Vec3)) == 0 && std::memcmp(&w, &P.omega[i], sizeof(Vec3)) == 0;
+        }
+      }
+      EXPECT_GT(sim.rebuild_count(), 2) << name;
+      EXPECT_GT(free, 0u);
+      EXPECT_EQ(exact, free) << name << " threads " << threads;
+    }
+  }
 }

@@ -18,9 +18,6 @@ namespace demix {
 
 namespace {
 
-/// Velocity Verlet: the spring is rotated into the current tangent plane and advanced by v_t dt.
-/// Pair springs come with `touched` (Simulation::touched_): the scan only flags each entry, and a
-/// separated pair's spring is ignored rather than reset (wall springs: touched = nullptr).
 /// How far ahead the drift and the kick ask for the lines of particles that lower ranges read
 /// with intent to write. Those lines are shared with another core after its pair loop, and a store
 /// to them waits for the other copy's invalidation (about 270 ns on the 2-core development VM);
@@ -37,6 +34,9 @@ inline void cpu_relax() {
 #endif
 }
 
+/// Velocity Verlet: the spring is rotated into the current tangent plane and advanced by v_t dt.
+/// Pair springs come with `touched` (Simulation::touched_): the scan only flags each entry, and a
+/// separated pair's spring is ignored rather than reset (wall springs: touched = nullptr).
 struct VerletSprings {
   static constexpr bool kAdvance = true;  ///< load() adds dt v_t to the rotated spring
   static constexpr bool kFlagsTouching = true;  ///< the pair scan only flags entries (scan_entries)
@@ -520,11 +520,16 @@ void Simulation::pair_forces(Springs ps, Springs ws, bool refresh_ghosts, double
       for (std::size_t i = b; i < e; ++i) {
         // The sweep meets a partner j > i first from particle ≈ j − lookahead_ on: fetch that
         // front's data now (with a large system it comes from memory, ahead of what the hardware
-        // prefetcher fetches), and the springs a few particles ahead.
+        // prefetcher fetches), and the springs a few particles ahead. All of it: at 1 M particles
+        // the scan stalled on rad[j] and the gather on spc[j] and mot[j] until they were fetched
+        // too (+6–9 %).
         if (const std::size_t a = i + ahead; a < n) {
           __builtin_prefetch(&pos[a]);
           __builtin_prefetch(&vel[a]);
           __builtin_prefetch(&omg[a]);
+          __builtin_prefetch(&rad[a]);
+          __builtin_prefetch(&spc[a]);
+          __builtin_prefetch(&mot[a]);
           if (a < e) {  // forces of another range are that thread's (reactions go to spills)
             __builtin_prefetch(&F[a], 1);
             __builtin_prefetch(&M[a], 1);
