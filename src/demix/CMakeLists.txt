@@ -9,8 +9,17 @@ add_library(demix_dem
   boundary/motion.cpp
   boundary/periodic.cpp
   boundary/walls.cpp
+  boundary/wall_list.cpp
   neighbor/verlet_list.cpp
   engine/simulation.cpp
+  engine/force_region.cpp
+  engine/integrate_verlet.cpp
+  engine/integrate_rk4.cpp
+  engine/prescribed_motion.cpp
+  engine/rebuild.cpp
+  engine/diagnostics.cpp
+  engine/contact_history.cpp
+  engine/thread_ranges.cpp
   tools/collision.cpp
   scenario/packing.cpp
   scenario/chute.cpp

@@ -6,3 +6,4 @@ demix_test(test_contact_history SOURCES test_contact_history.cpp LABELS unit)
 demix_test(test_rebuild_check SOURCES test_rebuild_check.cpp LABELS unit)
 # The shared least-squares solver and verdict of every fit (src/demix/fit).
 demix_test(test_fit_verdict SOURCES test_fit_verdict.cpp LABELS unit LIBS demix_fit)
+demix_test(test_vec3 SOURCES test_vec3.cpp LABELS unit)

@@ -13,7 +13,8 @@ namespace demix {
 ImageTransform ImageTransform::then(const ImageTransform& o) const {
   // o(this(x)) = R_o (R x + t) + t_o
   ImageTransform r;
-  r.c = o.c * c - o.s * s;
+  const double minus_os = -o.s;  // sums of products only (see rotate_z)
+  r.c = o.c * c + minus_os * s;
   r.s = o.s * c + o.c * s;
   r.shift = o.point(shift);
   return r;

@@ -61,10 +61,18 @@ struct WallContact {
 WallContact wall_contact(const PlaneWall& w, const Vec3& x, double r);
 WallContact wall_contact(const CylinderWall& w, const Vec3& x, double r);
 
+/// All walls; wall w is planes[w] for w < planes.size(), else cylinders[w − planes.size()].
 struct Walls {
   std::vector<PlaneWall> planes;
   std::vector<CylinderWall> cylinders;
   std::size_t size() const { return planes.size() + cylinders.size(); }
+  int material(std::size_t w) const {
+    return w < planes.size() ? planes[w].material : cylinders[w - planes.size()].material;
+  }
+  int motion(std::size_t w) const { return w < planes.size() ? planes[w].motion : cylinders[w - planes.size()].motion; }
+  WallContact contact(std::size_t w, const Vec3& x, double r) const {
+    return w < planes.size() ? wall_contact(planes[w], x, r) : wall_contact(cylinders[w - planes.size()], x, r);
+  }
 };
 
 }  // namespace demix

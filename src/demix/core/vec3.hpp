@@ -31,9 +31,15 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 constexpr double norm2(const Vec3& a) { return dot(a, a); }
 inline double norm(const Vec3& a) { return std::sqrt(norm2(a)); }
 
-/// Rotation about the z axis by an angle with cosine c and sine s.
+/// Rotation about the z axis by an angle with cosine c and sine s: (c x − s y, s x + c y, z),
+/// each product rounded, then the sum. Written with −s as a coefficient (the same bits: negation
+/// is exact) so that both components are sums of products: GCC 12's vectoriser turns the form
+/// "c x − s y, s x + c y" into a fused multiply-add-subtract even with -ffp-contract=off, and the
+/// rounding of a rotation then depends on whether the loop around it was vectorised
+/// (tests/unit/test_vec3.cpp).
 constexpr Vec3 rotate_z(const Vec3& a, double c, double s) {
-  return {c * a.x - s * a.y, s * a.x + c * a.y, a.z};
+  const double minus_s = -s;
+  return {c * a.x + minus_s * a.y, s * a.x + c * a.y, a.z};
 }
 
 }  // namespace demix

@@ -14,9 +14,9 @@
 //   4. scatter — forces, torques and springs go back in list order.
 // In the chute about 30 % of the list entries touch, at random: the single-pass loop paid a
 // mispredicted branch per entry and a serial dependency chain (three square roots, two
-// divisions) per contact. Every pair is computed with exactly the operations of
-// evaluate_contact() and rotate_spring_into_plane() and summed in the same order, so the result is
-// bit for bit that of the single-pass loop.
+// divisions) per contact. The law itself is contact_law() and the spring's rotation
+// rotate_into_tangent_plane() (contact/laws.hpp), the functions the wall loop calls: a pair and a
+// wall contact run the same operations, and the result is bit for bit that of a single pass.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -122,46 +122,23 @@ inline bool evaluate_batch(PairBatch& b, double dt, bool clamp, double deep = IN
     const double vrz = (b.vjz[c] - cjz) - (b.viz[c] + ciz);
     const double vn = vrx * nx + vry * ny + vrz * nz;
     const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    // Spring rotated into the tangent plane with its length kept (rotate_spring_into_plane).
-    const double sx = b.sx[c], sy = b.sy[c], sz = b.sz[c];
-    const double len2 = sx * sx + sy * sy + sz * sz;
-    const double sn = sx * nx + sy * ny + sz * nz;
-    const double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
-    const double p2 = px * px + py * py + pz * pz;
-    const double grow = std::sqrt(len2 / (p2 > 0.0 ? p2 : 1.0));
-    const bool fresh = len2 == 0.0;  // a new contact: nothing to rotate
-    double xx = fresh ? sx : (p2 == 0.0 ? 0.0 : px * grow);
-    double xy = fresh ? sy : (p2 == 0.0 ? 0.0 : py * grow);
-    double xz = fresh ? sz : (p2 == 0.0 ? 0.0 : pz * grow);
+    // The spring rotated into the tangent plane [3.12], then the law [3.14, 3.15] (laws.hpp).
+    double xx, xy, xz;
+    rotate_into_tangent_plane(b.sx[c], b.sy[c], b.sz[c], nx, ny, nz, xx, xy, xz);
     if constexpr (kAdvance) {
       xx = xx + dt * vtx;
       xy = xy + dt * vty;
       xz = xz + dt * vtz;
     }
-    // evaluate_contact: normal force, tangential force, Coulomb cap and spring reset.
-    const OverlapPowers w = Law::powers(delta);
-    double fn = -b.kn[c] * w.elastic_n + b.eta_n[c] * w.damping * vn;
-    fn = (clamp && fn > 0.0) ? 0.0 : fn;
-    const double kt_eff = b.kt[c] * w.elastic_t;
-    const double dmp = b.eta_t[c] * w.damping;
-    double ftx = kt_eff * xx + dmp * vtx;
-    double fty = kt_eff * xy + dmp * vty;
-    double ftz = kt_eff * xz + dmp * vtz;
-    const double cap = b.mu[c] * std::fabs(fn);
-    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-    const bool sliding = ft2 > cap * cap;
-    const double scale = cap / std::sqrt(sliding ? ft2 : 1.0);
-    ftx = sliding ? ftx * scale : ftx;
-    fty = sliding ? fty * scale : fty;
-    ftz = sliding ? ftz * scale : ftz;
-    const bool soft = !(kt_eff > 0.0);
-    const double kdiv = soft ? 1.0 : kt_eff;
-    b.nsx[c] = sliding ? (soft ? 0.0 : ftx / kdiv) : xx;
-    b.nsy[c] = sliding ? (soft ? 0.0 : fty / kdiv) : xy;
-    b.nsz[c] = sliding ? (soft ? 0.0 : ftz / kdiv) : xz;
-    b.fx[c] = fn * nx + ftx;
-    b.fy[c] = fn * ny + fty;
-    b.fz[c] = fn * nz + ftz;
+    const LawOutput f = contact_law<Law>(
+        {delta, nx, ny, nz, vn, vtx, vty, vtz, xx, xy, xz, b.kn[c], b.kt[c], b.eta_n[c], b.eta_t[c], b.mu[c]}, clamp);
+    const double ftx = f.ftx, fty = f.fty, ftz = f.ftz;
+    b.nsx[c] = f.sx;
+    b.nsy[c] = f.sy;
+    b.nsz[c] = f.sz;
+    b.fx[c] = f.fx;
+    b.fy[c] = f.fy;
+    b.fz[c] = f.fz;
     // Torques (R n) × F_t on i and j.
     b.tix[c] = aiy * ftz - aiz * fty;
     b.tiy[c] = aiz * ftx - aix * ftz;

@@ -12,11 +12,14 @@
 
 #include "demix/boundary/motion.hpp"
 #include "demix/boundary/periodic.hpp"
+#include "demix/boundary/wall_list.hpp"
 #include "demix/boundary/walls.hpp"
 #include "demix/contact/contact_model.hpp"
 #include "demix/core/particles.hpp"
+#include "demix/engine/contact_history.hpp"
 #include "demix/engine/rebuild_check.hpp"
 #include "demix/engine/step_profile.hpp"
+#include "demix/engine/thread_ranges.hpp"
 #include "demix/neighbor/verlet_list.hpp"
 
 namespace demix {
@@ -47,11 +50,6 @@ struct ContactRecord {
   Vec3 spring;              ///< tangential spring δ_t
 };
 
-/// The deepest overlap of a force evaluation beyond Simulation::max_overlap_fraction.
-struct DeepContact {
-  double fraction = 0.0;  ///< overlap over the smaller radius (0: none)
-  std::int64_t id_i = -1, id_j = -1;  ///< id_j = -1 - wall index for a wall
-};
 
 class Simulation {
  public:
@@ -135,35 +133,34 @@ class Simulation {
   void check_finite() const;
 
  private:
-  /// Forces and torques on the owned particles. Optionally first refreshes the ghost copies and
-  /// last applies a kick v += kick F/m, ω += kick M/J to the free particles (velocity Verlet's
-  /// second half kick), all in the same parallel region.
-  template <class Law, class Springs>
-  void pair_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts, double kick);
-  template <class Springs>
-  void compute_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts = false, double kick = 0.0);
-  /// Wall contacts and gravity of the owned particles [b, e), then the kick v += kick F/m,
-  /// ω += kick M/J of each (called inside the force region; kick 0: none). shared: lower ranges
-  /// read these particles (their lines are fetched for writing ahead of the loop).
-  /// Overlaps beyond the limit are recorded in `deep`.
-  template <class Law, class Springs>
-  void walls_and_gravity(Springs wall_springs, std::size_t b, std::size_t e, double kick, DeepContact& deep,
-                         bool shared = false);
-  /// Prescribed motion of particle i from `start` at time t over h.
-  void move_one(std::size_t i, double t, double h, const Vec3& start);
+  // The step, in the order it runs (files: integrate_verlet.cpp, integrate_rk4.cpp,
+  // force_region.cpp, rebuild.cpp, prescribed_motion.cpp).
   void step_velocity_verlet();
+  template <bool kProfile>
+  DisplacementBounds verlet_drift(double& probe);  ///< half kick, drift, prescribed motion
   void step_rk4();
   /// One RK4 step; false (state back at the step's start, lists rebuilt) when a stage's
   /// positions left the lists' validity.
   bool rk4_attempt();
-  void restore_step_start();  ///< particles and walls as saved at the start of the step
-  std::int64_t stage_rebuilds_ = 0;
+  void restore_step_start();  ///< particles, springs and walls as saved at the start of the step
+  /// Forces and torques on the owned particles with the spring policy (engine/spring_policy.hpp).
+  /// Optionally first refreshes the ghost copies and last applies a kick v += kick F/m,
+  /// ω += kick M/J to the free particles (velocity Verlet's second half kick), all in one
+  /// parallel region.
+  template <class Springs>
+  void compute_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts = false, double kick = 0.0);
+  template <class Law, class Springs, bool kProfile>
+  void force_region(Springs pair_springs, Springs wall_springs, bool refresh_ghosts, double kick);
+  /// Prescribed motion of particle i from `start` at time t over h.
+  void move_one(std::size_t i, double t, double h, const Vec3& start);
   void move_prescribed(double t, double h, const std::vector<Vec3>* from);
-  void move_walls(double t, double h);
+  void move_walls(double t, double h);  ///< from the pose saved at the step's start
+  void save_wall_pose();
   bool needs_rebuild() const;
   /// Whether the lists may miss a contact, given the displacements' bounds (rebuild_check.hpp).
   bool lists_expired(const DisplacementBounds& moved) const;
   void rebuild();
+  void wrap_into_primary_cell(bool have_list);
   void refresh_ghost_copies();  ///< refresh_ghosts on the engine's threads
   /// Ghost g takes its owner's position, velocity and spin through its image transform.
   void refresh_ghost(std::size_t g) {
@@ -174,106 +171,70 @@ class Simulation {
     P.vel[copy] = l.transform.vector(P.vel[l.owner]);
     P.omega[copy] = l.transform.vector(P.omega[l.owner]);
   }
-  /// Whether a particle at x with radius r may touch wall w before the next build.
-  bool wall_in_reach(std::size_t w, const Vec3& x, double r) const;
-  /// Builds the wall list from the current positions; spring_of(i, w) gives each entry's spring.
-  template <class SpringOf>
-  void build_wall_list(const SpringOf& spring_of);
+
+  // Set-up and checks (simulation.cpp)
   void check_time_step();
   void prepare();
   PairParams params(std::size_t i, std::size_t j) const;
-  PairParams wall_params(std::size_t i, int slot) const;
-  WallContact wall_geometry(std::size_t w, const Vec3& x, double r) const;
-  int wall_material(std::size_t w) const;
-  int wall_motion(std::size_t w) const;
-
-  double time_ = 0.0;
-  std::int64_t step_ = 0;
-  std::int64_t rebuilds_ = 0;
-  double skin_ = 0.0;
-  double cutoff_ = 0.0;
-  int threads_ = 1;
-  bool ready_ = false;
-
-  NeighborList list_;
-  std::vector<GhostLink> ghosts_;
-  std::vector<Vec3> spring_;        ///< aligned with list_.other; valid where touched_ is 1
-  /// Per list entry: 1 if the pair touched at the last force evaluation (so spring_ holds its
-  /// spring), 0 if its spring is stale and counts as zero. Flagging costs the pair scan a byte per
-  /// entry where resetting springs cost a 24-byte read and write.
-  std::vector<std::uint8_t> touched_;
-  Vec3 stored_spring(std::size_t k) const { return touched_[k] ? spring_[k] : Vec3{}; }
-  // Wall list: free particles within reach of a wall at the last build (wall_first_ indexes
-  // wall_of_, the wall, and wall_spring_, its tangential spring). Far fewer entries than
-  // particles × walls: most particles are nowhere near a wall, and fixed ones never need one.
-  std::vector<std::uint32_t> wall_first_, wall_of_;
-  std::vector<Vec3> wall_spring_;
-  std::vector<std::uint32_t> old_wall_first_, old_wall_of_;  ///< previous build's, for the hand-over
-  std::vector<Vec3> old_wall_spring_;
-  std::vector<int> wall_slot_;      ///< material slot of each wall
-  /// Table pair parameters indexed by (species + n_species × prescribed) of i and of j.
-  std::vector<PairParams> pair_table_;
-  std::vector<Vec3> x_at_build_;
-  /// T > 1: each thread owns a contiguous range of particles (balanced by list entries) and writes
-  /// their forces directly; the reaction on a particle of another range is kept as a spill and
-  /// added after the loop, in thread order (a fixed summation order for a given thread count).
-  struct Spill {
-    std::size_t j;
-    Vec3 force, torque;
-  };
-  std::vector<std::vector<Spill>> thread_spill_;
-  std::vector<std::size_t> range_begin_;
-  /// Per range t: its particles [range_begin_[t], spill_end_[t]) may receive spills (they are
-  /// partners of lower ranges: half list, j > i); the others only get forces from their own thread.
-  std::vector<std::size_t> spill_end_;
-  /// Per thread, on its own 128-byte stretch: the number of the last force evaluation whose pair
-  /// loop (and spill list) it has finished. A higher range waits for the lower ones' flags before
-  /// it adds their spills: a point-to-point wait instead of a barrier of all threads.
-  static constexpr std::size_t kFlagStride = 16;
-  std::vector<std::int64_t> pairs_done_;
-  std::int64_t force_evaluations_ = 0;
-  /// Ghosts by the range of their owner: thread t refreshes ghost_order_[ghost_begin_[t] …).
-  std::vector<std::uint32_t> ghost_order_, ghost_begin_, ghost_fill_;
-  /// Sets range_begin_ (equal cost per thread), spill_end_ and the ghost groups, after a list build.
-  void split_ranges();
-  /// Sets lookahead_ from the list, after a list build.
-  void measure_lookahead();
-  std::size_t lookahead_ = 0;  ///< how far ahead of the sweep the pair loop prefetches (particles)
-  // Spring hand-over at a rebuild: the loaded springs of the previous list with their partner's
-  // id, compacted per particle, and the previous local index of each particle.
-  std::vector<std::uint32_t> old_first_, old_partner_, old_index_;
-  std::vector<Vec3> old_spring_;
-  std::vector<std::size_t> order_;
-  // RK4 work arrays
-  struct StageArrays {
-    std::vector<Vec3> slope, rate, sum;  ///< previous stage's rate, this stage's rate, weighted sum
-  };
-  std::vector<Vec3> x0_, v0_, w0_, sum_x_, sum_v_, sum_w_, spring0_, wall_spring0_;
-  StageArrays pair_stage_, wall_stage_;
-  std::vector<Vec3> plane_point0_, plane_normal0_, cyl_point0_, cyl_dir0_;
-  double force_time_ = 0.0;
-  StepProfile prof_;
-  std::vector<double> phase_end_;  ///< per thread: when it finished its part of the region
-  double clock() const;            ///< seconds (0 without a profile: no clock is read)
-  /// Threads in the last parallel region of the step (written by its thread 0). Fewer than
-  /// threads_ is correct (each thread takes several ranges) but slower: note_team() says so once.
-  int team_seen_ = 1;
-  std::int64_t step_in_progress_ = 0;  ///< the step being computed (step_ + 1 inside step()), for messages
-  // Health of the step: per range, the deepest overlap beyond the limit. (Non-finite forces need
-  // no probe of their own: the kick carries them into the velocities, and the next drift's or
-  // stage's probe of the positions, velocities and spins names the particle.)
-  std::vector<DeepContact> deep_;
-  /// Forces applied to each list entry and wall entry at force evaluation applied_at_.
-  std::vector<Vec3> applied_pair_, applied_wall_;
-  std::int64_t applied_at_ = -1;
+  WallForceInputs wall_inputs(Vec3* applied) const;
   double overlap_limit() const;
   /// What is non-finite about the first particle with a non-finite state ("" if none).
   std::string non_finite_report(bool with_springs) const;
   [[noreturn]] void stop_non_finite(const char* where) const;
   [[noreturn]] void stop_deep_overlap() const;
-  bool short_team_noted_ = false;
   void note_team();
   void say(const std::string& message) const;  ///< to `warn`, or stderr
+
+  // Counters (the checkpoint's) and the step's geometry.
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  std::int64_t rebuilds_ = 0;
+  std::int64_t stage_rebuilds_ = 0;
+  std::int64_t force_evaluations_ = 0;
+  std::int64_t step_in_progress_ = 0;  ///< the step being computed (step_ + 1 inside step()), for messages
+  double force_time_ = 0.0;            ///< time of the force evaluation (wall velocities)
+  double skin_ = 0.0;
+  double cutoff_ = 0.0;
+  int threads_ = 1;
+  bool ready_ = false;
+
+  // Lists and contact history, rebuilt together (rebuild.cpp).
+  NeighborList list_;
+  std::vector<GhostLink> ghosts_;
+  detail::ContactHistory history_;  ///< pair springs, aligned with list_
+  WallList wall_list_;              ///< wall entries and their springs
+  std::vector<Vec3> x_at_build_;
+  std::vector<std::size_t> order_;        ///< the last spatial reorder
+  std::vector<std::uint32_t> old_index_;  ///< each particle's index before the last rebuild
+  detail::ThreadRanges ranges_;
+  /// Table pair parameters indexed by (species + n_species × prescribed) of i and of j.
+  std::vector<PairParams> pair_table_;
+  std::vector<int> wall_slot_;  ///< material slot of each wall
+
+  /// The state an RK4 step starts from and its stage sums (integrate_rk4.cpp).
+  struct Rk4Work {
+    struct StageArrays {
+      std::vector<Vec3> slope, rate, sum;  ///< previous stage's rate, this stage's rate, weighted sum
+    };
+    std::vector<Vec3> x0, v0, w0, sum_x, sum_v, sum_w, spring0, wall_spring0;
+    StageArrays pairs, walls;
+    std::size_t memory_bytes() const;
+  } rk4_;
+  /// The walls' pose at the start of the step (prescribed motion moves them from it).
+  struct WallPose {
+    std::vector<Vec3> plane_point, plane_normal, cylinder_point, cylinder_dir;
+  } wall_start_;
+
+  // Profile and health of the step.
+  StepProfile prof_;
+  std::vector<double> phase_end_;  ///< per thread: when it finished its part of the region
+  /// Per range, the deepest overlap beyond the limit. (Non-finite forces need no probe of their
+  /// own: the kick carries them into the velocities, and the next drift's or stage's probe of the
+  /// positions, velocities and spins names the particle.)
+  std::vector<DeepContact> deep_;
+  /// Forces applied to each list entry and wall entry at force evaluation applied_at_.
+  std::vector<Vec3> applied_pair_, applied_wall_;
+  std::int64_t applied_at_ = -1;
 };
 
 }  // namespace demix

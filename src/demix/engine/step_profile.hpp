@@ -10,7 +10,9 @@
 // timed on the master (wall seconds). Reading the clock costs about 20 ns, a few times per step
 // per thread: the profile does not change the timings it reports, and never the results.
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <omp.h>
 #include <vector>
 
 namespace demix {
@@ -37,6 +39,53 @@ struct StepProfile {
     wake.assign(static_cast<std::size_t>(t), 0.0);
     rebuild = {};
   }
+};
+
+/// Times one thread's phases in a parallel region, as a compile-time policy: PhaseTimer<false>
+/// reads no clock and stores nothing (only the waits themselves run), so that the profiled and
+/// the plain force region are the same code.
+template <bool On>
+class PhaseTimer {
+ public:
+  /// Starts phase `first` of thread t in a region forked at `fork` (its wake-up is recorded).
+  PhaseTimer(StepProfile& p, std::size_t t, double fork, StepProfile::Phase first) : prof_(p), t_(t), phase_(first) {
+    if constexpr (On) {
+      mark_ = omp_get_wtime();
+      prof_.wake[t_] += mark_ - fork;
+    }
+  }
+  /// The region's fork time (0 without a profile: no clock is read).
+  static double fork_time() { return On ? omp_get_wtime() : 0.0; }
+  /// Closes the current phase: its work up to now, then wait() (a barrier, the lower ranges'
+  /// flags; returns whether it waited), timed as the phase's wait; then phase `next` begins.
+  template <class Wait>
+  void close(StepProfile::Phase next, Wait&& wait) {
+    if constexpr (On) {
+      const double done = omp_get_wtime();
+      prof_.work[t_][phase_] += done - mark_;
+      mark_ = done;
+    }
+    if (wait()) {
+      if constexpr (On) {
+        const double left = omp_get_wtime();
+        prof_.wait[t_][phase_] += left - mark_;
+        mark_ = left;
+      }
+    }
+    phase_ = next;
+  }
+  void close(StepProfile::Phase next) {
+    close(next, [] { return false; });
+  }
+  void begin(StepProfile::Phase p) { phase_ = p; }
+  /// When the thread finished its last phase.
+  double last_mark() const { return mark_; }
+
+ private:
+  StepProfile& prof_;
+  std::size_t t_;
+  StepProfile::Phase phase_;
+  double mark_ = 0.0;
 };
 
 }  // namespace demix
