@@ -21,9 +21,14 @@ add_library(demix_dem
 target_include_directories(demix_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(demix_dem PUBLIC demix_options fmt::fmt OpenMP::OpenMP_CXX)
 
+# demix_toml: the strict TOML reader (io/toml_reader.hpp), shared by the run files and the
+# continuum configurations without pulling in the engine.
+add_library(demix_toml io/toml_reader.cpp)
+target_include_directories(demix_toml PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(demix_toml PUBLIC demix_options tomlplusplus::tomlplusplus PRIVATE fmt::fmt)
+
 # demix_io: run files (TOML), run output (HDF5 snapshots, thermo), the run loop.
 add_library(demix_io
-  io/toml_reader.cpp
   io/run_config.cpp
   io/snapshot_writer.cpp
   io/checkpoint.cpp
@@ -35,7 +40,7 @@ add_library(demix_io
 )
 target_include_directories(demix_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(demix_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(demix_io PUBLIC demix_dem tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(demix_io PUBLIC demix_dem demix_toml PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
 add_subdirectory(fit)
 add_subdirectory(continuum)
 add_subdirectory(imaging)
