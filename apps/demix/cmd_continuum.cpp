@@ -48,8 +48,9 @@ void add_profile_options(CLI::App* cmd, dc::OptionFile& keys, dc::ProfileArgs& p
 
 /// The four bootstrap options of fit and fit2d, with the help texts of the replicates, block
 /// length and seed.
-void add_bootstrap_options(CLI::App* cmd, dc::OptionFile& keys, dc::BootstrapArgs& b, const std::string& replicates_help,
-                           const std::string& block_length_help, const std::string& seed_help) {
+void add_bootstrap_options(CLI::App* cmd, dc::OptionFile& keys, dc::BootstrapArgs& b,
+                           const std::string& replicates_help, const std::string& block_length_help,
+                           const std::string& seed_help) {
   keyed(cmd, keys, "--bootstrap", b.bootstrap, replicates_help);
   keyed(cmd, keys, "--block-length", b.block_length, block_length_help);
   keyed(cmd, keys, "--bootstrap-scheme", b.bootstrap_scheme,
@@ -128,10 +129,11 @@ void add_continuum_command(CLI::App& app, Action& action) {
   keyed_flag(fit, fk, "--fit-B", fo->fit_b, "Also fit the exponent B of --sigma-k-exp");
   add_start_options(fit, fk, fo->start);
   keyed(fit, fk, "--residuals", fo->residuals, "Write the residual map CSV");
-  add_bootstrap_options(fit, fk, fo->boot, "Moving-block bootstrap replicates over time for the errors (default 50; 0: off)",
-               "Bootstrap block length in frames (default 0: automatic from the residuals' lag-1 "
-               "autocorrelation)",
-               "Seed of the bootstrap's block draws (default 1)");
+  add_bootstrap_options(fit, fk, fo->boot,
+                        "Moving-block bootstrap replicates over time for the errors (default 50; 0: off)",
+                        "Bootstrap block length in frames (default 0: automatic from the residuals' lag-1 "
+                        "autocorrelation)",
+                        "Seed of the bootstrap's block draws (default 1)");
   fit->callback([fo, &action] {
     action = [fo] {
       fo->keys.apply(fo->config);
@@ -191,8 +193,7 @@ void add_continuum_command(CLI::App& app, Action& action) {
   keyed(fit2d, f2k, "--residuals", f2->residuals,
           "Write the residual map CSV (t, x, z, phi_l_data, phi_l_model, residual)");
   add_bootstrap_options(fit2d, f2k, f2->boot, "Moving-block bootstrap replicates over time (default 50; 0: off)",
-               "Bootstrap block length in frames (default 0: automatic)",
-               "Seed of the bootstrap (default 1)");
+                        "Bootstrap block length in frames (default 0: automatic)", "Seed of the bootstrap (default 1)");
   fit2d->callback([f2, &action] {
     action = [f2] {
       f2->keys.apply(f2->config);

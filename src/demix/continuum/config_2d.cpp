@@ -114,14 +114,16 @@ void parse_fields_source(TomlTable& t, const toml::table& root, const TomlTable&
 }
 
 /// [fields]: exactly one source, the options that go with it, the mobility and the projection.
-Fields2DSource parse_fields(TomlTable& t, const toml::table& root, const TomlTable& top, const std::string& cli_mobility) {
+Fields2DSource parse_fields(TomlTable& t, const toml::table& root, const TomlTable& top,
+                            const std::string& cli_mobility) {
   Fields2DSource s;
   s.rho_material = t.number("rho_material", 2520.0, 0.0, kBig, "kg/m^3");
   const int sources = fields_sources(t);
   if (sources != 1)
     throw InputError(fmt::format("{}: [fields] needs exactly one of file = \"fields.csv\" (2-D cell values), "
                                  "grid = \"cells.csv\" (analyze --grid y,z or r,z), profile = \"profile.csv\" "
-                                 "(an analyze profile along x, uniform in z) or sigma_k_exp = [A, B] with rho; {} given",
+                                 "(an analyze profile along x, uniform in z) or sigma_k_exp = [A, B] with rho; "
+                                 "{} given",
                                  top.where(root.get("fields")), sources));
   for (const char* key : {"sigma", "flow", "mobility"})
     if (t.has(key) && !t.has("grid")) t.fail(key, "only with grid = \"cells.csv\" (an analyze --grid file)");
