@@ -13,10 +13,14 @@ add_test(NAME continuum_cli_missing_t_end
           --out ${CMAKE_CURRENT_BINARY_DIR}/bad.csv)
 set_tests_properties(continuum_cli_missing_t_end PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "--t-end is required")
-# The command end to end: fit from an analyze --window map, the TOML form of solve/fit/solve2d.
+# The command end to end: the options and their TOML form reach the library, bad input exits 2.
 demix_test(test_continuum_cli SOURCES test_cli.cpp LABELS unit LIBS demix_continuum nlohmann_json::nlohmann_json)
 target_compile_definitions(test_continuum_cli PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_continuum_cli demix)
+# The subcommands through the library: fit from an analyze --window map, solve2d on analyze
+# profiles and grids (projected flows, shear mobility), fit2d; the configurations' checks.
+demix_test(test_continuum_commands SOURCES test_commands.cpp LABELS unit LIBS demix_continuum)
+demix_test(test_continuum_config SOURCES test_config.cpp LABELS unit LIBS demix_continuum)
 # Projection of a (DEM) mean flow onto a discretely divergence-free field with no wall flux.
 demix_test(test_continuum_projection SOURCES test_projection.cpp LABELS unit LIBS demix_continuum)
 # Moving-block bootstrap of the fit: coverage with AR(1)-correlated residuals.
