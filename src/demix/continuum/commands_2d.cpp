@@ -55,8 +55,7 @@ Fields2D grid_fields(const Solve2dConfig& c, GridMapLayout& layout) {
   return read_fields_csv(s.path, g, s.rho_material, cols);
 }
 
-/// σ^k and ρ at the cell centres x_i, the same at every height, no flow: of the profile `prof`
-/// (any callable pair sigma(x), rho(x)).
+/// σ^k = sigma(x_i) and ρ = rho(x_i) at the cell centres x_i, the same at every height, no flow.
 template <class Sigma, class Rho>
 Fields2D uniform_in_z(const Grid2D& g, Sigma sigma, Rho rho) {
   Fields2D f;
