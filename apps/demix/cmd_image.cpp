@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "fit_report.hpp"
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/analysis.hpp"
 #include "demix/imaging/frames.hpp"
@@ -31,21 +32,6 @@ struct AnalyzeOptions {
   double cutoff = std::nan(""), cutoff_fraction = 0.5;
   bool json = false;
 };
-
-void write_text_atomic(const fs::path& p, const std::string& text) {
-  std::string tmp_name(".");
-  tmp_name += p.filename().string();
-  tmp_name += ".partial";
-  const fs::path tmp = p.parent_path() / tmp_name;
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw InputError("cannot write '" + p.string() + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) throw InputError("cannot write '" + p.string() + "': " + ec.message());
-}
 
 // Space–time map, widths and the result, for figures (python/demix_figures/imaging_compare.py).
 void write_outputs(const fs::path& dir, const AnalysisResult& r, const AnalysisOptions& ao, const nlohmann::json& out) {
@@ -72,9 +58,9 @@ void write_outputs(const fs::path& dir, const AnalysisResult& r, const AnalysisO
                                : std::nan(""))
            << '\n';
   }
-  write_text_atomic(dir / "spacetime.csv", map.str());
-  write_text_atomic(dir / "widths.csv", widths.str());
-  write_text_atomic(dir / "result.json", out.dump(2) + "\n");
+  write_file_atomically(dir / "spacetime.csv", map.str());
+  write_file_atomically(dir / "widths.csv", widths.str());
+  write_file_atomically(dir / "result.json", out.dump(2) + "\n");
   // The space–time map as an image: time down, radius to the right, grey stretched over the
   // baseline..purged range.
   cv::Mat img(r.frames_used(), static_cast<int>(r.radius_mm.size()), CV_8UC1);

@@ -1,7 +1,7 @@
-# demix_dem: the particle engine (core data, contact laws, boundaries, neighbour search, stepping).
+add_subdirectory(core)
+
+# demix_dem: the particle engine (contact laws, boundaries, neighbour search, stepping).
 add_library(demix_dem
-  core/particles.cpp
-  core/material.cpp
   contact/contact_model.cpp
   contact/presets.cpp
   contact/restitution.cpp
@@ -19,7 +19,7 @@ add_library(demix_dem
   tools/reference_chute.cpp
 )
 target_include_directories(demix_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(demix_dem PUBLIC demix_options fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(demix_dem PUBLIC demix_core demix_options fmt::fmt OpenMP::OpenMP_CXX)
 
 # demix_io: run files (TOML), run output (HDF5 snapshots, thermo), the run loop.
 add_library(demix_io

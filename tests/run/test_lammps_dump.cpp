@@ -34,7 +34,9 @@ TEST(LammpsDump, RoundTripThroughTheAnalysisReader) {
     w.close();
   }
   ASSERT_TRUE(std::filesystem::exists(dir / "dump/part-00000.lammpstrj"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "dump/part-00000.lammpstrj.tmp"));
+  for (const auto& e : std::filesystem::directory_iterator(dir / "dump")) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path() << ": a temporary segment left behind";
+  }
   const analysis::Dataset d = analysis::read_lammps_dump((dir / "dump/part-00000.lammpstrj").string(), {});
   ASSERT_EQ(d.frames.size(), 3u);
   EXPECT_TRUE(d.box.periodic[0] && d.box.periodic[1] && !d.box.periodic[2]);

@@ -6,3 +6,5 @@ demix_test(test_contact_history SOURCES test_contact_history.cpp LABELS unit)
 demix_test(test_rebuild_check SOURCES test_rebuild_check.cpp LABELS unit)
 # The shared least-squares solver and verdict of every fit (src/demix/fit).
 demix_test(test_fit_verdict SOURCES test_fit_verdict.cpp LABELS unit LIBS demix_fit)
+# The shared helpers: atomic file writes (src/demix/core/atomic_file.hpp).
+demix_test(test_atomic_file SOURCES test_atomic_file.cpp LABELS unit)

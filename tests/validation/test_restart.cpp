@@ -129,7 +129,10 @@ TEST(Restart, CheckpointFileRoundTripIsBitExact) {
   first.run(500);
   const std::string path = (std::filesystem::temp_directory_path() / "demix-test-checkpoint.h5").string();
   write_checkpoint(first, path);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path())) {
+    const std::string name = e.path().filename().string();
+    EXPECT_FALSE(name.starts_with("demix-test-checkpoint.h5.") && name.ends_with(".tmp")) << name << " left behind";
+  }
   Simulation resumed;
   configure(resumed);
   resumed.particles = Particles{};

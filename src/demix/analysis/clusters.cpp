@@ -134,7 +134,7 @@ void write_clusters_csv(const ClusterSeries& s, const std::string& path) {
                       static_cast<double>(f.largest()), n > 0 ? f.largest_fraction() : nan, k > 0 ? n / k : nan,
                       n > 0 ? sq / n : nan});
   }
-  write_text_atomically(path, table_csv_text(t));
+  write_file_atomically(path, table_csv_text(t));
 }
 
 void write_cluster_sizes_csv(const ClusterSeries& s, const std::string& path) {
@@ -146,7 +146,7 @@ void write_cluster_sizes_csv(const ClusterSeries& s, const std::string& path) {
     t.rows.push_back({static_cast<double>(size), c, c / frames,
                       s.particle_total > 0 ? size * c / static_cast<double>(s.particle_total) : 0.0});
   }
-  write_text_atomically(path, table_csv_text(t));
+  write_file_atomically(path, table_csv_text(t));
 }
 
 }  // namespace demix::analysis

@@ -34,17 +34,4 @@ std::string table_csv_text(const NumericTable& t) {
   return s;
 }
 
-void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
-    if (!out) throw InputError(fmt::format("cannot write '{}'", tmp));
-    out << text;
-    if (!out.flush()) throw InputError(fmt::format("writing '{}' failed", tmp));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-}
-
 }  // namespace demix::analysis

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "demix/core/atomic_file.hpp"
+
 namespace demix::analysis {
 
 /// A table of named numeric columns, one row per entry of `rows`.
@@ -16,7 +18,9 @@ struct NumericTable {
 /// CSV text of the table (header line, then rows; NaN as `nan`, ±inf as `inf`/`-inf`).
 std::string table_csv_text(const NumericTable& t);
 
-/// Writes `text` to `path` through `path.tmp`, renamed into place; InputError if that fails.
-void write_text_atomically(const std::string& path, const std::string& text);
+/// demix::write_file_atomically (core/atomic_file.hpp), under the name the `analyze` commands use.
+inline void write_text_atomically(const std::string& path, const std::string& text) {
+  demix::write_file_atomically(path, text);
+}
 
 }  // namespace demix::analysis

@@ -11,4 +11,4 @@ add_library(demix_continuum
   projection.cpp
 )
 target_include_directories(demix_continuum PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(demix_continuum PUBLIC demix_options Eigen3::Eigen PRIVATE demix_fit fmt::fmt)
+target_link_libraries(demix_continuum PUBLIC demix_core demix_options Eigen3::Eigen PRIVATE demix_fit fmt::fmt)

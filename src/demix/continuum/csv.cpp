@@ -93,21 +93,4 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 
 std::string format17(double value) { return fmt::format("{:.17g}", value); }
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("cannot write output file '{}'", tmp));
-    out << contents;
-    out.flush();
-    if (!out) throw InputError(fmt::format("writing output file '{}' failed", tmp));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(fmt::format("cannot move '{}' to '{}'", tmp, path));
-  }
-}
-
 }  // namespace demix::continuum

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "demix/core/atomic_file.hpp"
+
 namespace demix::continuum {
 
 /// A numeric table read from CSV: columns by name, all of equal length.
@@ -35,8 +37,10 @@ class CsvTable {
 /// Formats a number with 17 significant digits (round-trips a double exactly).
 std::string format17(double value);
 
-/// Writes `contents` to `path` atomically: first `path.tmp`, then rename over `path`.
-/// Throws InputError if the file cannot be written.
-void write_file_atomically(const std::string& path, const std::string& contents);
+/// demix::write_file_atomically (core/atomic_file.hpp), under the name its callers in the
+/// continuum commands use.
+inline void write_file_atomically(const std::string& path, const std::string& contents) {
+  demix::write_file_atomically(path, contents);
+}
 
 }  // namespace demix::continuum

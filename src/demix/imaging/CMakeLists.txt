@@ -14,7 +14,7 @@ target_include_directories(demix_imaging PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(demix_imaging SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(demix_imaging SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(demix_imaging
-  PUBLIC demix_options ${OpenCV_LIBS}
+  PUBLIC demix_core demix_options ${OpenCV_LIBS}
   PRIVATE demix_fit Eigen3::Eigen nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
 # GCC 12 reports false "may be used uninitialized" inside Eigen's AVX-512 kernels (inlined from
 # the compiler's own intrinsics headers) at -O3 -march=native; the Eigen users only.

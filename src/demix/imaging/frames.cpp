@@ -9,6 +9,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::imaging {
@@ -111,24 +112,15 @@ cv::Mat read_grey(const fs::path& p) {
 }
 
 void write_image_atomic(const fs::path& p, const cv::Mat& img) {
-  std::string tmp_name(".");
-  tmp_name += p.stem().string();
-  tmp_name += ".partial";
-  tmp_name += p.extension().string();
-  const fs::path tmp = p.parent_path() / tmp_name;
+  std::vector<uchar> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(tmp.string(), img);
+    ok = cv::imencode(p.extension().string(), img, bytes);
   } catch (const cv::Exception& e) {
     throw InputError("cannot write image '" + p.string() + "': " + e.what());
   }
-  if (!ok) throw InputError("cannot write image '" + p.string() + "' (folder missing or not writable?)");
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError("cannot rename the temporary image to '" + p.string() + "'");
-  }
+  if (!ok) throw InputError("cannot write image '" + p.string() + "': encoding as " + p.extension().string() + " failed");
+  write_file_atomically(p, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace demix::imaging

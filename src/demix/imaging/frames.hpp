@@ -30,8 +30,9 @@ bool is_image_file(const std::filesystem::path& p);
 /// be decoded.
 cv::Mat read_grey(const std::filesystem::path& p);
 
-/// Writes an image (format from the extension) atomically: to a hidden temporary name in the
-/// same folder, then renamed. Throws InputError if the folder cannot be written.
+/// Writes an image (format from the extension) atomically: encoded in memory, then written with
+/// write_file_atomically (core/atomic_file.hpp). Throws InputError if it cannot be encoded,
+/// FileError if the folder cannot be written.
 void write_image_atomic(const std::filesystem::path& p, const cv::Mat& img);
 
 }  // namespace demix::imaging

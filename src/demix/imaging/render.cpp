@@ -10,8 +10,10 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 #include <system_error>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/frames.hpp"
 
@@ -54,18 +56,7 @@ Camera load_camera(const fs::path& p) {
 
 void save_camera(const fs::path& p, const Camera& c) {
   const nlohmann::json j = {{"center", {c.cx, c.cy}}, {"px_per_mm", c.px_per_mm}, {"width", c.width}, {"height", c.height}};
-  std::string tmp_name(".");
-  tmp_name += p.filename().string();
-  tmp_name += ".partial";
-  const fs::path tmp = p.parent_path() / tmp_name;
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << '\n';
-    if (!out) throw InputError("cannot write camera file '" + p.string() + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) throw InputError("cannot write camera file '" + p.string() + "': " + ec.message());
+  write_file_atomically(p, j.dump(2) + '\n');
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -299,12 +290,9 @@ int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOpt
   fs::create_directories(out_dir, ec);
   if (!fs::is_directory(out_dir, ec)) throw InputError("cannot create output folder '" + out_dir.string() + "'");
   int n_species = static_cast<int>(file.species_names().size());
-  std::ofstream list_tmp;
-  const fs::path list = out_dir / "frames.txt", tmp = out_dir / ".frames.txt.partial";
-  list_tmp.open(tmp);
-  if (!list_tmp) throw InputError("cannot write '" + list.string() + "'");
-  list_tmp.precision(17);
-  list_tmp << "# demix image render: frame time_s\n";
+  std::ostringstream list_text;
+  list_text.precision(17);
+  list_text << "# demix image render: frame time_s\n";
   int written = 0;
   for (std::size_t i = 0; i < file.frame_names().size(); i += static_cast<std::size_t>(every)) {
     const Snapshot s = file.read(i);
@@ -313,13 +301,10 @@ int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOpt
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06d.png", written);
     write_image_atomic(out_dir / name, render_top_view(s, o, ns));
-    list_tmp << name << ' ' << s.time << '\n';
+    list_text << name << ' ' << s.time << '\n';
     ++written;
   }
-  list_tmp.close();
-  if (!list_tmp) throw InputError("cannot write '" + list.string() + "'");
-  fs::rename(tmp, list, ec);
-  if (ec) throw InputError("cannot write '" + list.string() + "': " + ec.message());
+  write_file_atomically(out_dir / "frames.txt", list_text.str());
   save_camera(out_dir / "camera.json", o.camera);
   return written;
 }

@@ -3,8 +3,10 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <system_error>
 #include <vector>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -137,10 +139,10 @@ CheckpointMeta get_meta(hid_t f, const std::string& file) {
 void write_checkpoint(const Simulation& sim, const std::string& path, const CheckpointMeta& meta) {
   // A checkpoint is what a run falls back to: never one with a non-finite value in it.
   sim.check_finite();
-  const std::string tmp = path + ".tmp";
-  {
+  const std::string tmp = temp_path_for(path).string();
+  try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
-    if (f.id() < 0) throw InputError(fmt::format("cannot create checkpoint '{}'", tmp));
+    if (f.id() < 0) throw FileError(fmt::format("cannot create checkpoint '{}'", tmp));
     const Particles& p = sim.particles;
     const std::size_t n = p.n_owned;
     const EngineState s = sim.export_state();
@@ -168,8 +170,12 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
     put_vec3(f.id(), "cylinder_axes", s.cylinder_axes);
     put_meta(f.id(), meta);
     if (H5Fflush(f.id(), H5F_SCOPE_GLOBAL) < 0) throw SimulationError("checkpoint: flush failed");
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);  // a half-written checkpoint is never left behind
+    throw;
   }
-  std::filesystem::rename(tmp, path);
+  publish(tmp, path);
 }
 
 CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {

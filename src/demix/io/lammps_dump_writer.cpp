@@ -1,10 +1,13 @@
 #include "demix/io/lammps_dump_writer.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -16,7 +19,7 @@ LammpsDumpWriter::LammpsDumpWriter(const std::string& dir, const Domain& domain)
 }
 
 LammpsDumpWriter::LammpsDumpWriter(LammpsDumpWriter&& o) noexcept
-    : dir_(std::move(o.dir_)), domain_(o.domain_), file_(o.file_), segments_(o.segments_) {
+    : dir_(std::move(o.dir_)), domain_(o.domain_), file_(o.file_), tmp_(std::move(o.tmp_)), segments_(o.segments_) {
   o.file_ = nullptr;
 }
 
@@ -48,9 +51,9 @@ std::string LammpsDumpWriter::segment_path(int k) const {
 
 void LammpsDumpWriter::write(const Particles& p, long long step) {
   if (!file_) {
-    const std::string tmp = segment_path(segments_) + ".tmp";
-    file_ = std::fopen(tmp.c_str(), "w");
-    if (!file_) throw InputError(fmt::format("cannot write '{}'", tmp));
+    tmp_ = temp_path_for(segment_path(segments_)).string();
+    file_ = std::fopen(tmp_.c_str(), "w");
+    if (!file_) throw FileError(fmt::format("cannot write '{}': {}", tmp_, std::strerror(errno)));
   }
   const std::size_t n = p.n_owned;
   Vec3 lo = domain_.lo, hi = domain_.hi;
@@ -78,8 +81,8 @@ void LammpsDumpWriter::publish() {
   if (!file_) return;
   const bool ok = std::fclose(file_) == 0;
   file_ = nullptr;
-  if (!ok) throw SimulationError(fmt::format("writing '{}.tmp' failed (disk full?)", segment_path(segments_)));
-  fs::rename(segment_path(segments_) + ".tmp", segment_path(segments_));
+  if (!ok) throw SimulationError(fmt::format("writing '{}' failed (disk full?)", tmp_));
+  demix::publish(tmp_, segment_path(segments_));
   ++segments_;
 }
 

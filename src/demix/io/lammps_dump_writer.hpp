@@ -2,7 +2,7 @@
 // LAMMPS-style text dumps (`dump custom` layout), which OVITO and LAMMPS tools read:
 //   ITEM: ATOMS id type radius x y z vx vy vz omegax omegay omegaz motion
 // with type = species index + 1. Like the snapshots, the frames go into segment files
-// DIR/dump/part-NNNNN.lammpstrj, each written as part-NNNNN.lammpstrj.tmp and renamed into place
+// DIR/dump/part-NNNNN.lammpstrj, each written as part-NNNNN.lammpstrj.<pid>-<n>.tmp and renamed into place
 // when published (at each checkpoint and at the end), so that no dump under its final name is
 // ever half written. OVITO opens the sequence with the pattern dump/part-*.lammpstrj.
 #include <cstdio>
@@ -39,6 +39,7 @@ class LammpsDumpWriter {
   std::string dir_;
   Domain domain_;
   std::FILE* file_ = nullptr;
+  std::string tmp_;  // temporary name of the open segment (core/atomic_file.hpp)
   int segments_ = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -48,13 +49,7 @@ void write_phases(const std::string& dir, const RunPhases& p) {
                     {"scenario", p.scenario},   {"phase", p.phase},
                     {"fill", mark_json(p.fill)}, {"settled", settled},
                     {"shear_start", mark_json(p.shear)}};
-  const fs::path path = fs::path(dir) / kFile, tmp = fs::path(dir) / (std::string(kFile) + ".tmp");
-  {
-    std::ofstream out(tmp);
-    out << doc.dump(2) << '\n';
-    if (!out.flush()) throw InputError(fmt::format("cannot write {}", tmp.string()));
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(fs::path(dir) / kFile, doc.dump(2) + '\n');
 }
 
 std::optional<RunPhases> read_phases(const std::string& dir) {

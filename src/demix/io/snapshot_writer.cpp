@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fmt/os.h>
 #include <hdf5.h>
+#include <iterator>
+#include <string_view>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -103,8 +105,8 @@ SnapshotWriter::SnapshotWriter(const std::string& dir, const std::vector<std::st
 }
 
 SnapshotWriter::SnapshotWriter(SnapshotWriter&& o) noexcept
-    : dir_(std::move(o.dir_)), species_(std::move(o.species_)), file_(o.file_), segments_(o.segments_),
-      frames_(std::move(o.frames_)) {
+    : dir_(std::move(o.dir_)), species_(std::move(o.species_)), file_(o.file_),
+      segment_tmp_(std::move(o.segment_tmp_)), segments_(o.segments_), frames_(std::move(o.frames_)) {
   o.file_ = -1;
 }
 
@@ -175,9 +177,9 @@ SnapshotWriter::~SnapshotWriter() {
 std::string SnapshotWriter::segment_name(int k) const { return fmt::format("snapshots/part-{:05d}.h5", k); }
 
 void SnapshotWriter::open_segment() {
-  const std::string tmp = (fs::path(dir_) / segment_name(segments_)).string() + ".tmp";
-  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError(fmt::format("cannot create '{}'", tmp));
+  segment_tmp_ = temp_path_for(fs::path(dir_) / segment_name(segments_)).string();
+  const hid_t f = H5Fcreate(segment_tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw FileError(fmt::format("cannot create '{}'", segment_tmp_));
   file_ = f;
   write_header(f, "demix-snapshots-segment", species_);
 }
@@ -234,14 +236,13 @@ void SnapshotWriter::publish() {
   if (file_ >= 0) {
     check(H5Fclose(static_cast<hid_t>(file_)), "closing a snapshot segment");
     file_ = -1;
-    const fs::path seg = dir / segment_name(segments_);
-    fs::rename(seg.string() + ".tmp", seg);
+    demix::publish(segment_tmp_, dir / segment_name(segments_));
     ++segments_;
   }
   // The index: external links into the published segments, in frame order.
-  const std::string tmp = (dir / "snapshots.h5.tmp").string();
+  const std::string tmp = temp_path_for(dir / "snapshots.h5").string();
   const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError(fmt::format("cannot create '{}'", tmp));
+  if (f < 0) throw FileError(fmt::format("cannot create '{}'", tmp));
   write_header(f, "demix-snapshots", species_);
   const hid_t g = H5Gopen2(f, "frames", H5P_DEFAULT);
   for (std::size_t k = 0; k < frames_.size(); ++k) {
@@ -252,27 +253,27 @@ void SnapshotWriter::publish() {
   }
   H5Gclose(g);
   check(H5Fclose(f), "closing snapshots.h5");
-  fs::rename(tmp, dir / "snapshots.h5");
+  demix::publish(tmp, dir / "snapshots.h5");
   // XDMF: a temporal collection of polyvertex grids pointing into the segment files.
-  const std::string xtmp = (dir / "snapshots.xdmf.tmp").string();
+  fmt::memory_buffer xdmf;
   {
-    auto x = fmt::output_file(xtmp);
-    x.print("<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+    auto x = std::back_inserter(xdmf);
+    fmt::format_to(x, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
             "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (std::size_t k = 0; k < frames_.size(); ++k) {
       const std::size_t n = frames_[k].particles;
       const std::string path = fmt::format("{}:/frames/{}", segment_name(frames_[k].segment), frame_name(k));
-      x.print("   <Grid Name=\"frame{0}\" GridType=\"Uniform\">\n    <Time Value=\"{1:.17g}\"/>\n"
+      fmt::format_to(x, "   <Grid Name=\"frame{0}\" GridType=\"Uniform\">\n    <Time Value=\"{1:.17g}\"/>\n"
               "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{2}\"/>\n"
               "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"{2} 3\" NumberType=\"Float\" "
               "Precision=\"8\" Format=\"HDF\">{3}/position</DataItem></Geometry>\n",
               k, frames_[k].time, n, path);
       for (const char* v : {"velocity", "omega"}) {
-        x.print("    <Attribute Name=\"{0}\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\"{1} 3\" "
+        fmt::format_to(x, "    <Attribute Name=\"{0}\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\"{1} 3\" "
                 "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}/{0}</DataItem></Attribute>\n",
                 v, n, path);
       }
-      x.print("    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
+      fmt::format_to(x, "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
               "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{1}/radius</DataItem></Attribute>\n"
               "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
               "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{1}/species</DataItem></Attribute>\n"
@@ -280,9 +281,9 @@ void SnapshotWriter::publish() {
               "NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{1}/id</DataItem></Attribute>\n   </Grid>\n",
               n, path);
     }
-    x.print("  </Grid>\n </Domain>\n</Xdmf>\n");
+    fmt::format_to(x, "  </Grid>\n </Domain>\n</Xdmf>\n");
   }
-  fs::rename(xtmp, dir / "snapshots.xdmf");
+  write_file_atomically(dir / "snapshots.xdmf", std::string_view(xdmf.data(), xdmf.size()));
 }
 
 }  // namespace demix

@@ -2,7 +2,7 @@
 // Writes snapshots.h5 (layout: docs/file-formats.md) and its XDMF sidecar for ParaView.
 //
 // Crash safety: frames go into segment files snapshots/part-NNNNN.h5, each written under a
-// temporary name (part-NNNNN.h5.tmp) and renamed into place when it is published (at every
+// temporary name (part-NNNNN.h5.<pid>-<n>.tmp, core/atomic_file.hpp) and renamed into place when it is published (at every
 // checkpoint and at the end of the run). snapshots.h5 itself is a small index whose /frames/NNNNNN
 // are HDF5 external links into the published segments; it is rewritten (temporary name + rename)
 // at every publication. So a run killed at any moment leaves only complete, readable files under
@@ -59,6 +59,7 @@ class SnapshotWriter {
   std::string dir_;
   std::vector<std::string> species_;
   long long file_ = -1;  // hid_t of the open segment
+  std::string segment_tmp_;  // its temporary name (core/atomic_file.hpp)
   int segments_ = 0;
   std::vector<FrameInfo> frames_;
 };

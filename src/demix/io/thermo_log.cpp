@@ -2,10 +2,10 @@
 
 #include <filesystem>
 #include <fmt/format.h>
-#include <fmt/os.h>
 #include <fstream>
 #include <sstream>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -42,13 +42,6 @@ void ThermoLog::add(const std::string& row) {
   ++rows_;
 }
 
-void ThermoLog::publish() const {
-  const std::string tmp = path_ + ".tmp";
-  {
-    auto f = fmt::output_file(tmp);
-    f.print("{}", text_);
-  }
-  std::filesystem::rename(tmp, path_);
-}
+void ThermoLog::publish() const { write_file_atomically(path_, text_); }
 
 }  // namespace demix

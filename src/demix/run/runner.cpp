@@ -7,13 +7,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fmt/os.h>
 #include <limits>
 #include <optional>
 #include <unistd.h>
 
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/checkpoint.hpp"
 #include "demix/io/lammps_dump_writer.hpp"
@@ -132,15 +132,6 @@ constexpr const char* kThermoHeader =
     "time,step,kinetic_energy,rotational_energy,mean_vx,mean_vy,mean_vz,contacts,max_overlap,"
     "max_overlap_over_radius,rebuilds,particle_steps_per_second";
 
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    auto f = fmt::output_file(tmp.string());
-    f.print("{}", text);
-  }
-  fs::rename(tmp, path);
-}
-
 std::vector<std::string> species_names(const Simulation& sim) {
   std::vector<std::string> names;
   for (const auto& s : sim.model.species) names.push_back(s.name);
@@ -182,7 +173,7 @@ class RunSession {
       throw InputError(fmt::format("run directory '{}' exists and is not empty; choose another --out", dir_.string()));
     }
     fs::create_directories(dir_ / "checkpoints");
-    write_text_atomically(dir_ / "config.toml", resolved_toml(c_));
+    write_file_atomically(dir_ / "config.toml", resolved_toml(c_));
     snaps_.emplace(dir_.string(), species_names(sim_));
     if (c_.output.lammps_dump) dump_.emplace(dir_.string(), sim_.domain);
     thermo_.emplace((dir_ / "thermo.csv").string(), kThermoHeader);
@@ -262,7 +253,7 @@ class RunSession {
     for (const auto& e : fs::directory_iterator(dir_)) {
       if (e.path().extension() == ".tmp") fs::remove(e.path());
     }
-    if (duration > 0.0) write_text_atomically(cfg, resolved_toml(c_));
+    if (duration > 0.0) write_file_atomically(cfg, resolved_toml(c_));
     derive_intervals();
     if (phase_ == Phase::settling) {
       begin_settling(meta_.reals.at("settle_start_time"), count("settle_start_step"));

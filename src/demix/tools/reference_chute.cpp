@@ -6,9 +6,11 @@
 #include <fmt/os.h>
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "demix/contact/presets.hpp"
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -105,10 +107,8 @@ constexpr char kStateMagic[8] = {'d', 'e', 'm', 'i', 'x', 's', 't', '1'};
 }
 
 void save_particle_state(const Particles& p, double time, const std::string& path) {
-  const std::string tmp = path + ".tmp";
+  std::ostringstream f(std::ios::binary);
   {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(fmt::format("cannot write '{}'", tmp));
     const std::uint64_t n = p.n_owned;
     f.write(kStateMagic, sizeof kStateMagic);
     f.write(reinterpret_cast<const char*>(&n), sizeof n);
@@ -120,9 +120,8 @@ void save_particle_state(const Particles& p, double time, const std::string& pat
       f.write(reinterpret_cast<const char*>(rec_i), sizeof rec_i);
       f.write(reinterpret_cast<const char*>(rec_d), sizeof rec_d);
     }
-    if (!f) throw InputError(fmt::format("writing '{}' failed", tmp));
   }
-  std::filesystem::rename(tmp, path);
+  write_file_atomically(path, f.view());
 }
 
 double load_particle_state(Particles& p, const std::string& path) {
