@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(hdf5)
 
 # demix_dem: the particle engine (contact laws, boundaries, neighbour search, stepping).
 add_library(demix_dem
@@ -34,8 +35,7 @@ add_library(demix_io
   run/health.cpp
 )
 target_include_directories(demix_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_include_directories(demix_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(demix_io PUBLIC demix_dem tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(demix_io PUBLIC demix_dem tomlplusplus::tomlplusplus PRIVATE demix_hdf5 nlohmann_json::nlohmann_json)
 add_subdirectory(fit)
 add_subdirectory(continuum)
 add_subdirectory(imaging)

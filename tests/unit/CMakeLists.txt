@@ -8,3 +8,5 @@ demix_test(test_rebuild_check SOURCES test_rebuild_check.cpp LABELS unit)
 demix_test(test_fit_verdict SOURCES test_fit_verdict.cpp LABELS unit LIBS demix_fit)
 # The shared helpers: atomic file writes (src/demix/core/atomic_file.hpp).
 demix_test(test_atomic_file SOURCES test_atomic_file.cpp LABELS unit)
+# The HDF5 quiet-error guard (src/demix/hdf5/hdf5_util.hpp).
+demix_test(test_hdf5_util SOURCES test_hdf5_util.cpp LABELS unit LIBS demix_hdf5)

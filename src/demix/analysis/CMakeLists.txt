@@ -15,8 +15,7 @@ add_library(demix_analysis
   kinetic_theory.cpp
 )
 target_include_directories(demix_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_include_directories(demix_analysis SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(demix_analysis PUBLIC demix_core demix_options demix_fit PRIVATE fmt::fmt Eigen3::Eigen ${HDF5_C_LIBRARIES})
+target_link_libraries(demix_analysis PUBLIC demix_core demix_options demix_fit PRIVATE demix_hdf5 fmt::fmt Eigen3::Eigen)
 # GCC 12 reports false "may be used uninitialized" inside Eigen's AVX-512 kernels at -O3
 # -march=native (as in demix_imaging); the Eigen users only.
 set_source_files_properties(curve_fit.cpp segregation_index.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

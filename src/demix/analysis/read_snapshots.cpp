@@ -7,6 +7,7 @@
 
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
+#include "demix/hdf5/hdf5_util.hpp"
 
 namespace demix::analysis {
 
@@ -22,18 +23,6 @@ struct Handle {
   }
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
-};
-
-struct Silence {  // HDF5 prints its error stack by default; we report errors ourselves
-  H5E_auto2_t func = nullptr;
-  void* data = nullptr;
-  Silence() {
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~Silence() { H5Eset_auto2(H5E_DEFAULT, func, data); }
-  Silence(const Silence&) = delete;
-  Silence& operator=(const Silence&) = delete;
 };
 
 /// Reads dataset `name` of shape (n) or (n, cols) into out; returns n.
@@ -109,7 +98,7 @@ herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
 }  // namespace
 
 Dataset read_snapshots(const std::string& path) {
-  Silence quiet;
+  const hdf5::QuietErrors quiet;  // we report errors ourselves
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw InputError(fmt::format("{}: not an HDF5 file (or cannot be read)", path));
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);

@@ -15,6 +15,7 @@
 
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
+#include "demix/hdf5/hdf5_util.hpp"
 #include "demix/imaging/frames.hpp"
 
 namespace demix::imaging {
@@ -166,7 +167,7 @@ void read_numeric(hid_t group, const std::string& where, const char* name, hid_t
 }  // namespace
 
 SnapshotFile::SnapshotFile(const fs::path& p) : path_(p) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hdf5::QuietErrors quiet;  // errors become InputError, not HDF5 stack dumps
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) throw InputError("snapshot file '" + p.string() + "' does not exist");
   if (H5Fis_hdf5(p.string().c_str()) <= 0) throw InputError("'" + p.string() + "' is not an HDF5 file");
@@ -197,6 +198,7 @@ SnapshotFile::~SnapshotFile() {
 }
 
 Snapshot SnapshotFile::read(std::size_t i) const {
+  const hdf5::QuietErrors quiet;
   const std::string where = path_.string() + " frame " + frames_.at(i);
   Handle g(H5Gopen2(as_hid(file_), ("frames/" + frames_[i]).c_str(), H5P_DEFAULT), H5Gclose);
   if (g.id < 0) throw InputError(where + ": cannot open the frame group");

@@ -8,6 +8,7 @@
 
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
+#include "demix/hdf5/hdf5_util.hpp"
 
 namespace demix {
 
@@ -27,22 +28,6 @@ class File {
 
  private:
   hid_t id_;
-};
-
-/// Silences HDF5's printed error stack while a possibly damaged file is read.
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t handler_;
-  void* data_;
 };
 
 template <class T>
@@ -180,7 +165,7 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
 
 CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("checkpoint '{}' does not exist", path));
-  const QuietErrors quiet;  // errors become InputError, not HDF5 stack dumps
+  const hdf5::QuietErrors quiet;  // errors become InputError, not HDF5 stack dumps
   File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (f.id() < 0) throw InputError(fmt::format("checkpoint '{}' is not a readable HDF5 file (truncated?)", path));
   const auto version = get<int>(f.id(), path, "version", H5T_NATIVE_INT);

@@ -10,6 +10,7 @@
 
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
+#include "demix/hdf5/hdf5_util.hpp"
 
 namespace demix {
 
@@ -81,22 +82,6 @@ herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
   return 0;
 }
 
-/// Silences HDF5's error stack printing while a damaged file is probed.
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
-  QuietHdf5(const QuietHdf5&) = delete;
-  QuietHdf5& operator=(const QuietHdf5&) = delete;
-
- private:
-  H5E_auto2_t handler_;
-  void* data_;
-};
-
 }  // namespace
 
 SnapshotWriter::SnapshotWriter(const std::string& dir, const std::vector<std::string>& species_names)
@@ -126,7 +111,7 @@ SnapshotWriter SnapshotWriter::resume(const std::string& dir, const std::vector<
       later.push_back(e.path());
     }
   }
-  QuietHdf5 quiet;
+  const hdf5::QuietErrors quiet;
   for (int k = 0; k < segments; ++k) {
     const std::string path = (fs::path(dir) / w.segment_name(k)).string();
     const hid_t f = fs::exists(path) ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
