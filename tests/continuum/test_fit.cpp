@@ -10,7 +10,8 @@
 #include <numbers>
 #include <random>
 
-#include "demix/continuum/csv.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/continuum/fit.hpp"
 #include "synthetic_map.hpp"
 
@@ -76,7 +77,7 @@ TEST(ContinuumFit, ReadsTheSolverMapFormatBack) {
   const dc::ConcentrationMap m = synthetic(4.5e-3, 1e-5, 0.0, 1, 8, 3, 2.0);
   const std::string path =
       (std::filesystem::temp_directory_path() / "demix_continuum_map_test.csv").string();
-  dc::write_file_atomically(path, dc::map_csv(m));
+  demix::write_file_atomically(path, dc::map_csv(m));
   const dc::ConcentrationMap back = dc::read_map(path);
   std::filesystem::remove(path);
   ASSERT_EQ(back.times, m.times);

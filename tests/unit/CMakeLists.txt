@@ -10,3 +10,5 @@ demix_test(test_fit_verdict SOURCES test_fit_verdict.cpp LABELS unit LIBS demix_
 demix_test(test_atomic_file SOURCES test_atomic_file.cpp LABELS unit)
 # The HDF5 quiet-error guard (src/demix/hdf5/hdf5_util.hpp).
 demix_test(test_hdf5_util SOURCES test_hdf5_util.cpp LABELS unit LIBS demix_hdf5)
+# The CSV module (src/demix/core/csv.hpp).
+demix_test(test_csv SOURCES test_csv.cpp LABELS unit)

@@ -7,7 +7,6 @@ add_library(demix_analysis
   read_lammps.cpp
   bins.cpp
   profiles.cpp
-  csv_out.cpp
   curve_fit.cpp
   clusters.cpp
   segregation_index.cpp

@@ -6,7 +6,8 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "demix/analysis/csv_out.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::analysis {

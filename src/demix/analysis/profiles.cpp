@@ -8,6 +8,7 @@
 #include <fstream>
 #include <unordered_map>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::analysis {
@@ -476,7 +477,7 @@ Table profile_table(const Profiles& p) {
   return t;
 }
 
-void write_csv(const Table& t, const std::string& path) { write_text_atomically(path, table_csv_text(t)); }
+void write_csv(const Table& t, const std::string& path) { write_file_atomically(path, table_csv_text(t)); }
 
 void write_profiles_csv(const Profiles& p, const std::string& path) { write_csv(profile_table(p), path); }
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "demix/analysis/bins.hpp"
-#include "demix/analysis/csv_out.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/analysis/dataset.hpp"
 
 namespace demix::analysis {

@@ -1,7 +1,6 @@
 # demix_continuum: continuum segregation models [6.16], [6.22], [7.1]-[7.3] — the conservative
 # finite-volume solvers (1-D kinetic-stress model, 2-D combined model) and the least-squares fit.
 add_library(demix_continuum
-  csv.cpp
   fv.cpp
   model1d.cpp
   bootstrap.cpp

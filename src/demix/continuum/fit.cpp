@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "demix/continuum/csv.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/continuum/fit_common.hpp"
 #include "demix/core/error.hpp"
 

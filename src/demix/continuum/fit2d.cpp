@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "demix/continuum/csv.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/continuum/fit_common.hpp"
 #include "demix/core/error.hpp"
 

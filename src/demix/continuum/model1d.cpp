@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "demix/continuum/csv.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/continuum/eigen.hpp"
 #include "demix/core/error.hpp"
 

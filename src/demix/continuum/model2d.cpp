@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "demix/continuum/csv.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::continuum {

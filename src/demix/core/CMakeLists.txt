@@ -5,6 +5,7 @@ add_library(demix_core
   particles.cpp
   material.cpp
   atomic_file.cpp
+  csv.cpp
 )
 target_include_directories(demix_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(demix_core PUBLIC demix_options PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(demix_core PUBLIC demix_options PRIVATE fmt::fmt OpenMP::OpenMP_CXX)

@@ -1,16 +1,16 @@
-#include "demix/continuum/csv.hpp"
+#include "demix/core/csv.hpp"
 
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "demix/core/error.hpp"
 
-namespace demix::continuum {
+namespace demix {
 
 namespace {
 
@@ -93,4 +93,27 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 
 std::string format17(double value) { return fmt::format("{:.17g}", value); }
 
-}  // namespace demix::continuum
+std::string table_csv_text(const NumericTable& t) {
+  std::string s;
+  for (std::size_t c = 0; c < t.head.size(); ++c) {
+    if (c) s += ',';
+    s += t.head[c];
+  }
+  s += '\n';
+  for (const auto& row : t.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) s += ',';
+      if (std::isnan(row[c])) {
+        s += "nan";
+      } else if (std::isinf(row[c])) {
+        s += row[c] > 0 ? "inf" : "-inf";
+      } else {
+        s += fmt::format("{:.10g}", row[c]);
+      }
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+}  // namespace demix
