@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
+#include "demix/core/json.hpp"
 #include "demix/tools/collision.hpp"
 
 namespace demix::app {
@@ -73,7 +74,7 @@ int run_params(const ParamsOptions& o) {
   // at the run file's default impact speed, and how the preset's time step resolves it.
   const double v = 0.5;
   const ContactCase sc = shortest_contact_case(m, v);
-  const nlohmann::json radius_b = std::isfinite(sc.radius_b) ? nlohmann::json(sc.radius_b) : nlohmann::json(nullptr);
+  const nlohmann::json radius_b = number_or_null(sc.radius_b);
   const nlohmann::json shortest = {{"contact", sc.describe(m)},
                                    {"radii", {sc.radius_a, radius_b}},
                                    {"impact_speed", v},

@@ -9,12 +9,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "demix/core/json.hpp"
+
 namespace demix::app {
 
-/// v, or null if it is not finite (nlohmann writes NaN as null too; this makes it explicit).
-inline nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+using demix::number_or_null;  // core/json.hpp: a non-finite number is written as null
 
 /// "demix: warning: <what>: not a result: <reason>" on standard error.
 inline void warn_not_a_result(const std::string& what, const std::string& reason) {

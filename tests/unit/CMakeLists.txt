@@ -12,3 +12,5 @@ demix_test(test_atomic_file SOURCES test_atomic_file.cpp LABELS unit)
 demix_test(test_hdf5_util SOURCES test_hdf5_util.cpp LABELS unit LIBS demix_hdf5)
 # The CSV module (src/demix/core/csv.hpp).
 demix_test(test_csv SOURCES test_csv.cpp LABELS unit)
+# JSON numbers that are not finite written as null (src/demix/core/json.hpp).
+demix_test(test_json SOURCES test_json.cpp LABELS unit)

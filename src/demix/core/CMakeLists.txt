@@ -8,4 +8,4 @@ add_library(demix_core
   csv.cpp
 )
 target_include_directories(demix_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(demix_core PUBLIC demix_options PRIVATE fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(demix_core PUBLIC demix_options nlohmann_json::nlohmann_json PRIVATE fmt::fmt OpenMP::OpenMP_CXX)

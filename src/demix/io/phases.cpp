@@ -9,6 +9,7 @@
 
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/json.hpp"
 
 namespace demix {
 
@@ -42,8 +43,7 @@ void write_phases(const std::string& dir, const RunPhases& p) {
   using ojson = nlohmann::ordered_json;
   ojson settled = mark_json(p.settled);
   if (p.settled) {
-    settled["kinetic_energy_per_particle"] =
-        std::isfinite(p.settle_kinetic_energy) ? ojson(p.settle_kinetic_energy) : ojson(nullptr);
+    settled["kinetic_energy_per_particle"] = number_or_null<ojson>(p.settle_kinetic_energy);
   }
   const ojson doc = {{"format", "demix-phases"}, {"version", 1},
                     {"scenario", p.scenario},   {"phase", p.phase},
