@@ -4,7 +4,9 @@
 
 #include "commands.hpp"
 #include "demix/contact/presets.hpp"
+#include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
+#include "demix/io/run_config.hpp"
 #include "demix/tools/collision.hpp"
 
 namespace demix::app {
@@ -33,13 +35,7 @@ int run_collide(const CollideOptions& o) {
   c.speed = o.v;
   c.angle_deg = o.angle;
   c.dt = o.dt;
-  if (o.integrator == "verlet") {
-    c.integrator = Integrator::velocity_verlet;
-  } else if (o.integrator == "rk4") {
-    c.integrator = Integrator::rk4;
-  } else {
-    throw InputError("--integrator '" + o.integrator + "' is unknown; allowed: verlet, rk4");
-  }
+  c.integrator = parse_name(kIntegratorNames, "--integrator", o.integrator);
   const CollisionResult r = simulate_collision(preset.model, c);
   nlohmann::json out = {{"restitution", r.restitution},
                         {"contact_time", r.contact_time},

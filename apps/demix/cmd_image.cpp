@@ -1,5 +1,6 @@
 // `demix image analyze`: shear-band purging from a top-view image sequence [SPEC §5].
 // `demix image render`: top views of a run's snapshots, drawn as a chosen camera would see them.
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "commands.hpp"
 #include "fit_report.hpp"
 #include "demix/core/atomic_file.hpp"
+#include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/analysis.hpp"
 #include "demix/imaging/frames.hpp"
@@ -23,6 +25,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace demix::imaging;
+
+/// --background: how the lighting is normalised.
+constexpr std::array<NamedValue<Background>, 3> kBackgrounds{
+    {{"reference", Background::reference}, {"self", Background::self}, {"none", Background::none}}};
+/// --purged: the sign of the purged zone's contrast (0: detected from the frames).
+constexpr std::array<NamedValue<int>, 3> kPurgedSigns{{{"auto", 0}, {"bright", 1}, {"dark", -1}}};
 
 struct AnalyzeOptions {
   std::string frames_dir, list_file, out_dir, background = "reference", purged = "auto";
@@ -103,25 +111,11 @@ int run_analyze(const AnalyzeOptions& o) {
   }
   if (o.px_per_mm != 0.0) ao.px_per_mm = o.px_per_mm;
   ao.bin_mm = o.bin;
-  if (o.background == "reference") {
-    ao.background = Background::reference;
-  } else if (o.background == "self") {
-    ao.background = Background::self;
-  } else if (o.background == "none") {
-    ao.background = Background::none;
-  } else {
-    throw InputError("--background '" + o.background + "' is unknown; allowed: reference, self, none");
-  }
+  ao.background = parse_name(kBackgrounds, "--background", o.background);
   ao.background_sigma_mm = o.background_sigma;
   if (std::isfinite(o.cutoff)) ao.cutoff_level = o.cutoff;
   ao.cutoff_fraction = o.cutoff_fraction;
-  if (o.purged == "bright") {
-    ao.purged_sign = 1;
-  } else if (o.purged == "dark") {
-    ao.purged_sign = -1;
-  } else if (o.purged != "auto") {
-    throw InputError("--purged '" + o.purged + "' is unknown; allowed: auto, bright, dark");
-  }
+  ao.purged_sign = parse_name(kPurgedSigns, "--purged", o.purged);
   const AnalysisResult r = analyze_sequence(frames, ao);
   const PurgingFit& f = r.fit;
   nlohmann::json cal = {{"center_px", {r.calibration.cx, r.calibration.cy}},

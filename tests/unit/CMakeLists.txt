@@ -14,3 +14,5 @@ demix_test(test_hdf5_util SOURCES test_hdf5_util.cpp LABELS unit LIBS demix_hdf5
 demix_test(test_csv SOURCES test_csv.cpp LABELS unit)
 # JSON numbers that are not finite written as null (src/demix/core/json.hpp).
 demix_test(test_json SOURCES test_json.cpp LABELS unit)
+# Name <-> value tables of enumerated options (src/demix/core/enum_names.hpp).
+demix_test(test_enum_names SOURCES test_enum_names.cpp LABELS unit)

@@ -33,14 +33,10 @@ int automatic_block_length(double r, int n) {
   return std::clamp(static_cast<int>(std::ceil(b)), 1, cap);
 }
 
-std::string scheme_name(BootstrapScheme s) {
-  return s == BootstrapScheme::blocks ? "blocks" : "cells";
-}
+std::string scheme_name(BootstrapScheme s) { return std::string(name_of(kBootstrapSchemes, s)); }
 
 BootstrapScheme parse_bootstrap_scheme(const std::string& s) {
-  if (s == "blocks") return BootstrapScheme::blocks;
-  if (s == "cells") return BootstrapScheme::cells;
-  throw InputError(fmt::format("--bootstrap-scheme '{}' is unknown; allowed: blocks, cells", s));
+  return parse_name(kBootstrapSchemes, "--bootstrap-scheme", s);
 }
 
 BootstrapResult block_bootstrap(const std::vector<std::vector<double>>& model,

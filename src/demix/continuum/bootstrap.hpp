@@ -27,13 +27,20 @@
 // the block length that minimises the mean squared error of the bootstrap variance of a mean; r is
 // the pooled lag-1 autocorrelation of the residuals between consecutive frames of each cell.
 #include <cstdint>
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "demix/core/enum_names.hpp"
+
 namespace demix::continuum {
 
 enum class BootstrapScheme { blocks, cells };
+
+/// The names of the schemes (--bootstrap-scheme, the JSON key bootstrap_scheme).
+inline constexpr std::array<NamedValue<BootstrapScheme>, 2> kBootstrapSchemes{
+    {{"blocks", BootstrapScheme::blocks}, {"cells", BootstrapScheme::cells}}};
 
 /// "blocks" or "cells"; and back (InputError naming the allowed values).
 std::string scheme_name(BootstrapScheme s);

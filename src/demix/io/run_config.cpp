@@ -107,8 +107,8 @@ RunConfig load_run_config(const std::string& path) {
   c.scenario = run.string("scenario", c.scenario, {"chute", "parallel_split_bottom", "circular_split_bottom", "experiment_cell"});
   c.duration = run.required_number("duration", 0.0, 1e6, "s");
   c.dt = run.number("dt", c.dt, 1e-12, 1e-2, "s");
-  c.integrator = run.string("integrator", "verlet", {"verlet", "rk4"}) == "rk4" ? Integrator::rk4
-                                                                               : Integrator::velocity_verlet;
+  // The TOML reader refuses other names with the file and line; parse_name maps the name.
+  c.integrator = parse_name(kIntegratorNames, "[run] integrator", run.string("integrator", "verlet", {"verlet", "rk4"}));
   c.threads = static_cast<int>(run.integer("threads", 0, 0, 1024));
   c.seed = static_cast<std::uint64_t>(run.integer("seed", 1, 0, (1L << 62)));
   c.skin = run.number("skin", 0.0, 0.0, 1.0, "m");
@@ -305,7 +305,7 @@ std::string resolved_toml(const RunConfig& c) {
   t.insert("run", toml::table{{"scenario", c.scenario},
                               {"duration", c.duration},
                               {"dt", c.dt},
-                              {"integrator", c.integrator == Integrator::rk4 ? "rk4" : "verlet"},
+                              {"integrator", std::string(name_of(kIntegratorNames, c.integrator))},
                               {"threads", c.threads},
                               {"seed", static_cast<std::int64_t>(c.seed)},
                               {"skin", c.skin},

@@ -1,16 +1,23 @@
 #pragma once
 // The declarative description of a run (one TOML file), parsed and validated into structs.
 // docs/input.md lists every key with its unit, default and range.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "demix/core/enum_names.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/scenario/chute.hpp"
 #include "demix/scenario/filling.hpp"
 #include "demix/scenario/split_bottom.hpp"
 
 namespace demix {
+
+/// The names of the integrators in run files ([run] integrator) and on the command line
+/// (`demix collide --integrator`).
+inline constexpr std::array<NamedValue<Integrator>, 2> kIntegratorNames{
+    {{"verlet", Integrator::velocity_verlet}, {"rk4", Integrator::rk4}}};
 
 struct MixtureConfig {
   std::vector<double> diameters;       ///< m; empty: the preset's species (2 mm, 3 mm)
