@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "demix/core/error.hpp"
-#include "demix/tools/reference_chute.hpp"
+#include "demix/scenario/reference_chute.hpp"
 
 namespace demix::app {
 

@@ -3,11 +3,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "demix/contact/collision.hpp"
 #include "demix/contact/presets.hpp"
 #include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/run_config.hpp"
-#include "demix/tools/collision.hpp"
 
 namespace demix::app {
 

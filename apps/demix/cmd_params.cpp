@@ -5,10 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "demix/contact/collision.hpp"
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
 #include "demix/core/json.hpp"
-#include "demix/tools/collision.hpp"
 
 namespace demix::app {
 

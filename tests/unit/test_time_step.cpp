@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "demix/contact/collision.hpp"
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
 #include "demix/core/error.hpp"
 #include "demix/engine/simulation.hpp"
-#include "demix/tools/collision.hpp"
 
 using namespace demix;
 using Partner = ContactCase::Partner;

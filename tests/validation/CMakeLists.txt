@@ -1,5 +1,5 @@
 demix_test(test_collisions SOURCES test_collisions.cpp LABELS validation)
-demix_test(test_energy SOURCES test_energy.cpp LABELS validation)
+demix_test(test_energy SOURCES test_energy.cpp LABELS validation LIBS demix_scenario)
 demix_test(test_single_sphere SOURCES test_single_sphere.cpp LABELS validation)
 demix_test(test_boundaries SOURCES test_boundaries.cpp LABELS validation)
 demix_test(test_determinism SOURCES test_determinism.cpp LABELS validation)

@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <vector>
 
+#include "demix/contact/collision.hpp"
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
 #include "demix/core/error.hpp"
-#include "demix/tools/collision.hpp"
 
 using namespace demix;
 

@@ -87,4 +87,9 @@ RunConfig load_run_config(const std::string& path);
 /// The fully resolved configuration (every default filled in) as TOML text.
 std::string resolved_toml(const RunConfig& c);
 
+/// Builds the system described by `c` into `sim` (not yet set up): the contact preset, the
+/// mixture's species and the scenario's geometry and particles. load_run_config builds it
+/// without particles to validate the geometry. Throws InputError.
+void build_system(const RunConfig& c, Simulation& sim);
+
 }  // namespace demix

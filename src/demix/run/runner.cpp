@@ -29,42 +29,6 @@ namespace demix {
 
 namespace fs = std::filesystem;
 
-void build_system(const RunConfig& c, Simulation& sim) {
-  Preset preset = make_preset(c.preset, c.clamp_normal, c.per_contact);
-  ContactModel& m = preset.model;
-  if (!c.mixture.diameters.empty()) {
-    std::vector<Species> chosen;
-    for (double d : c.mixture.diameters) {
-      const int s = find_species_by_diameter(m, d);
-      Species sp = s >= 0 ? m.species[static_cast<std::size_t>(s)] : Species{fmt::format("{:g}mm", d * 1e3), 0, d, 0.0};
-      chosen.push_back(sp);
-    }
-    // Explicit tables refer to the preset's species order: keep it when the diameters match it.
-    if (!c.preset.starts_with("thesis") || chosen.size() != m.species.size() ||
-        chosen[0].diameter != m.species[0].diameter) {
-      if (c.preset.starts_with("thesis")) {
-        throw InputError(fmt::format("{}: mixture.diameters: the table preset '{}' needs [0.002, 0.003] in this order",
-                                     c.file, c.preset));
-      }
-      m.species = chosen;
-    }
-  }
-  for (auto& s : m.species) s.polydispersity = c.mixture.polydispersity;
-  m.build();
-  sim.model = m;
-  sim.dt = c.dt;
-  sim.integrator = c.integrator;
-  sim.threads = c.threads;
-  sim.skin = c.skin;
-  sim.expected_impact_speed = c.expected_impact_speed;
-  sim.warn_steps_per_contact = c.warn_steps;
-  sim.min_steps_per_contact = c.min_steps;
-  if (c.scenario == "chute") build_chute(c.chute, sim, preset.wall_material);
-  if (c.scenario == "parallel_split_bottom") build_parallel_split_bottom(c.parallel, sim, preset.wall_material);
-  if (c.scenario == "circular_split_bottom") build_circular_split_bottom(c.circular, sim, preset.wall_material);
-  if (c.scenario == "experiment_cell") build_experiment_cell(c.experiment, sim, preset.wall_material);
-}
-
 SpeciesRoles run_species_roles(const RunConfig& c, const Simulation& sim) {
   const int n = sim.model.n_species();
   SpeciesRoles roles = species_roles(sim.particles, n);

@@ -22,9 +22,6 @@ struct RunOptions {
 /// Exit code of a run stopped by stop_at_step (SIGINT and SIGTERM give 128 + the signal).
 inline constexpr int kRunStopped = 75;
 
-/// Builds the system described by `c` into `sim` (not yet set up). Throws InputError.
-void build_system(const RunConfig& c, Simulation& sim);
-
 /// Which species of the system build_system made of `c` are free and which prescribed: from its
 /// particles, or without particles the mixture's species free and those the scenario adds (glued
 /// beads, rough wall spheres) prescribed.

@@ -1,4 +1,4 @@
-#include "demix/tools/collision.hpp"
+#include "demix/contact/collision.hpp"
 
 #include <cmath>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "demix/tools/reference_chute.hpp"
+#include "demix/scenario/reference_chute.hpp"
 
 #include <cstdio>
 #include <filesystem>
