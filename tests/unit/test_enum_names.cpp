@@ -4,6 +4,7 @@
 #include <array>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
@@ -32,6 +33,7 @@ TEST(EnumNames, AnUnknownNameIsAnInputErrorNamingTheOptionTheValueAndTheAllowedN
   }
   EXPECT_THROW((void)demix::parse_name(kColours, "--colour", ""), demix::InputError);
   EXPECT_EQ(demix::allowed_names(kColours), "red, green, blue, rgb-blue");
+  EXPECT_EQ(demix::names_of(kColours), (std::vector<std::string>{"red", "green", "blue", "rgb-blue"}));
 }
 
 TEST(EnumNames, WorksForPlainValuesAndRefusesAValueWithoutName) {

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "demix/core/error.hpp"
 
@@ -23,6 +24,14 @@ struct NamedValue {
   std::string_view name;
   T value;
 };
+
+/// The allowed names in table order (for readers that check names themselves, e.g. TomlTable).
+template <class T, std::size_t N>
+std::vector<std::string> names_of(const std::array<NamedValue<T>, N>& table) {
+  std::vector<std::string> out;
+  for (const NamedValue<T>& e : table) out.emplace_back(e.name);
+  return out;
+}
 
 /// The allowed names in table order, "a, b, c".
 template <class T, std::size_t N>

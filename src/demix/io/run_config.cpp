@@ -143,7 +143,8 @@ RunConfig load_run_config(const std::string& path) {
   c.duration = run.required_number("duration", 0.0, 1e6, "s");
   c.dt = run.number("dt", c.dt, 1e-12, 1e-2, "s");
   // The TOML reader refuses other names with the file and line; parse_name maps the name.
-  c.integrator = parse_name(kIntegratorNames, "[run] integrator", run.string("integrator", "verlet", {"verlet", "rk4"}));
+  c.integrator =
+      parse_name(kIntegratorNames, "[run] integrator", run.string("integrator", "verlet", names_of(kIntegratorNames)));
   c.threads = static_cast<int>(run.integer("threads", 0, 0, 1024));
   c.seed = static_cast<std::uint64_t>(run.integer("seed", 1, 0, (1L << 62)));
   c.skin = run.number("skin", 0.0, 0.0, 1.0, "m");
