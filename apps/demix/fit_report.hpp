@@ -3,6 +3,6 @@
 #include "demix/fit/report.hpp"
 
 namespace demix::app {
-using fit::number_or_null;
+using demix::number_or_null;
 using fit::warn_not_a_result;
 }  // namespace demix::app

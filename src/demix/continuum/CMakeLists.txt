@@ -4,7 +4,6 @@
 # (option_file, config_1d, config_2d), their numbers and output files (commands_1d, commands_2d,
 # fit_json).
 add_library(demix_continuum
-  csv.cpp
   fv.cpp
   model1d.cpp
   bootstrap.cpp
@@ -20,5 +19,5 @@ add_library(demix_continuum
   commands_2d.cpp
 )
 target_include_directories(demix_continuum PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(demix_continuum PUBLIC demix_options demix_toml Eigen3::Eigen nlohmann_json::nlohmann_json
+target_link_libraries(demix_continuum PUBLIC demix_core demix_options demix_toml Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE demix_fit fmt::fmt)

@@ -5,17 +5,14 @@
 // prints one warning line on standard error; the command still exits 0 (a non-result is not an
 // input error). A result has `"converged": true` and `"reason": ""`. Header-only: its users link
 // nlohmann_json.
-#include <cmath>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include "demix/core/json.hpp"
 
 namespace demix::fit {
 
-/// v, or null if it is not finite (nlohmann writes NaN as null too; this makes it explicit).
-inline nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+using demix::number_or_null;  // core/json.hpp: a non-finite number is written as null
 
 /// "demix: warning: <what>: not a result: <reason>" on standard error.
 inline void warn_not_a_result(const std::string& what, const std::string& reason) {

@@ -3,9 +3,12 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <system_error>
 #include <vector>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
+#include "demix/hdf5/hdf5_util.hpp"
 
 namespace demix {
 
@@ -25,22 +28,6 @@ class File {
 
  private:
   hid_t id_;
-};
-
-/// Silences HDF5's printed error stack while a possibly damaged file is read.
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t handler_;
-  void* data_;
 };
 
 template <class T>
@@ -137,10 +124,10 @@ CheckpointMeta get_meta(hid_t f, const std::string& file) {
 void write_checkpoint(const Simulation& sim, const std::string& path, const CheckpointMeta& meta) {
   // A checkpoint is what a run falls back to: never one with a non-finite value in it.
   sim.check_finite();
-  const std::string tmp = path + ".tmp";
-  {
+  const std::string tmp = temp_path_for(path).string();
+  try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
-    if (f.id() < 0) throw InputError(fmt::format("cannot create checkpoint '{}'", tmp));
+    if (f.id() < 0) throw FileError(fmt::format("cannot create checkpoint '{}'", tmp));
     const Particles& p = sim.particles;
     const std::size_t n = p.n_owned;
     const EngineState s = sim.export_state();
@@ -168,13 +155,17 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
     put_vec3(f.id(), "cylinder_axes", s.cylinder_axes);
     put_meta(f.id(), meta);
     if (H5Fflush(f.id(), H5F_SCOPE_GLOBAL) < 0) throw SimulationError("checkpoint: flush failed");
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);  // a half-written checkpoint is never left behind
+    throw;
   }
-  std::filesystem::rename(tmp, path);
+  publish(tmp, path);
 }
 
 CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("checkpoint '{}' does not exist", path));
-  const QuietErrors quiet;  // errors become InputError, not HDF5 stack dumps
+  const hdf5::QuietErrors quiet;  // errors become InputError, not HDF5 stack dumps
   File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (f.id() < 0) throw InputError(fmt::format("checkpoint '{}' is not a readable HDF5 file (truncated?)", path));
   const auto version = get<int>(f.id(), path, "version", H5T_NATIVE_INT);

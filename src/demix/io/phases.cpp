@@ -7,7 +7,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/json.hpp"
 
 namespace demix {
 
@@ -41,20 +43,13 @@ void write_phases(const std::string& dir, const RunPhases& p) {
   using ojson = nlohmann::ordered_json;
   ojson settled = mark_json(p.settled);
   if (p.settled) {
-    settled["kinetic_energy_per_particle"] =
-        std::isfinite(p.settle_kinetic_energy) ? ojson(p.settle_kinetic_energy) : ojson(nullptr);
+    settled["kinetic_energy_per_particle"] = number_or_null<ojson>(p.settle_kinetic_energy);
   }
   const ojson doc = {{"format", "demix-phases"}, {"version", 1},
                     {"scenario", p.scenario},   {"phase", p.phase},
                     {"fill", mark_json(p.fill)}, {"settled", settled},
                     {"shear_start", mark_json(p.shear)}};
-  const fs::path path = fs::path(dir) / kFile, tmp = fs::path(dir) / (std::string(kFile) + ".tmp");
-  {
-    std::ofstream out(tmp);
-    out << doc.dump(2) << '\n';
-    if (!out.flush()) throw InputError(fmt::format("cannot write {}", tmp.string()));
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(fs::path(dir) / kFile, doc.dump(2) + '\n');
 }
 
 std::optional<RunPhases> read_phases(const std::string& dir) {

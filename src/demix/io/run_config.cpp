@@ -9,7 +9,6 @@
 #include "demix/contact/presets.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/toml_reader.hpp"
-#include "demix/run/runner.hpp"
 
 namespace demix {
 
@@ -97,6 +96,42 @@ const FillSpec& RunConfig::fill() const {
   return experiment.fill;
 }
 
+void build_system(const RunConfig& c, Simulation& sim) {
+  Preset preset = make_preset(c.preset, c.clamp_normal, c.per_contact);
+  ContactModel& m = preset.model;
+  if (!c.mixture.diameters.empty()) {
+    std::vector<Species> chosen;
+    for (double d : c.mixture.diameters) {
+      const int s = find_species_by_diameter(m, d);
+      Species sp = s >= 0 ? m.species[static_cast<std::size_t>(s)] : Species{fmt::format("{:g}mm", d * 1e3), 0, d, 0.0};
+      chosen.push_back(sp);
+    }
+    // Explicit tables refer to the preset's species order: keep it when the diameters match it.
+    if (!c.preset.starts_with("thesis") || chosen.size() != m.species.size() ||
+        chosen[0].diameter != m.species[0].diameter) {
+      if (c.preset.starts_with("thesis")) {
+        throw InputError(fmt::format("{}: mixture.diameters: the table preset '{}' needs [0.002, 0.003] in this order",
+                                     c.file, c.preset));
+      }
+      m.species = chosen;
+    }
+  }
+  for (auto& s : m.species) s.polydispersity = c.mixture.polydispersity;
+  m.build();
+  sim.model = m;
+  sim.dt = c.dt;
+  sim.integrator = c.integrator;
+  sim.threads = c.threads;
+  sim.skin = c.skin;
+  sim.expected_impact_speed = c.expected_impact_speed;
+  sim.warn_steps_per_contact = c.warn_steps;
+  sim.min_steps_per_contact = c.min_steps;
+  if (c.scenario == "chute") build_chute(c.chute, sim, preset.wall_material);
+  if (c.scenario == "parallel_split_bottom") build_parallel_split_bottom(c.parallel, sim, preset.wall_material);
+  if (c.scenario == "circular_split_bottom") build_circular_split_bottom(c.circular, sim, preset.wall_material);
+  if (c.scenario == "experiment_cell") build_experiment_cell(c.experiment, sim, preset.wall_material);
+}
+
 RunConfig load_run_config(const std::string& path) {
   const toml::table doc = parse_toml_file(path);
   TomlTable root(doc, path, "");
@@ -107,8 +142,9 @@ RunConfig load_run_config(const std::string& path) {
   c.scenario = run.string("scenario", c.scenario, {"chute", "parallel_split_bottom", "circular_split_bottom", "experiment_cell"});
   c.duration = run.required_number("duration", 0.0, 1e6, "s");
   c.dt = run.number("dt", c.dt, 1e-12, 1e-2, "s");
-  c.integrator = run.string("integrator", "verlet", {"verlet", "rk4"}) == "rk4" ? Integrator::rk4
-                                                                               : Integrator::velocity_verlet;
+  // The TOML reader refuses other names with the file and line; parse_name maps the name.
+  c.integrator =
+      parse_name(kIntegratorNames, "[run] integrator", run.string("integrator", "verlet", names_of(kIntegratorNames)));
   c.threads = static_cast<int>(run.integer("threads", 0, 0, 1024));
   c.seed = static_cast<std::uint64_t>(run.integer("seed", 1, 0, (1L << 62)));
   c.skin = run.number("skin", 0.0, 0.0, 1.0, "m");
@@ -305,7 +341,7 @@ std::string resolved_toml(const RunConfig& c) {
   t.insert("run", toml::table{{"scenario", c.scenario},
                               {"duration", c.duration},
                               {"dt", c.dt},
-                              {"integrator", c.integrator == Integrator::rk4 ? "rk4" : "verlet"},
+                              {"integrator", std::string(name_of(kIntegratorNames, c.integrator))},
                               {"threads", c.threads},
                               {"seed", static_cast<std::int64_t>(c.seed)},
                               {"skin", c.skin},

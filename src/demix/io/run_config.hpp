@@ -1,16 +1,23 @@
 #pragma once
 // The declarative description of a run (one TOML file), parsed and validated into structs.
 // docs/input.md lists every key with its unit, default and range.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "demix/core/enum_names.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/scenario/chute.hpp"
 #include "demix/scenario/filling.hpp"
 #include "demix/scenario/split_bottom.hpp"
 
 namespace demix {
+
+/// The names of the integrators in run files ([run] integrator) and on the command line
+/// (`demix collide --integrator`).
+inline constexpr std::array<NamedValue<Integrator>, 2> kIntegratorNames{
+    {{"verlet", Integrator::velocity_verlet}, {"rk4", Integrator::rk4}}};
 
 struct MixtureConfig {
   std::vector<double> diameters;       ///< m; empty: the preset's species (2 mm, 3 mm)
@@ -79,5 +86,10 @@ RunConfig load_run_config(const std::string& path);
 
 /// The fully resolved configuration (every default filled in) as TOML text.
 std::string resolved_toml(const RunConfig& c);
+
+/// Builds the system described by `c` into `sim` (not yet set up): the contact preset, the
+/// mixture's species and the scenario's geometry and particles. load_run_config builds it
+/// without particles to validate the geometry. Throws InputError.
+void build_system(const RunConfig& c, Simulation& sim);
 
 }  // namespace demix

@@ -7,13 +7,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fmt/os.h>
 #include <limits>
 #include <optional>
 #include <unistd.h>
 
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
+#include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/checkpoint.hpp"
 #include "demix/io/lammps_dump_writer.hpp"
@@ -28,42 +28,6 @@
 namespace demix {
 
 namespace fs = std::filesystem;
-
-void build_system(const RunConfig& c, Simulation& sim) {
-  Preset preset = make_preset(c.preset, c.clamp_normal, c.per_contact);
-  ContactModel& m = preset.model;
-  if (!c.mixture.diameters.empty()) {
-    std::vector<Species> chosen;
-    for (double d : c.mixture.diameters) {
-      const int s = find_species_by_diameter(m, d);
-      Species sp = s >= 0 ? m.species[static_cast<std::size_t>(s)] : Species{fmt::format("{:g}mm", d * 1e3), 0, d, 0.0};
-      chosen.push_back(sp);
-    }
-    // Explicit tables refer to the preset's species order: keep it when the diameters match it.
-    if (!c.preset.starts_with("thesis") || chosen.size() != m.species.size() ||
-        chosen[0].diameter != m.species[0].diameter) {
-      if (c.preset.starts_with("thesis")) {
-        throw InputError(fmt::format("{}: mixture.diameters: the table preset '{}' needs [0.002, 0.003] in this order",
-                                     c.file, c.preset));
-      }
-      m.species = chosen;
-    }
-  }
-  for (auto& s : m.species) s.polydispersity = c.mixture.polydispersity;
-  m.build();
-  sim.model = m;
-  sim.dt = c.dt;
-  sim.integrator = c.integrator;
-  sim.threads = c.threads;
-  sim.skin = c.skin;
-  sim.expected_impact_speed = c.expected_impact_speed;
-  sim.warn_steps_per_contact = c.warn_steps;
-  sim.min_steps_per_contact = c.min_steps;
-  if (c.scenario == "chute") build_chute(c.chute, sim, preset.wall_material);
-  if (c.scenario == "parallel_split_bottom") build_parallel_split_bottom(c.parallel, sim, preset.wall_material);
-  if (c.scenario == "circular_split_bottom") build_circular_split_bottom(c.circular, sim, preset.wall_material);
-  if (c.scenario == "experiment_cell") build_experiment_cell(c.experiment, sim, preset.wall_material);
-}
 
 SpeciesRoles run_species_roles(const RunConfig& c, const Simulation& sim) {
   const int n = sim.model.n_species();
@@ -132,15 +96,6 @@ constexpr const char* kThermoHeader =
     "time,step,kinetic_energy,rotational_energy,mean_vx,mean_vy,mean_vz,contacts,max_overlap,"
     "max_overlap_over_radius,rebuilds,particle_steps_per_second";
 
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    auto f = fmt::output_file(tmp.string());
-    f.print("{}", text);
-  }
-  fs::rename(tmp, path);
-}
-
 std::vector<std::string> species_names(const Simulation& sim) {
   std::vector<std::string> names;
   for (const auto& s : sim.model.species) names.push_back(s.name);
@@ -182,7 +137,7 @@ class RunSession {
       throw InputError(fmt::format("run directory '{}' exists and is not empty; choose another --out", dir_.string()));
     }
     fs::create_directories(dir_ / "checkpoints");
-    write_text_atomically(dir_ / "config.toml", resolved_toml(c_));
+    write_file_atomically(dir_ / "config.toml", resolved_toml(c_));
     snaps_.emplace(dir_.string(), species_names(sim_));
     if (c_.output.lammps_dump) dump_.emplace(dir_.string(), sim_.domain);
     thermo_.emplace((dir_ / "thermo.csv").string(), kThermoHeader);
@@ -262,7 +217,7 @@ class RunSession {
     for (const auto& e : fs::directory_iterator(dir_)) {
       if (e.path().extension() == ".tmp") fs::remove(e.path());
     }
-    if (duration > 0.0) write_text_atomically(cfg, resolved_toml(c_));
+    if (duration > 0.0) write_file_atomically(cfg, resolved_toml(c_));
     derive_intervals();
     if (phase_ == Phase::settling) {
       begin_settling(meta_.reals.at("settle_start_time"), count("settle_start_step"));

@@ -1,16 +1,16 @@
-#include "demix/continuum/csv.hpp"
+#include "demix/core/csv.hpp"
 
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "demix/core/error.hpp"
 
-namespace demix::continuum {
+namespace demix {
 
 namespace {
 
@@ -93,21 +93,27 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 
 std::string format17(double value) { return fmt::format("{:.17g}", value); }
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("cannot write output file '{}'", tmp));
-    out << contents;
-    out.flush();
-    if (!out) throw InputError(fmt::format("writing output file '{}' failed", tmp));
+std::string table_csv_text(const NumericTable& t) {
+  std::string s;
+  for (std::size_t c = 0; c < t.head.size(); ++c) {
+    if (c) s += ',';
+    s += t.head[c];
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(fmt::format("cannot move '{}' to '{}'", tmp, path));
+  s += '\n';
+  for (const auto& row : t.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) s += ',';
+      if (std::isnan(row[c])) {
+        s += "nan";
+      } else if (std::isinf(row[c])) {
+        s += row[c] > 0 ? "inf" : "-inf";
+      } else {
+        s += fmt::format("{:.10g}", row[c]);
+      }
+    }
+    s += '\n';
   }
+  return s;
 }
 
-}  // namespace demix::continuum
+}  // namespace demix
