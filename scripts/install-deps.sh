@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git clang-format-14
   libgtest-dev libgmock-dev libbenchmark-dev
   libhdf5-dev hdf5-tools
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev

@@ -14,6 +14,11 @@ endfunction()
 add_library(demix_test_cli STATIC support/cli.cpp)
 target_link_libraries(demix_test_cli PRIVATE demix_options)
 
+# The sources are formatted with .clang-format (scripts/format.sh fixes them).
+add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_check PROPERTIES LABELS unit)
+
 add_subdirectory(unit)
 add_subdirectory(validation)
 add_subdirectory(run)

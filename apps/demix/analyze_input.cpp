@@ -1,8 +1,8 @@
 #include "analyze_input.hpp"
 
+#include <fmt/format.h>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 
 #include "demix/analysis/readers.hpp"
@@ -77,13 +77,15 @@ void default_window_to_shear(AnalysisInput& in) {
   }
   in.from = p->shear->time;
   if (!(in.to >= in.from)) {
-    throw InputError(fmt::format("--to {}: before the shear start t = {} s of the run ({}); give --from to analyse "
-                                 "the fill",
-                                 in.to, in.from, (dir / "phases.json").string()));
+    throw InputError(
+        fmt::format("--to {}: before the shear start t = {} s of the run ({}); give --from to analyse "
+                    "the fill",
+                    in.to, in.from, (dir / "phases.json").string()));
   }
-  std::cerr << fmt::format("demix analyze: frames from the shear start t = {:.9g} s (step {}) on, from {}; --from "
-                           "overrides\n",
-                           in.from, p->shear->step, (dir / "phases.json").string());
+  std::cerr << fmt::format(
+      "demix analyze: frames from the shear start t = {:.9g} s (step {}) on, from {}; --from "
+      "overrides\n",
+      in.from, p->shear->step, (dir / "phases.json").string());
 }
 
 }  // namespace
@@ -93,9 +95,10 @@ analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* an
   if (fs::is_directory(in.input)) {
     const fs::path h5 = fs::path(in.input) / "snapshots.h5";
     if (!fs::exists(h5)) {
-      throw InputError(fmt::format("'{}' is a directory without snapshots.h5; give a run directory, a "
-                                   "snapshots.h5 or a LAMMPS/LIGGGHTS dump file",
-                                   in.input));
+      throw InputError(
+          fmt::format("'{}' is a directory without snapshots.h5; give a run directory, a "
+                      "snapshots.h5 or a LAMMPS/LIGGGHTS dump file",
+                      in.input));
     }
     in.input = h5.string();
   }
@@ -110,9 +113,10 @@ analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* an
       throw InputError("--contacts is for LAMMPS/LIGGGHTS dumps; our snapshots hold their contacts");
     }
     if (!in.type_names.empty() || !in.fixed_types.empty()) {
-      throw InputError(fmt::format("{} and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and "
-                                   "mark prescribed particles)",
-                                   in.type_names_option));
+      throw InputError(
+          fmt::format("{} and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and "
+                      "mark prescribed particles)",
+                      in.type_names_option));
     }
     d = read_snapshots(in.input);
     if (in.box.empty()) d.box = box_from_run_dir(in.input, annulus);
@@ -127,8 +131,8 @@ analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* an
       }
       const std::string name = item.substr(eq + 1);
       if (name.empty() || name.find_first_of(", \t") != std::string::npos) {
-        throw InputError(fmt::format("{} '{}': the name must be non-empty, without spaces or commas",
-                                     in.type_names_option, item));
+        throw InputError(
+            fmt::format("{} '{}': the name must be non-empty, without spaces or commas", in.type_names_option, item));
       }
       dopt.type_names[parse_int(item.substr(0, eq), in.type_names_option)] = name;
     }

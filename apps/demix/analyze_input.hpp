@@ -25,9 +25,9 @@ int parse_int(const std::string& s, const char* opt);
 
 /// Reads the input (a run directory stands for its snapshots.h5, and `in.input` is set to it),
 /// then applies --box and --periodic. Without --from, a run of ours starts its window at the shear
-/// start recorded in phases.json beside snapshots.h5 (`in.from` is set to it; one line on stderr). Without --box, a run of ours takes its box from the
-/// config.toml beside it, and, for the circular split-bottom cell, R_i and R_o into `annulus`
-/// (when given and still empty). Throws InputError naming the option or file.
+/// start recorded in phases.json beside snapshots.h5 (`in.from` is set to it; one line on stderr). Without --box, a run
+/// of ours takes its box from the config.toml beside it, and, for the circular split-bottom cell, R_i and R_o into
+/// `annulus` (when given and still empty). Throws InputError naming the option or file.
 analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* annulus = nullptr);
 
 }  // namespace demix::app

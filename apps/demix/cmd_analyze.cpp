@@ -1,11 +1,11 @@
 // `demix analyze INPUT …`: bin profiles of a run (ours, LAMMPS or LIGGGHTS) — fields
 // [3.16]–[3.22], coordination number, contact and kinetic stresses [6.23]–[6.25] (docs/analysis.md).
-#include <filesystem>
-#include <numbers>
 #include <fmt/format.h>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <numbers>
 
 #include "analyze_input.hpp"
 #include "commands.hpp"
@@ -36,8 +36,9 @@ int run_analyze(const AnalyzeOptions& given) {
   AnalyzeOptions o = given;
   // Required unless a subcommand (clusters, index, erf, kinetic) was given, so checked here.
   if (o.input.empty()) {
-    throw InputError("analyze: INPUT is required (a run directory, its snapshots.h5, or a LAMMPS/LIGGGHTS dump), "
-                     "or a subcommand: clusters, index, erf, kinetic");
+    throw InputError(
+        "analyze: INPUT is required (a run directory, its snapshots.h5, or a LAMMPS/LIGGGHTS dump), "
+        "or a subcommand: clusters, index, erf, kinetic");
   }
   if (o.out.empty()) throw InputError("analyze: --out FILE is required (the profiles CSV to write)");
   if (o.range.empty()) throw InputError("analyze: --range LO HI is required");
@@ -61,13 +62,16 @@ int run_analyze(const AnalyzeOptions& given) {
     const std::vector<std::string> g = split_list(o.grid);
     if (g.size() != 2) throw InputError(fmt::format("--grid '{}': expected two axes A1,A2, e.g. r,z or y,z", o.grid));
     if (!o.axis.empty() && o.axis != g[0])
-      throw InputError(fmt::format("--axis {} and --grid {}: the grid's first axis is the binned axis", o.axis, o.grid));
+      throw InputError(
+          fmt::format("--axis {} and --grid {}: the grid's first axis is the binned axis", o.axis, o.grid));
     axis = g[0];
     axis2 = axis_of(g[1], "--grid");
     if (axis2 == Axis::r) throw InputError(fmt::format("--grid '{}': r can only be the first axis (r,z)", o.grid));
     if (g[0] == g[1]) throw InputError(fmt::format("--grid '{}': the two axes must differ", o.grid));
-    if (g[0] == "r" && axis2 != Axis::z) throw InputError(fmt::format("--grid '{}': shells (r) pair with z only", o.grid));
-    if (o.bins2 < 1) throw InputError(fmt::format("--grid: --bins2 {}: must be >= 1 (the second axis's bins)", o.bins2));
+    if (g[0] == "r" && axis2 != Axis::z)
+      throw InputError(fmt::format("--grid '{}': shells (r) pair with z only", o.grid));
+    if (o.bins2 < 1)
+      throw InputError(fmt::format("--grid: --bins2 {}: must be >= 1 (the second axis's bins)", o.bins2));
     if (o.range2.size() != 2 || !(o.range2[1] > o.range2[0]))
       throw InputError("--grid: --range2 LO HI: needs two numbers with LO < HI (the second axis's range)");
     if (!o.z_range.empty()) throw InputError("--z-range is for 1-D bins; with --grid use --range2");
@@ -79,8 +83,8 @@ int run_analyze(const AnalyzeOptions& given) {
   b.lo = o.range[0];
   b.hi = o.range[1];
   if (!d.box.known)
-    throw InputError(fmt::format("{}: the box is not known (no config.toml beside it): give --box XLO XHI YLO YHI ZLO ZHI",
-                                 o.input));
+    throw InputError(fmt::format(
+        "{}: the box is not known (no config.toml beside it): give --box XLO XHI YLO YHI ZLO ZHI", o.input));
   const bool sector = d.box.sector_angle > 0.0;
   // The second axis (a grid's, or the z slab of --z-range).
   if (!o.z_range.empty()) {
@@ -115,9 +119,11 @@ int run_analyze(const AnalyzeOptions& given) {
   } else {
     const int a = static_cast<int>(b.axis);
     if (sector && (b.axis != Axis::z || b.n2 > 0)) {
-      throw InputError(fmt::format("{}: the run is a periodic sector about z; slabs normal to x or y (also in a grid "
-                                   "or with --z-range) would cut the sector's faces; use --axis r (shells), --axis z "
-                                   "(levels) or --grid r,z", o.input));
+      throw InputError(
+          fmt::format("{}: the run is a periodic sector about z; slabs normal to x or y (also in a grid "
+                      "or with --z-range) would cut the sector's faces; use --axis r (shells), --axis z "
+                      "(levels) or --grid r,z",
+                      o.input));
     }
     if (b.n2 > 0) {
       // Slab × slab: V = w1 w2 × the box length along the third axis.
@@ -125,8 +131,10 @@ int run_analyze(const AnalyzeOptions& given) {
     } else if (sector) {
       // A z slab of the sector R_i < r < R_o, 0 ≤ θ < Θ: cross-section Θ/2 (R_o² − R_i²).
       if (o.annulus.size() != 2 || !(o.annulus[1] > o.annulus[0]) || o.annulus[0] < 0)
-        throw InputError(fmt::format("{}: a sector run binned along z needs the annulus R_i R_o (from config.toml of a "
-                                     "circular split-bottom run, or --annulus RI RO)", o.input));
+        throw InputError(
+            fmt::format("{}: a sector run binned along z needs the annulus R_i R_o (from config.toml of a "
+                        "circular split-bottom run, or --annulus RI RO)",
+                        o.input));
       b.extent = 0.5 * d.box.sector_angle * (o.annulus[1] * o.annulus[1] - o.annulus[0] * o.annulus[0]);
     } else {
       b.extent = d.box.length((a + 1) % 3) * d.box.length((a + 2) % 3);
@@ -189,22 +197,27 @@ int run_analyze(const AnalyzeOptions& given) {
 
 void add_analyze_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<AnalyzeOptions>();
-  CLI::App* cmd = app.add_subcommand("analyze", "Bin profiles (fields, stresses, Z) of a run: ours, LAMMPS or LIGGGHTS");
-  cmd->add_option("input", o->input, "a run directory or its snapshots.h5, or a LAMMPS/LIGGGHTS 'dump custom' text file");
+  CLI::App* cmd =
+      app.add_subcommand("analyze", "Bin profiles (fields, stresses, Z) of a run: ours, LAMMPS or LIGGGHTS");
+  cmd->add_option("input", o->input,
+                  "a run directory or its snapshots.h5, or a LAMMPS/LIGGGHTS 'dump custom' text file");
   cmd->add_option("--format", o->format, "ours | lammps | liggghts (default: ours for .h5, else lammps)")
       ->check(CLI::IsMember({"ours", "lammps", "liggghts"}));
   cmd->add_option("--axis", o->axis, "x | y | z (slabs) or r (cylindrical shells about z); default y");
-  cmd->add_option("--grid", o->grid, "A1,A2: 2-D cells, e.g. r,z or y,z (A1 binned by --bins/--range, A2 by --bins2/--range2)");
+  cmd->add_option("--grid", o->grid,
+                  "A1,A2: 2-D cells, e.g. r,z or y,z (A1 binned by --bins/--range, A2 by --bins2/--range2)");
   cmd->add_option("--bins2", o->bins2, "--grid: number of bins of the second axis");
   cmd->add_option("--range2", o->range2, "--grid: LO HI of the second axis, m")->expected(2);
-  cmd->add_option("--z-range", o->z_range, "LO HI: count only the parts of the particles with LO < z < HI (axis r, x, y)")
+  cmd->add_option("--z-range", o->z_range,
+                  "LO HI: count only the parts of the particles with LO < z < HI (axis r, x, y)")
       ->expected(2);
   cmd->add_option("--annulus", o->annulus, "RI RO of a sector run's annulus, for --axis z (default: from config.toml)")
       ->expected(2);
   cmd->add_option("--bins", o->bins, "number of bins");
   cmd->add_option("--range", o->range, "LO HI of the binned coordinate, m")->expected(2);
-  cmd->add_option("--from", o->from,
-                  "time window start, s (default: a run of ours from its shear start, phases.json; LAMMPS: step × --dt)");
+  cmd->add_option(
+      "--from", o->from,
+      "time window start, s (default: a run of ours from its shear start, phases.json; LAMMPS: step × --dt)");
   cmd->add_option("--to", o->to, "time window end, s");
   cmd->add_option("--window", o->window,
                   "DT: space-time map, consecutive windows of DT s over [from, to] (default: the data's span); "
@@ -216,7 +229,8 @@ void add_analyze_command(CLI::App& app, Action& action) {
   cmd->add_option("--stress", o->stress,
                   "branch (spread along the branch vector, default) | point (contact point) | kernel (Gaussian)");
   cmd->add_option("--kernel-width", o->kernel_width, "--stress kernel: standard deviation W of the Gaussian, m");
-  cmd->add_option("--flow", o->flow, "x | y | z | theta: streamwise direction (theta: about the r axis, with --axis r); adds shear_rate, "
+  cmd->add_option("--flow", o->flow,
+                  "x | y | z | theta: streamwise direction (theta: about the r axis, with --axis r); adds shear_rate, "
                   "pressure, tau, mu, I, d_mean");
   cmd->add_flag("--check-balance", o->check_balance,
                 "adds dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of sigma_c + sigma_k along the axis a");

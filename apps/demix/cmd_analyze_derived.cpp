@@ -38,8 +38,9 @@ void add_input_options(CLI::App* cmd, InputOptions& o) {
   cmd->add_option("--out", o.out, "CSV to write");
   cmd->add_option("--format", o.format, "ours | lammps | liggghts (default: ours for .h5, else lammps)")
       ->check(CLI::IsMember({"ours", "lammps", "liggghts"}));
-  cmd->add_option("--from", o.from,
-                  "time window start, s (default: a run of ours from its shear start, phases.json; LAMMPS: step × --dt)");
+  cmd->add_option(
+      "--from", o.from,
+      "time window start, s (default: a run of ours from its shear start, phases.json; LAMMPS: step × --dt)");
   cmd->add_option("--to", o.to, "time window end, s");
   cmd->add_option("--contacts", o.contacts, "LAMMPS/LIGGGHTS local contact dump of the same steps (SPEC §3.2a)");
   cmd->add_option("--contact-columns", o.contact_columns, "column map of the contact dump (see demix analyze)");
@@ -93,7 +94,10 @@ void add_analyze_derived_commands(CLI::App& analyze, Action& action) {
     add_input_options(c, o->in);
     c->add_option("--sizes", o->a.sizes, "also write the cluster-size distribution CSV here");
     c->callback([o, &action] {
-      action = [o] { return run_derived(o->in, o->a, [](const auto&) {}, analysis::clusters_command); };
+      action = [o] {
+        return run_derived(
+            o->in, o->a, [](const auto&) {}, analysis::clusters_command);
+      };
     });
   }
   {

@@ -1,10 +1,10 @@
 // `demix bench chute`: the reference workload of shared/bench/WORKLOAD.md, timed.
+#include <fmt/format.h>
 #include <chrono>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -49,7 +49,8 @@ nlohmann::json profile_json(const StepProfile& p) {
       work.push_back(p.work[static_cast<std::size_t>(t)][f] * per_step);
       wait.push_back(p.wait[static_cast<std::size_t>(t)][f] * per_step);
     }
-    phases[StepProfile::phase_names[static_cast<std::size_t>(f)]] = {{"work_us_per_step", work}, {"wait_us_per_step", wait}};
+    phases[StepProfile::phase_names[static_cast<std::size_t>(f)]] = {{"work_us_per_step", work},
+                                                                     {"wait_us_per_step", wait}};
   }
   nlohmann::json wake = nlohmann::json::array();
   for (double w : p.wake) wake.push_back(w * per_step);
@@ -57,13 +58,17 @@ nlohmann::json profile_json(const StepProfile& p) {
   for (int r = 0; r < StepProfile::n_parts; ++r) {
     rebuild[StepProfile::part_names[static_cast<std::size_t>(r)]] = p.rebuild[static_cast<std::size_t>(r)] * per_step;
   }
-  return {{"steps", p.steps}, {"rebuilds", p.rebuilds}, {"phases", phases}, {"wake_us_per_step", wake},
+  return {{"steps", p.steps},
+          {"rebuilds", p.rebuilds},
+          {"phases", phases},
+          {"wake_us_per_step", wake},
           {"rebuild_us_per_step", rebuild}};
 }
 
 void print_profile(const StepProfile& p, std::ostream& os) {
   const double per_step = p.steps > 0 ? 1e6 / static_cast<double>(p.steps) : 0.0;
-  os << fmt::format("profile, microseconds per step ({} steps, {} rebuilds); per thread work / wait:\n", p.steps, p.rebuilds);
+  os << fmt::format("profile, microseconds per step ({} steps, {} rebuilds); per thread work / wait:\n", p.steps,
+                    p.rebuilds);
   for (int f = 0; f < StepProfile::n_phases; ++f) {
     os << fmt::format("  {:<20}", StepProfile::phase_names[static_cast<std::size_t>(f)]);
     for (int t = 0; t < p.threads; ++t) {
@@ -76,7 +81,8 @@ void print_profile(const StepProfile& p, std::ostream& os) {
   for (double w : p.wake) os << fmt::format("  {:8.2f}          ", w * per_step);
   os << "\n  rebuild (master):";
   for (int r = 0; r < StepProfile::n_parts; ++r) {
-    os << fmt::format(" {} {:.2f}", StepProfile::part_names[static_cast<std::size_t>(r)], p.rebuild[static_cast<std::size_t>(r)] * per_step);
+    os << fmt::format(" {} {:.2f}", StepProfile::part_names[static_cast<std::size_t>(r)],
+                      p.rebuild[static_cast<std::size_t>(r)] * per_step);
   }
   os << '\n';
 }
@@ -154,38 +160,36 @@ int run_bench(const BenchOptions& o) {
   // Work per particle of the pair loop: list entries scanned and contacts evaluated (final state).
   const double entries = static_cast<double>(sim->neighbor_list().size());
   const double touching = static_cast<double>(sim->contact_count());
-  nlohmann::json out = {
-      {"particles", ref.info.flowing},
-      {"fixed_particles", ref.info.rough},
-      {"copies", copies},
-      {"steps", o.steps},
-      {"threads", o.threads},
-      {"seconds", seconds},
-      {"particle_steps_per_second", rate},
-      {"ns_per_particle_step", 1e9 / rate},
-      {"peak_rss_bytes", rss},
-      {"peak_rss_bytes_per_particle", static_cast<double>(rss) / all},
-      {"engine_bytes", engine},
-      {"engine_bytes_per_particle", static_cast<double>(engine) / all},
-      {"rebuilds", sim->rebuild_count() - rebuilds0},
-      {"mean_fall_velocity", mean_fall_velocity(*sim)},
-      {"solids_fraction", ref.info.solids_fraction},
-      {"warmup_simulated_seconds", static_cast<double>(warm_steps) * box.dt},
-      {"flowed_time_at_start", start_time},
-      {"warmup_wall_seconds", warm_seconds},
-      {"skin", sim->interaction_skin()},
-      {"list_entries_per_particle", entries / all},
-      {"contacts_per_particle", touching / all},
-      {"projected_thesis_chute_hours", 8080.0 * 1e8 / rate / 3600.0}};
+  nlohmann::json out = {{"particles", ref.info.flowing},
+                        {"fixed_particles", ref.info.rough},
+                        {"copies", copies},
+                        {"steps", o.steps},
+                        {"threads", o.threads},
+                        {"seconds", seconds},
+                        {"particle_steps_per_second", rate},
+                        {"ns_per_particle_step", 1e9 / rate},
+                        {"peak_rss_bytes", rss},
+                        {"peak_rss_bytes_per_particle", static_cast<double>(rss) / all},
+                        {"engine_bytes", engine},
+                        {"engine_bytes_per_particle", static_cast<double>(engine) / all},
+                        {"rebuilds", sim->rebuild_count() - rebuilds0},
+                        {"mean_fall_velocity", mean_fall_velocity(*sim)},
+                        {"solids_fraction", ref.info.solids_fraction},
+                        {"warmup_simulated_seconds", static_cast<double>(warm_steps) * box.dt},
+                        {"flowed_time_at_start", start_time},
+                        {"warmup_wall_seconds", warm_seconds},
+                        {"skin", sim->interaction_skin()},
+                        {"list_entries_per_particle", entries / all},
+                        {"contacts_per_particle", touching / all},
+                        {"projected_thesis_chute_hours", 8080.0 * 1e8 / rate / 3600.0}};
   if (o.profile) out["profile"] = profile_json(sim->step_profile());
   if (o.json) {
     std::cout << out.dump(2) << '\n';
   } else {
-    std::cout << "chute workload: " << ref.info.flowing << " flowing (+" << ref.info.rough << " fixed), "
-              << o.threads << " thread(s): " << rate << " particle-steps/s, " << sim->rebuild_count() - rebuilds0
-              << " rebuilds in " << o.steps << " steps, mean fall velocity " << mean_fall_velocity(*sim)
-              << " m/s; projected thesis chute (8080 particles, 1000 s): " << 8080.0 * 1e8 / rate / 3600.0
-              << " h\n";
+    std::cout << "chute workload: " << ref.info.flowing << " flowing (+" << ref.info.rough << " fixed), " << o.threads
+              << " thread(s): " << rate << " particle-steps/s, " << sim->rebuild_count() - rebuilds0 << " rebuilds in "
+              << o.steps << " steps, mean fall velocity " << mean_fall_velocity(*sim)
+              << " m/s; projected thesis chute (8080 particles, 1000 s): " << 8080.0 * 1e8 / rate / 3600.0 << " h\n";
     if (o.profile) print_profile(sim->step_profile(), std::cout);
   }
   return 0;
@@ -198,7 +202,8 @@ void add_bench_command(CLI::App& app, Action& action) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
   bench->require_subcommand(1);
   CLI::App* cmd = bench->add_subcommand("chute", "The reference chute workload (shared/bench/WORKLOAD.md)");
-  cmd->add_option("--particles", o->particles, "Flowing particles (8080 = the thesis box; from 16160 on the warmed-up box is tiled along x)");
+  cmd->add_option("--particles", o->particles,
+                  "Flowing particles (8080 = the thesis box; from 16160 on the warmed-up box is tiled along x)");
   cmd->add_option("--steps", o->steps, "Timed steps");
   cmd->add_option("--threads", o->threads, "OpenMP threads");
   cmd->add_option("--warmup-time", o->warmup_time, "Simulated seconds of flow before timing (default 0.4)");
@@ -206,10 +211,12 @@ void add_bench_command(CLI::App& app, Action& action) {
   cmd->add_option("--seed", o->seed, "Random seed of the placement");
   cmd->add_option("--write-lammps", o->lammps_dir, "Also write the warmed-up state and a LAMMPS input here");
   cmd->add_option("--state", o->state,
-                  "Cache of the warmed-up state (of the thesis box when tiling): loaded if the file exists (no warm-up), else written");
+                  "Cache of the warmed-up state (of the thesis box when tiling): loaded if the file exists (no "
+                  "warm-up), else written");
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->add_flag("--profile", o->profile,
-                "Also report where each step's time goes: per phase and thread, work and barrier wait (microseconds per step), and the rebuild's parts");
+                "Also report where each step's time goes: per phase and thread, work and barrier wait (microseconds "
+                "per step), and the rebuild's parts");
   cmd->callback([o, &action] { action = [o] { return run_bench(*o); }; });
 }
 

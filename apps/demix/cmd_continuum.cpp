@@ -22,7 +22,8 @@ template <typename T>
 CLI::Option* keyed(CLI::App* cmd, dc::OptionFile& keys, const std::string& name, T& var, const std::string& help,
                    std::string unit = "", std::vector<std::string> allowed = {}) {
   CLI::Option* opt = cmd->add_option(name, var, help);
-  keys.bind(name, var, [opt] { return opt->count() > 0; }, std::move(unit), std::move(allowed));
+  keys.bind(
+      name, var, [opt] { return opt->count() > 0; }, std::move(unit), std::move(allowed));
   return opt;
 }
 
@@ -92,8 +93,8 @@ void add_continuum_command(CLI::App& app, Action& action) {
   add_profile_options(solve, sk, so->prof);
   keyed(solve, sk, "--q", so->q, "Segregation coefficient q = B/c_D, s", "s");
   keyed(solve, sk, "--D", so->d, "Diffusivity D = d/c_D, m^2/s", "m^2/s");
-  keyed(solve, sk, "--drift", so->drift,
-         "Extra constant segregation speed toward +y, m/s (Gray-Thornton [6.22])", "m/s");
+  keyed(solve, sk, "--drift", so->drift, "Extra constant segregation speed toward +y, m/s (Gray-Thornton [6.22])",
+        "m/s");
   keyed(solve, sk, "--phi0", so->phi0, "Uniform initial phi_l (default 0.5 [7.2])");
   keyed(solve, sk, "--t-end", so->t_end, "End time, s", "s");
   keyed(solve, sk, "--t-out", so->t_out, "Output interval, s (default t_end/100)", "s");
@@ -117,11 +118,11 @@ void add_continuum_command(CLI::App& app, Action& action) {
   CLI::App* fit = top->add_subcommand("fit", "Least-squares fit of q and D to a concentration map");
   fit->add_option("--config", fo->config, config_help);
   keyed(fit, fk, "--map", fo->map,
-         "Concentration map CSV: the solver's (t, y, phi_l) or, with --species, an analyze --window "
-         "map (t, bin_center, phi_<species>, f_mix, sigma_k_yy)");
+        "Concentration map CSV: the solver's (t, y, phi_l) or, with --species, an analyze --window "
+        "map (t, bin_center, phi_<species>, f_mix, sigma_k_yy)");
   keyed(fit, fk, "--species", fo->species,
-         "Species whose phi_<species> the analyze map holds (the large one); without --profile or "
-         "--sigma-k-exp, rho and sigma_k_yy are the map's time averages");
+        "Species whose phi_<species> the analyze map holds (the large one); without --profile or "
+        "--sigma-k-exp, rho and sigma_k_yy are the map's time averages");
   add_profile_options(fit, fk, fo->prof);
   keyed(fit, fk, "--width", fo->width, "Cell width W, m (default: from the map's cell centres)", "m");
   keyed(fit, fk, "--q0", fo->q0, "Starting q, s", "s");
@@ -145,11 +146,8 @@ void add_continuum_command(CLI::App& app, Action& action) {
   });
 
   auto o2 = std::make_shared<Solve2dCommandOptions>();
-  CLI::App* s2 =
-      top->add_subcommand("solve2d", "Solve the combined 2-D model (TOML configuration)");
-  s2->add_option("--config", o2->config,
-                 "TOML file: [grid] [model] [gravity] [fields] [time] [output]")
-      ->required();
+  CLI::App* s2 = top->add_subcommand("solve2d", "Solve the combined 2-D model (TOML configuration)");
+  s2->add_option("--config", o2->config, "TOML file: [grid] [model] [gravity] [fields] [time] [output]")->required();
   s2->add_option("--out", o2->overrides.out, "Output CSV (t, x, z, phi_l, phi_s); overrides output.file");
   s2->add_option("--mobility", o2->overrides.mobility,
                  "none or shear: D and s_g scaled by gamma_dot/gamma_dot_max of the [fields] grid's "
@@ -164,34 +162,33 @@ void add_continuum_command(CLI::App& app, Action& action) {
 
   auto f2 = std::make_shared<dc::Fit2dArgs>();
   dc::OptionFile& f2k = f2->keys;
-  CLI::App* fit2d = top->add_subcommand(
-      "fit2d", "Least-squares fit of q, D (and s_g) of the 2-D model to an analyze grid map");
+  CLI::App* fit2d =
+      top->add_subcommand("fit2d", "Least-squares fit of q, D (and s_g) of the 2-D model to an analyze grid map");
   fit2d->add_option("--config", f2->config, config_help);
   keyed(fit2d, f2k, "--map", f2->map,
-          "analyze --grid r,z|y,z --window map CSV (t, <x>_lo/_hi/_center, z_lo/_hi/_center, "
-          "phi_<species>, f_mix, the sigma column, u_r or v_mix, w_mix)");
+        "analyze --grid r,z|y,z --window map CSV (t, <x>_lo/_hi/_center, z_lo/_hi/_center, "
+        "phi_<species>, f_mix, the sigma column, u_r or v_mix, w_mix)");
   keyed(fit2d, f2k, "--species", f2->species, "Species whose phi_<species> is fitted (the large one)");
   keyed(fit2d, f2k, "--sigma", f2->sigma, "Column taken as sigma^k (default sigma_k_yy)");
   keyed(fit2d, f2k, "--flow", f2->flow,
-          "Mean flow: projected (default: the map's time-averaged flow made divergence-free), raw, "
-          "none",
-          "", {"projected", "raw", "none"});
+        "Mean flow: projected (default: the map's time-averaged flow made divergence-free), raw, "
+        "none",
+        "", {"projected", "raw", "none"});
   keyed(fit2d, f2k, "--mobility", f2->mobility,
-          "none (default) or shear: D and s_g scaled by gamma_dot/gamma_dot_max of the map's "
-          "time-averaged u_theta (r-z) or u_mix (y-z)",
-          "", {"none", "shear"});
-  keyed(fit2d, f2k, "--rho-material", f2->rho_material, "Material density for f_mix, kg/m^3 (2520)",
-          "kg/m^3");
+        "none (default) or shear: D and s_g scaled by gamma_dot/gamma_dot_max of the map's "
+        "time-averaged u_theta (r-z) or u_mix (y-z)",
+        "", {"none", "shear"});
+  keyed(fit2d, f2k, "--rho-material", f2->rho_material, "Material density for f_mix, kg/m^3 (2520)", "kg/m^3");
   keyed(fit2d, f2k, "--q0", f2->q0, "Starting q, s", "s");
   keyed(fit2d, f2k, "--D0", f2->d0, "Starting D, m^2/s", "m^2/s");
   keyed(fit2d, f2k, "--s0", f2->s0,
-          "Gravity segregation speed s_g = g cos(zeta)/c_D, m/s: the start with --fit-gravity, "
-          "else fixed (default 0)",
-          "m/s");
+        "Gravity segregation speed s_g = g cos(zeta)/c_D, m/s: the start with --fit-gravity, "
+        "else fixed (default 0)",
+        "m/s");
   keyed_flag(fit2d, f2k, "--fit-gravity", f2->fit_gravity, "Also fit s_g");
   add_start_options(fit2d, f2k, f2->start);
   keyed(fit2d, f2k, "--residuals", f2->residuals,
-          "Write the residual map CSV (t, x, z, phi_l_data, phi_l_model, residual)");
+        "Write the residual map CSV (t, x, z, phi_l_data, phi_l_model, residual)");
   add_bootstrap_options(fit2d, f2k, f2->boot, "Moving-block bootstrap replicates over time (default 50; 0: off)",
                         "Bootstrap block length in frames (default 0: automatic)", "Seed of the bootstrap (default 1)");
   fit2d->callback([f2, &action] {

@@ -5,12 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "commands.hpp"
-#include "fit_report.hpp"
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
@@ -18,6 +17,7 @@
 #include "demix/imaging/frames.hpp"
 #include "demix/imaging/render.hpp"
 #include "demix/imaging/synthetic.hpp"
+#include "fit_report.hpp"
 
 namespace demix::app {
 
@@ -78,7 +78,8 @@ void write_outputs(const fs::path& dir, const AnalysisResult& r, const AnalysisO
     if (!r.used[i]) continue;
     for (std::size_t b = 0; b < r.radius_mm.size(); ++b) {
       const double v = hi > lo ? (r.profiles[i][b] - lo) / (hi - lo) : 0.5;
-      img.at<unsigned char>(row, static_cast<int>(b)) = static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+      img.at<unsigned char>(row, static_cast<int>(b)) =
+          static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
     }
     ++row;
   }
@@ -96,7 +97,8 @@ int run_analyze(const AnalyzeOptions& o) {
   if (!o.list_file.empty()) {
     frames = read_frame_list(o.list_file);
   } else if (!o.frames_dir.empty()) {
-    if (!(o.fps > 0)) throw InputError("--fps F (frames per second, > 0) is required with --frames, unless --list is given");
+    if (!(o.fps > 0))
+      throw InputError("--fps F (frames per second, > 0) is required with --frames, unless --list is given");
     frames = list_frames(o.frames_dir, o.fps);
   } else {
     throw InputError("give the frames: --frames DIR with --fps F, or --list FILE");
@@ -123,8 +125,11 @@ int run_analyze(const AnalyzeOptions& o) {
                         {"from_rim", r.calibration.from_rim}};
   if (r.calibration.rim) {
     const RimDetection& d = *r.calibration.rim;
-    cal["rim_px"] = {{"cx", d.circle.cx}, {"cy", d.circle.cy}, {"r", d.circle.r},
-                     {"edge_points", d.edge_points}, {"rms_px", d.rms_px}};
+    cal["rim_px"] = {{"cx", d.circle.cx},
+                     {"cy", d.circle.cy},
+                     {"r", d.circle.r},
+                     {"edge_points", d.edge_points},
+                     {"rms_px", d.rms_px}};
   }
   nlohmann::json raw = nlohmann::json::object();
   const char* names[3] = {"A0", "t0", "td"};
@@ -169,9 +174,9 @@ int run_analyze(const AnalyzeOptions& o) {
     for (const std::string& s : r.skipped) std::cout << "  skipped " << s << '\n';
     std::cout << "band centre " << r.band_center_mm << " mm; cutoff " << r.cutoff << " (baseline " << r.baseline
               << ", purged " << r.purged_level << ")\n"
-              << "A0 = " << f.A0 << " ± " << f.A0_err << ", t0 = " << f.t0 << " ± " << f.t0_err
-              << " s, td = " << f.td << " ± " << f.td_err << " s (rms " << f.rms << ")"
-              << (f.converged ? "" : " — not a result: " + f.reason) << '\n';
+              << "A0 = " << f.A0 << " ± " << f.A0_err << ", t0 = " << f.t0 << " ± " << f.t0_err << " s, td = " << f.td
+              << " ± " << f.td_err << " s (rms " << f.rms << ")" << (f.converged ? "" : " — not a result: " + f.reason)
+              << '\n';
   }
   return 0;
 }
@@ -201,8 +206,9 @@ int run_render(const RenderCmdOptions& o) {
     ro.camera = load_camera(o.camera_file);
   } else {
     if (o.center.empty() || o.size.empty() || !(o.px_per_mm > 0)) {
-      throw InputError("give the camera: --camera FILE (e.g. camera.json written by `image analyze --out`), or "
-                       "--center CX CY --px-per-mm S --size W H");
+      throw InputError(
+          "give the camera: --camera FILE (e.g. camera.json written by `image analyze --out`), or "
+          "--center CX CY --px-per-mm S --size W H");
     }
     ro.camera = Camera{o.center[0], o.center[1], o.px_per_mm, o.size[0], o.size[1]};
   }
@@ -226,11 +232,14 @@ int run_render(const RenderCmdOptions& o) {
   ro.hide_prescribed = o.hide_prescribed;
   const int n = render_run(o.run_dir, o.out_dir, ro, o.every);
   if (o.json) {
-    std::cout << nlohmann::json{{"frames_written", n}, {"out", o.out_dir}, {"list", (fs::path(o.out_dir) / "frames.txt").string()}}.dump(2)
+    std::cout << nlohmann::json{{"frames_written", n},
+                                {"out", o.out_dir},
+                                {"list", (fs::path(o.out_dir) / "frames.txt").string()}}
+                     .dump(2)
               << '\n';
   } else {
-    std::cout << "wrote " << n << " frames to " << o.out_dir << " (times in " << (fs::path(o.out_dir) / "frames.txt").string()
-              << ")\n";
+    std::cout << "wrote " << n << " frames to " << o.out_dir << " (times in "
+              << (fs::path(o.out_dir) / "frames.txt").string() << ")\n";
   }
   return 0;
 }
@@ -247,9 +256,9 @@ struct SynthOptions {
 int run_synth(const SynthOptions& o) {
   const std::vector<double> w = write_sequence(o.cell, o.out_dir, o.frames, o.fps, o.seed, o.overexposed, o.occluded);
   std::cout << "wrote " << w.size() << " frames to " << o.out_dir << ": rim centre (" << o.cell.cx << ", " << o.cell.cy
-            << ") px, radius " << o.cell.rim_px << " px = R_o " << o.cell.r_outer_mm << " mm ("
-            << o.cell.px_per_mm() << " px/mm); law A0 " << o.cell.A0 << ", t0 " << o.cell.t0 << " s, td "
-            << o.cell.td << " s; band centre " << o.cell.band_center_mm << " mm\n";
+            << ") px, radius " << o.cell.rim_px << " px = R_o " << o.cell.r_outer_mm << " mm (" << o.cell.px_per_mm()
+            << " px/mm); law A0 " << o.cell.A0 << ", t0 " << o.cell.t0 << " s, td " << o.cell.td << " s; band centre "
+            << o.cell.band_center_mm << " mm\n";
   return 0;
 }
 
@@ -264,7 +273,8 @@ void add_image_command(CLI::App& app, Action& action) {
   an->add_option("--frames", a->frames_dir, "Folder of frames (.png .jpg .jpeg .tif .tiff), time order = sorted names");
   an->add_option("--fps", a->fps, "Frame rate, frames per second (frame i at t = i / fps)");
   an->add_option("--list", a->list_file, "List file of 'PATH TIME' lines instead of --frames/--fps");
-  an->add_option("--center", a->center, "Cell axis in the image, px (default: centre of the detected rim)")->expected(2);
+  an->add_option("--center", a->center, "Cell axis in the image, px (default: centre of the detected rim)")
+      ->expected(2);
   an->add_option("--px-per-mm", a->px_per_mm, "Scale, px/mm (default: rim radius / --r-outer)");
   an->add_option("--r-in", a->r_in, "Inner radius of the analysed annulus, mm")->required();
   an->add_option("--r-out", a->r_out, "Outer radius of the analysed annulus, mm")->required();

@@ -67,8 +67,13 @@ int run_params(const ParamsOptions& o) {
     const CollisionResult r = simulate_collision(m, c);
     walls.push_back({{"species", m.species[static_cast<std::size_t>(a)].name},
                      {"wall_material", m.materials[static_cast<std::size_t>(preset.wall_material)].name},
-                     {"kn", p.kn}, {"kt", p.kt}, {"eta_n", p.eta_n}, {"eta_t", p.eta_t}, {"mu", p.mu},
-                     {"alpha", e.alpha_n}, {"restitution", r.restitution}});
+                     {"kn", p.kn},
+                     {"kt", p.kt},
+                     {"eta_n", p.eta_n},
+                     {"eta_t", p.eta_t},
+                     {"mu", p.mu},
+                     {"alpha", e.alpha_n},
+                     {"restitution", r.restitution}});
   }
   // The shortest contact the size distribution can produce (radii at the ends of the ±p range)
   // at the run file's default impact speed, and how the preset's time step resolves it.
@@ -94,12 +99,11 @@ int run_params(const ParamsOptions& o) {
     std::cout << "preset " << preset.name << ": " << preset.description << '\n';
     for (const auto& p : pairs) {
       std::cout << "  " << p["species"][0].get<std::string>() << "-" << p["species"][1].get<std::string>()
-                << ": kn=" << p["kn"] << " kt=" << p["kt"] << " eta_n=" << p["eta_n"]
-                << " eta_t=" << p["eta_t"] << " mu=" << p["mu"] << " alpha=" << p["alpha"]
-                << " e=" << p["restitution"] << '\n';
+                << ": kn=" << p["kn"] << " kt=" << p["kt"] << " eta_n=" << p["eta_n"] << " eta_t=" << p["eta_t"]
+                << " mu=" << p["mu"] << " alpha=" << p["alpha"] << " e=" << p["restitution"] << '\n';
     }
-    std::cout << "  shortest contact: " << sc.describe(m) << ", " << sc.duration << " s at " << v << " m/s = "
-              << sc.duration / preset.time_step << " steps of " << preset.time_step << " s\n";
+    std::cout << "  shortest contact: " << sc.describe(m) << ", " << sc.duration << " s at " << v
+              << " m/s = " << sc.duration / preset.time_step << " steps of " << preset.time_step << " s\n";
   }
   return 0;
 }

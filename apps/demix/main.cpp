@@ -1,10 +1,10 @@
 // demix — simulate and analyse segregation in dense granular mixtures.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string_view>
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "demix/core/error.hpp"

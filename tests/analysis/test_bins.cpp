@@ -85,7 +85,8 @@ TEST(PartialVolume, ShellOffAxisAgainstIndependentQuadrature) {
   // Independent reference for centres off the axis: z = R sin θ removes the pole singularity,
   // the θ-range is cut where the slice circle touches the cylinder (a = |ρ − d|, a = ρ + d), and
   // each piece is mapped twice by t → (1 − cos πt)/2, which smooths the tangency singularities;
-  // then a 4000-point midpoint rule per piece (its accuracy was checked against 30-digit mpmath quadrature on two of these cases).
+  // then a 4000-point midpoint rule per piece (its accuracy was checked against 30-digit mpmath quadrature on two of
+  // these cases).
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int t = 0; t < 40; ++t) {

@@ -58,7 +58,8 @@ Bins rz_grid() {
 
 /// Monte Carlo: the fraction of N uniform points in the sphere's bounding cube that lie in the
 /// sphere and in each cell (located with Bins::locate, independent of the quadrature).
-std::map<int, std::pair<double, double>> monte_carlo(const Bins& b, const Vec3& c, double R, int N, std::uint64_t seed) {
+std::map<int, std::pair<double, double>> monte_carlo(const Bins& b, const Vec3& c, double R, int N,
+                                                     std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(-R, R);
   std::map<int, int> hits;
@@ -92,7 +93,8 @@ TEST(Cells, SliceFunctionsClosedForms) {
   // Cylinder over all heights = the 1-D sphere–cylinder volume (quadrature over |z| there).
   for (double d : {0.0, 0.4e-3, 1.2e-3, 3e-3})
     for (double rho : {0.3e-3, 1.1e-3, 2.0e-3, 3.5e-3})
-      EXPECT_NEAR(sphere_in_cylinder_slab(R, d, rho, -R, R), sphere_in_cylinder(R, d, rho), 1e-13 * ball(R)) << d << " " << rho;
+      EXPECT_NEAR(sphere_in_cylinder_slab(R, d, rho, -R, R), sphere_in_cylinder(R, d, rho), 1e-13 * ball(R))
+          << d << " " << rho;
 }
 
 TEST(Cells, GridVolumesSumToTheSphere) {

@@ -2,9 +2,9 @@
 // output file.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "../support/cli.hpp"
 
@@ -33,8 +33,9 @@ TEST(AnalyzeCommand, BadInputExitsWithCode2) {
   EXPECT_NE(err.find("trunc.dump: LAMMPS dump frame 0 (timestep 0), line 11: file ends"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
   // Bad options: no bins, an empty range, an unknown axis.
-  std::ofstream(kDir / "ok.dump") << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                                     "ITEM: ATOMS id type radius x y z vx vy vz\n1 1 0.001 0.5 0.5 0.5 0 0 0\n";
+  std::ofstream(kDir / "ok.dump")
+      << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+         "ITEM: ATOMS id type radius x y z vx vy vz\n1 1 0.001 0.5 0.5 0.5 0 0 0\n";
   const std::string ok = shell_quote(kDir / "ok.dump");
   EXPECT_EQ(run(ok + " --axis y --bins 0 --range 0 1 --out " + shell_quote(out), err), 2);
   EXPECT_NE(err.find("--bins 0: must be >= 1"), std::string::npos) << err;

@@ -317,8 +317,7 @@ TEST_F(AnalyzeDerived, ErfOfAnUndevelopedFlowIsNotAResult) {
   EXPECT_NE(err.find("demix: warning: analyze erf: slice z = 0.005 m: not a result"), std::string::npos) << err;
   auto t = read_csv(out);
   ASSERT_EQ(t["R_c"].size(), 2u);
-  std::printf("CLI erf, undeveloped flow: R_c = %g, %g; W = %g, %g\n", t["R_c"][0], t["R_c"][1], t["W"][0],
-              t["W"][1]);
+  std::printf("CLI erf, undeveloped flow: R_c = %g, %g; W = %g, %g\n", t["R_c"][0], t["R_c"][1], t["W"][0], t["W"][1]);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_TRUE(std::isnan(t["R_c"][k])) << t["R_c"][k];
     EXPECT_TRUE(std::isnan(t["R_c_err"][k]));

@@ -3,11 +3,11 @@
 // written).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
+#include <numbers>
 
 #include "../support/cli.hpp"
 
@@ -36,7 +36,8 @@ fs::path write_dump(int frames) {
   const fs::path p = kDir / "atoms.dump";
   std::ofstream out(p);
   for (int f = 0; f < frames; ++f) {
-    out << "ITEM: TIMESTEP\n" << 100 * f << "\nITEM: NUMBER OF ATOMS\n8\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+    out << "ITEM: TIMESTEP\n"
+        << 100 * f << "\nITEM: NUMBER OF ATOMS\n8\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
         << "ITEM: ATOMS id type radius x y z vx vy vz\n";
     for (int i = 0; i < 8; ++i) {
       const double x = 0.125 + 0.25 * (i % 4), y = 0.1 + 0.1 * i + 0.01 * f, z = 0.5;
@@ -61,7 +62,8 @@ TEST(AnalyzeFields, WindowMapRowsEqualSingleWindowRuns) {
   ASSERT_EQ(m.size(), 1u + 4u * 4u);
   EXPECT_EQ(m[0].rfind("t,bin_lo,bin_hi,bin_center,f_mix,f_small,f_large,phi_small,phi_large,", 0), 0u) << m[0];
   // Window k as a single run gives the same numbers, t prepended.
-  const char* from_to[4] = {"--from 0 --to 0.24", "--from 0.25 --to 0.49", "--from 0.5 --to 0.74", "--from 0.75 --to 0.9"};
+  const char* from_to[4] = {"--from 0 --to 0.24", "--from 0.25 --to 0.49", "--from 0.5 --to 0.74",
+                            "--from 0.75 --to 0.9"};
   const char* centre[4] = {"0.125", "0.375", "0.625", "0.875"};
   for (int k = 0; k < 4; ++k) {
     const fs::path one = kDir / "one.csv";
@@ -139,7 +141,8 @@ TEST(AnalyzeFields, KernelRheologyBalanceOptions) {
   {
     std::ofstream out(cdump);
     for (int f = 0; f < 2; ++f)
-      out << "ITEM: TIMESTEP\n" << 100 * f << "\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+      out << "ITEM: TIMESTEP\n"
+          << 100 * f << "\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
           << "ITEM: ENTRIES c_cid[1] c_cid[2] c_cf[1] c_cf[2] c_cf[3] c_cf[4] c_cf[5] c_cf[6] c_cf[7] c_cf[8] c_cf[9]\n"
           << "1 2 0 -0.5 0 0.2 0 0 0 -0.1 0\n";
   }

@@ -220,7 +220,8 @@ TEST(Fields, PolarMeansOnRzCells) {
     for (std::size_t k = 0; k < 8; ++k) {
       if (rotating) {
         EXPECT_NEAR((*ur)[k], 0.0, 1e-15) << k;
-        const double r_lo = o.bins.edge(static_cast<int>(k / 2)) - 1e-3, r_hi = o.bins.edge(static_cast<int>(k / 2) + 1) + 1e-3;
+        const double r_lo = o.bins.edge(static_cast<int>(k / 2)) - 1e-3,
+                     r_hi = o.bins.edge(static_cast<int>(k / 2) + 1) + 1e-3;
         EXPECT_GT((*ut)[k], omega * r_lo) << k;
         EXPECT_LT((*ut)[k], omega * r_hi) << k;
       } else {

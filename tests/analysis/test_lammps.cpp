@@ -4,16 +4,16 @@
 // the same profiles CSV from `demix analyze` as the LAMMPS dump.
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <hdf5.h>
 #include <numbers>
 #include <sstream>
-#include <unistd.h>
-#include <sys/wait.h>
 
 #include "demix/analysis/profiles.hpp"
 #include "demix/analysis/readers.hpp"
@@ -171,7 +171,8 @@ TEST_F(LammpsColumn, SameProfilesFromOurSnapshotFile) {
   for (const std::string axis : {"z", "x", "r"}) {
     const std::string range = axis == "z" ? "0 0.024" : axis == "x" ? "0 0.0224" : "0 0.011";
     const std::string common = " --axis " + axis + " --bins 6 --range " + range + " --quiet";
-    const std::string a = (kDir / ("lammps_" + axis + ".csv")).string(), b = (kDir / ("ours_" + axis + ".csv")).string();
+    const std::string a = (kDir / ("lammps_" + axis + ".csv")).string(),
+                      b = (kDir / ("ours_" + axis + ".csv")).string();
     ASSERT_EQ(shell("'" DEMIX_BIN "' analyze '" + (kDir / "atoms.dump").string() + "' --format lammps --contacts '" +
                     (kDir / "contacts.dump").string() + "'" + common + (axis == "r" ? " --center 0.0112 0.0112" : "") +
                     " --out '" + a + "'"),

@@ -106,7 +106,7 @@ TEST(PolarFrame, RigidRotationHasNoTemperatureNoRadialFlux) {
           EXPECT_LT(std::fabs(s->T[k]), 1e-30) << at;
           for (double c : s->corr[k]) EXPECT_LT(std::fabs(c), 1e-30) << at;
           for (double c : s->sigma_k[k]) EXPECT_LT(std::fabs(c), 1e-26) << at;
-          EXPECT_NEAR(s->vel[k][0], U, 1e-13 * U) << at;  // u: streamwise θ
+          EXPECT_NEAR(s->vel[k][0], U, 1e-13 * U) << at;        // u: streamwise θ
           EXPECT_LT(std::fabs(s->vel[k][1]), 1e-13 * U) << at;  // v: radial
           EXPECT_EQ(s->vel[k][2], 0.0) << at;
         }
@@ -325,8 +325,10 @@ TEST(PolarFrame, ContactStressInTheLocalBasis) {
           const bool loaded_row = !cells || k % 2 == 0;  // the rings lie in the lower z row
           double bonds = 0;                              // bonds (or halves) in this cell
           if (loaded_row) {
-            if (method == StressMethod::point) bonds = k1 < 3 ? M : 0;
-            else bonds = (k1 == 0 || k1 == 3) ? 0.5 * M : M;
+            if (method == StressMethod::point)
+              bonds = k1 < 3 ? M : 0;
+            else
+              bonds = (k1 == 0 || k1 == 3) ? 0.5 * M : M;
           }
           const double V = o.bins.volume(static_cast<int>(k));
           const double rr = bonds * N * L / V, tr = bonds * T * L / (2 * V), scale = M * N * L / V;

@@ -2,10 +2,10 @@
 // the frame and the line (never a wrong answer).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
@@ -103,9 +103,10 @@ TEST(LammpsContacts, DefaultLayoutAndStepMatching) {
   // id_i id_j fn(3) ft(3) dx = x_i − x_j (3); listed twice (newton off across a periodic face).
   const std::string body = "1 2 0 -2 0 0 0 0.5 0 -0.00249 0\n2 1 0 2 0 0 0 -0.5 0 0.00249 0\n";
   const std::string contacts = write_file(
-      "c.dump", "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
-                "ITEM: ENTRIES c_cid[1] c_cid[2] c_cf[1] c_cf[2] c_cf[3] c_cf[4] c_cf[5] c_cf[6] c_cf[7] c_cf[8] c_cf[9]\n" +
-                    body);
+      "c.dump",
+      "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+      "ITEM: ENTRIES c_cid[1] c_cid[2] c_cf[1] c_cf[2] c_cf[3] c_cf[4] c_cf[5] c_cf[6] c_cf[7] c_cf[8] c_cf[9]\n" +
+          body);
   Dataset d = read_lammps_dump(atoms, {});
   read_lammps_contacts(contacts, ContactColumns{}, d);
   ASSERT_EQ(d.frames[0].contacts.size(), 1u);
@@ -116,8 +117,9 @@ TEST(LammpsContacts, DefaultLayoutAndStepMatching) {
   // Contact point in the middle of the 10 µm overlap: 1 mm − 5 µm above i.
   EXPECT_NEAR(c.point.y, 0.5 + 0.001 - 5e-6, 1e-12);
   // A contact dump of another step is an error naming both files.
-  const std::string other = write_file(
-      "c2.dump", "ITEM: TIMESTEP\n6\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+  const std::string other =
+      write_file("c2.dump",
+                 "ITEM: TIMESTEP\n6\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
                  "ITEM: ENTRIES a b c d e f g h i j k\n");
   Dataset e = read_lammps_dump(atoms, {});
   try {

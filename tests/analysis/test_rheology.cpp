@@ -132,7 +132,8 @@ TEST(Kernel, KernelBranchPointAgreeInTheBulk) {
   // Uniform forces: σ_xx = σ_zz = N/a², σ_yy = Ny/a², σ_xy = T/(2a²) in every bulk bin, for all
   // three methods (bins of width a, offset a/4 so that no contact point is on a bin face).
   const double N = 0.01, Nyy = 0.017, T = 0.004;
-  const Dataset d = lattice(N, [=](double) { return Nyy; }, T, 0.0);
+  const Dataset d = lattice(
+      N, [=](double) { return Nyy; }, T, 0.0);
   const double W = 0.3 * a;
   for (StressMethod m : {StressMethod::kernel, StressMethod::branch, StressMethod::point}) {
     // Bulk: bins 8 W and more from the lattice's first and last bonds (y = a/2 … 9.5 a).
@@ -154,7 +155,8 @@ TEST(Rheology, UniformShearGivesTheKnownInertialNumber) {
   // bin: no velocity fluctuation, σ^k = 0), τ = σ_yx = T/(2a²), μ = T/(2N) [1.3], d̄ = a,
   // I = γ̇ a / sqrt(P/ρ_m) [1.1].
   const double N = 0.01, T = 0.003, gdot = 5.0, rho = 2520.0;
-  const Dataset d = lattice(N, [=](double) { return N; }, T, gdot);
+  const Dataset d = lattice(
+      N, [=](double) { return N; }, T, gdot);
   ProfileOptions o = ybins(6, 2 * a, StressMethod::branch);
   o.flow_axis = 0;
   o.density = rho;
@@ -181,7 +183,8 @@ TEST(Rheology, UniformShearGivesTheKnownInertialNumber) {
 
 TEST(Balance, UniformStateIsBalancedAndAGradientIsMeasured) {
   // Uniform: d(σ^c + σ^k)_y·/dy = 0. Ny linear in y (slope g per m): dσ_yy/dy = g/a².
-  const Dataset u = lattice(0.01, [](double) { return 0.02; }, 0.004, 0.0);
+  const Dataset u = lattice(
+      0.01, [](double) { return 0.02; }, 0.004, 0.0);
   ProfileOptions o = ybins(6, 2 * a, StressMethod::branch);
   o.balance = true;
   const Profiles p = compute_profiles(u, o);
@@ -192,7 +195,8 @@ TEST(Balance, UniformStateIsBalancedAndAGradientIsMeasured) {
     EXPECT_LT(std::fabs(extra(p, "dsigma_yz_dy")[k]), 1e-9 * scale) << k;
   }
   const double g = 4.0;  // N/m
-  const Dataset l = lattice(0.01, [=](double y) { return 0.02 + g * y; }, 0.004, 0.0);
+  const Dataset l = lattice(
+      0.01, [=](double y) { return 0.02 + g * y; }, 0.004, 0.0);
   const Profiles q = compute_profiles(l, o);
   for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(extra(q, "dsigma_yy_dy")[k], g / (a * a), 1e-9 * g / (a * a)) << k;
 }

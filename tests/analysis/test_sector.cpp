@@ -3,16 +3,16 @@
 // Θ, R_i, R_o from the run's config.toml; slabs normal to x or y are refused (exit code 2).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
-#include <unistd.h>
 
+#include "../support/cli.hpp"
 #include "demix/core/particles.hpp"
 #include "demix/io/snapshot_writer.hpp"
-#include "../support/cli.hpp"
 
 namespace fs = std::filesystem;
 using demix::test_support::csv_column;
@@ -32,11 +32,12 @@ TEST(AnalyzeSector, ZSlabsOfTheSector) {
   fs::remove_all(kDir);
   fs::create_directories(kDir);
   const double theta = 0.1, ri = 0.095, ro = 0.145;
-  std::ofstream(kDir / "config.toml") << "[run]\nscenario = \"circular_split_bottom\"\nduration = 1.0\ndt = 1e-5\n"
-                                         "[contact]\npreset = \"thesis-soft\"\n"
-                                         "[mixture]\ndiameters = [0.002, 0.003]\nmass_fractions = [0.5, 0.5]\n"
-                                         "[circular_split_bottom]\ninner_radius = 0.095\nouter_radius = 0.145\n"
-                                         "split_radius = 0.121\nomega = 0.15\nsector_angle = 0.1\nfill_height = 0.015\n";
+  std::ofstream(kDir / "config.toml")
+      << "[run]\nscenario = \"circular_split_bottom\"\nduration = 1.0\ndt = 1e-5\n"
+         "[contact]\npreset = \"thesis-soft\"\n"
+         "[mixture]\ndiameters = [0.002, 0.003]\nmass_fractions = [0.5, 0.5]\n"
+         "[circular_split_bottom]\ninner_radius = 0.095\nouter_radius = 0.145\n"
+         "split_radius = 0.121\nomega = 0.15\nsector_angle = 0.1\nfill_height = 0.015\n";
   // Spheres wholly inside the sector radially, at heights 3 … 13 mm.
   demix::Particles p;
   std::mt19937_64 rng(4);
@@ -95,11 +96,12 @@ TEST(AnalyzeSector, ZSlabsOfTheSector) {
 TEST(AnalyzeSector, ShellsArePolar) {
   fs::remove_all(kDir);
   fs::create_directories(kDir);
-  std::ofstream(kDir / "config.toml") << "[run]\nscenario = \"circular_split_bottom\"\nduration = 1.0\ndt = 1e-5\n"
-                                         "[contact]\npreset = \"thesis-soft\"\n"
-                                         "[mixture]\ndiameters = [0.002, 0.003]\nmass_fractions = [0.5, 0.5]\n"
-                                         "[circular_split_bottom]\ninner_radius = 0.095\nouter_radius = 0.145\n"
-                                         "split_radius = 0.121\nomega = 0.15\nsector_angle = 0.1\nfill_height = 0.015\n";
+  std::ofstream(kDir / "config.toml")
+      << "[run]\nscenario = \"circular_split_bottom\"\nduration = 1.0\ndt = 1e-5\n"
+         "[contact]\npreset = \"thesis-soft\"\n"
+         "[mixture]\ndiameters = [0.002, 0.003]\nmass_fractions = [0.5, 0.5]\n"
+         "[circular_split_bottom]\ninner_radius = 0.095\nouter_radius = 0.145\n"
+         "split_radius = 0.121\nomega = 0.15\nsector_angle = 0.1\nfill_height = 0.015\n";
   const double theta = 0.1, Om = 0.15, cs = 0.002, cl = -0.001;
   demix::Particles p;
   std::mt19937_64 rng(5);

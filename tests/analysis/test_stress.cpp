@@ -103,7 +103,7 @@ TEST(ContactStress, BranchSpreadsPointAssigns) {
 TEST(ContactStress, WallAndFixedContactsCountForTheFreeSpecies) {
   Dataset d = pair(0, 1, 2.0, 0.0);
   Frame& f = d.frames[0];
-  f.motion[1] = 0;  // j is a rough-wall particle
+  f.motion[1] = 0;                                                                 // j is a rough-wall particle
   f.contacts.push_back({7, -1, {0, 3.0, 0}, {0, -1e-3, 0}, {0.01, 0.009, 0.01}});  // flat wall below i
   const Profiles p = compute_profiles(d, one_bin(StressMethod::branch));
   const double V = 8e-6, l = 2.49e-3;

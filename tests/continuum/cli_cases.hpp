@@ -113,18 +113,17 @@ inline int write_analyze_map(const std::string& name) {
     for (int j = 0; j < kCells; ++j) {
       const double y = grid.y[static_cast<std::size_t>(j)];
       const double sk = kA * std::exp(kB * std::abs(y));
-      csv << dc::format17(grid.times[static_cast<std::size_t>(k)]) << ',' << dc::format17(y - 0.5 * h)
-          << ',' << dc::format17(y + 0.5 * h) << ',' << dc::format17(y) << ',';
+      csv << dc::format17(grid.times[static_cast<std::size_t>(k)]) << ',' << dc::format17(y - 0.5 * h) << ','
+          << dc::format17(y + 0.5 * h) << ',' << dc::format17(y) << ',';
       if (empty_cell(k, j)) {
         ++missing;
         csv << "0,0,0,nan,nan,nan,nan,nan\n";
         continue;
       }
-      const double phi = std::clamp(m.phi[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] +
-                                        normal(rng),
-                                    0.0, 1.0);
-      csv << dc::format17(kF) << ',' << dc::format17(kF * (1 - phi)) << ',' << dc::format17(kF * phi)
-          << ',' << dc::format17(1 - phi) << ',' << dc::format17(phi) << ',' << dc::format17(sk) << ','
+      const double phi =
+          std::clamp(m.phi[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] + normal(rng), 0.0, 1.0);
+      csv << dc::format17(kF) << ',' << dc::format17(kF * (1 - phi)) << ',' << dc::format17(kF * phi) << ','
+          << dc::format17(1 - phi) << ',' << dc::format17(phi) << ',' << dc::format17(sk) << ','
           << dc::format17(0.6 * sk) << ',' << dc::format17(0.4 * sk) << '\n';
     }
   write(name, csv.str());
@@ -135,8 +134,8 @@ inline int write_analyze_map(const std::string& name) {
 // σ^k(x) and a noisy, compacting mean flow (u_x ~ 1e-3 N(0, 1), w ~ −1e-3 + 1e-3 N(0, 1) m/s,
 // drawn in that order per cell); `between` is written between the two velocity columns.
 inline std::string noisy_compacting_grid(const std::string& header, double x0, double z0, double dz,
-                                  const std::function<double(double)>& sigma, const std::string& between,
-                                  std::mt19937& rng) {
+                                         const std::function<double(double)>& sigma, const std::string& between,
+                                         std::mt19937& rng) {
   std::normal_distribution<double> noise(0.0, 1.0);
   std::ostringstream grid;
   grid << header << '\n';
@@ -165,7 +164,6 @@ inline void expect_projected_conservative_and_bounded(const nlohmann::json& repo
   EXPECT_GE(report["phi_min"].get<double>(), 0.0);
   EXPECT_LE(report["phi_max"].get<double>(), 1.0);
 }
-
 
 /// The r-z cells of an analyze `--grid r,z --window 3` map of the split-bottom annulus (8 x 4 cells,
 /// r 95-145 mm, z 2-14 mm): f_mix = 0.6, sigma_k_yy peaked at a band leaning inward with height.
@@ -201,10 +199,10 @@ struct RzCase {
         for (int k = 0; k < g.nz; ++k) {  // analyze's order: r outer, z inner
           const auto c = static_cast<std::size_t>(k * g.nx + i);
           const double r = g.x_min + (i + 0.5) * dx, z = g.z_min + (k + 0.5) * dz;
-          csv << dc::format17(times[w]) << ',' << dc::format17(r - 0.5 * dx) << ',' << dc::format17(r + 0.5 * dx)
-              << ',' << dc::format17(r) << ',' << dc::format17(z - 0.5 * dz) << ',' << dc::format17(z + 0.5 * dz)
-              << ',' << dc::format17(z) << ",0.6," << dc::format17(phi[w][c]) << ',' << dc::format17(1 - phi[w][c])
-              << ',' << dc::format17(f.sigma_k[c]) << ",0,0\n";
+          csv << dc::format17(times[w]) << ',' << dc::format17(r - 0.5 * dx) << ',' << dc::format17(r + 0.5 * dx) << ','
+              << dc::format17(r) << ',' << dc::format17(z - 0.5 * dz) << ',' << dc::format17(z + 0.5 * dz) << ','
+              << dc::format17(z) << ",0.6," << dc::format17(phi[w][c]) << ',' << dc::format17(1 - phi[w][c]) << ','
+              << dc::format17(f.sigma_k[c]) << ",0,0\n";
         }
     write(name, csv.str());
   }
@@ -227,7 +225,6 @@ inline void write_rz_grid_map(const std::string& name, const dc::Model2DParams& 
   c.write_map(name, times.times, m.phi);
 }
 
-
 /// The streamwise velocity of the sheared y-z grids below: rigid at -V for cells i <= lo, at +V
 /// for i >= hi, linear in between (the parallel split-bottom cell's halves and its shear band).
 inline double band_velocity(int i, int lo, int hi, double v) {
@@ -241,6 +238,5 @@ inline std::string grid_row(double y0, int i, int k, const std::string& rest) {
   return dc::format17(y - 0.0025) + ',' + dc::format17(y + 0.0025) + ',' + dc::format17(y) + ',' +
          dc::format17(z - 0.001) + ',' + dc::format17(z + 0.001) + ',' + dc::format17(z) + ',' + rest + '\n';
 }
-
 
 }  // namespace continuum_cases

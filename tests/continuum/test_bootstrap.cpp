@@ -32,10 +32,9 @@ dc::IntegratorOptions coarse(double t_end, int frames) {
 /// The solver's map of [7.1] (uniform φ0 = 0.5 [7.2]) plus noise that is AR(1) in time in each
 /// cell: e_k = r e_{k−1} + sqrt(1 − r²) σ ξ_k (stationary, standard deviation σ, lag-1
 /// autocorrelation r), independent between cells.
-dc::ConcentrationMap ar1_map(double q, double d, double sigma, double r, std::uint64_t seed,
-                             int cells, int frames, double t_end) {
-  dc::ConcentrationMap m =
-      continuum_test::model_of(q, d, cells, frames, t_end, coarse(t_end, frames));
+dc::ConcentrationMap ar1_map(double q, double d, double sigma, double r, std::uint64_t seed, int cells, int frames,
+                             double t_end) {
+  dc::ConcentrationMap m = continuum_test::model_of(q, d, cells, frames, t_end, coarse(t_end, frames));
   Normal normal(seed);
   for (int j = 0; j < cells; ++j) {
     double e = sigma * normal();
@@ -53,8 +52,7 @@ TEST(ContinuumBootstrap, BlockLengthFormula) {
   // L = ceil((6 r² / (1 − r²)²)^{1/3} n^{1/3}), 1 ≤ L ≤ n/2; 1 for uncorrelated residuals.
   EXPECT_EQ(dc::automatic_block_length(0.0, 40), 1);
   EXPECT_EQ(dc::automatic_block_length(-0.3, 40), 1);
-  EXPECT_EQ(dc::automatic_block_length(0.9, 40),
-            static_cast<int>(std::ceil(std::cbrt(6 * 0.81 / (0.19 * 0.19) * 40))));
+  EXPECT_EQ(dc::automatic_block_length(0.9, 40), static_cast<int>(std::ceil(std::cbrt(6 * 0.81 / (0.19 * 0.19) * 40))));
   EXPECT_EQ(dc::automatic_block_length(0.99, 20), 10);  // capped at n/2
   // The lag-1 autocorrelation of a long AR(1) series is its r.
   Normal normal(7);
@@ -70,16 +68,14 @@ TEST(ContinuumBootstrap, SameSeedSameReplicatesAndBlocksKeepRows) {
   const int n = 6;
   std::vector<std::vector<double>> model(n, std::vector<double>(3, 0.0)), res = model;
   for (int k = 0; k < n; ++k)
-    for (int j = 0; j < 3; ++j)
-      res[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] = 10.0 * k + j;
+    for (int j = 0; j < 3; ++j) res[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] = 10.0 * k + j;
   int calls = 0;
   auto check = [&](const std::vector<std::vector<double>>& rows) {
     ++calls;
     const double shift = rows[0][0] / 10.0;
     for (int k = 0; k < n; ++k)
       for (int j = 0; j < 3; ++j)
-        EXPECT_EQ(rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)],
-                  10.0 * std::fmod(shift + k, n) + j);
+        EXPECT_EQ(rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)], 10.0 * std::fmod(shift + k, n) + j);
     return std::vector<double>{rows[0][0]};
   };
   const dc::BootstrapResult a = dc::block_bootstrap(model, res, {30, n, 5}, check);
@@ -103,8 +99,7 @@ TEST(ContinuumBootstrap, CoverageWithAr1CorrelatedNoise) {
   for (int seed = 1; seed <= seeds; ++seed) {
     const dc::ConcentrationMap data =
         ar1_map(q_true, d_true, sigma, r, static_cast<std::uint64_t>(seed), cells, frames, t_end);
-    for (const dc::BootstrapScheme scheme :
-         {dc::BootstrapScheme::blocks, dc::BootstrapScheme::cells}) {
+    for (const dc::BootstrapScheme scheme : {dc::BootstrapScheme::blocks, dc::BootstrapScheme::cells}) {
       dc::FitSetup setup;
       setup.profile = dc::StressProfile::exponential(kA, kB, kRho);
       setup.phi0 = 0.5;
@@ -138,8 +133,8 @@ TEST(ContinuumBootstrap, CoverageWithAr1CorrelatedNoise) {
   std::printf(
       "1-sigma coverage over %d seeds: naive q %.3f D %.3f; blocks q %.3f D %.3f; cells q %.3f "
       "D %.3f; mean lag-1 %.3f; mean bootstrap/naive error of q: blocks %.2f, cells %.2f\n",
-      seeds, naive_q / n, naive_d / n, block_q / n, block_d / n, cell_q / n, cell_d / n,
-      lag_sum / n, block_ratio / n, cell_ratio / n);
+      seeds, naive_q / n, naive_d / n, block_q / n, block_d / n, cell_q / n, cell_d / n, lag_sum / n, block_ratio / n,
+      cell_ratio / n);
   // The residuals carry the noise's correlation (the estimate is biased low on 48 frames).
   EXPECT_GT(lag_sum / n, 0.7);
   // Bounds (40 seeds: a binomial count at p = 0.68 has a standard deviation of 0.074). The naive

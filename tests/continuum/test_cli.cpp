@@ -21,8 +21,8 @@ namespace {
 
 /// Runs `demix ARGS` in test_dir(); returns the exit code and the two streams.
 Result run_demix(const std::string& args) {
-  const std::string cmd = "cd '" + test_dir().string() + "' && '" + std::string(DEMIX_BIN) + "' " + args +
-                          " >stdout.txt 2>stderr.txt";
+  const std::string cmd =
+      "cd '" + test_dir().string() + "' && '" + std::string(DEMIX_BIN) + "' " + args + " >stdout.txt 2>stderr.txt";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -72,14 +72,14 @@ TEST_F(ContinuumCli, SolveFromTomlEqualsTheCommandLine) {
         "out = \"from_toml.csv\"\n");
   ASSERT_EQ(run_demix("continuum solve --config solve.toml").code, 0);
   ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 20 --rho 1500 --sigma-k-exp 5 60 --q 4.5e-3 --D 1e-5 "
-                  "--t-end 2 --t-out 0.5 --out from_cli.csv")
+                      "--t-end 2 --t-out 0.5 --out from_cli.csv")
                 .code,
             0);
   EXPECT_EQ(slurp(test_dir() / "from_toml.csv"), slurp(test_dir() / "from_cli.csv"));
   // The command line wins over the file.
   ASSERT_EQ(run_demix("continuum solve --config solve.toml --q 0 --out override.csv").code, 0);
   ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 20 --rho 1500 --sigma-k-exp 5 60 --q 0 --D 1e-5 "
-                  "--t-end 2 --t-out 0.5 --out override_cli.csv")
+                      "--t-end 2 --t-out 0.5 --out override_cli.csv")
                 .code,
             0);
   EXPECT_EQ(slurp(test_dir() / "override.csv"), slurp(test_dir() / "override_cli.csv"));
@@ -96,8 +96,9 @@ TEST_F(ContinuumCli, TomlBadKeyOrTypeExitsTwoNamingFileAndLine) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("bad_type.toml:2: cells: expected an integer"), std::string::npos) << r.err;
 
-  write("bad_value.toml", "width = -0.06\ncells = 20\nrho = 1500.0\nsigma_k_exp = [5.0, 60.0]\nq = 0.0\n"
-                          "D = 1e-5\nsteady = true\nout = \"x.csv\"\n");
+  write("bad_value.toml",
+        "width = -0.06\ncells = 20\nrho = 1500.0\nsigma_k_exp = [5.0, 60.0]\nq = 0.0\n"
+        "D = 1e-5\nsteady = true\nout = \"x.csv\"\n");
   r = run_demix("continuum solve --config bad_value.toml");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("bad_value.toml:1: --width -0.06: must be > 0"), std::string::npos) << r.err;
@@ -123,13 +124,14 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeProfile) {
     prof << dc::format17(y) << ",0.6," << dc::format17(kA * std::exp(kB * std::abs(y))) << '\n';
   }
   write("profile.csv", prof.str());
-  write("s2.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.02]\nnz = 2\n[model]\nq = 4.5e-3\nD = 1e-5\n"
-                   "[fields]\nprofile = \"profile.csv\"\n[time]\nt_end = 2.0\nt_out = 1.0\n"
-                   "[output]\nfile = \"map2d.csv\"\n");
+  write("s2.toml",
+        "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.02]\nnz = 2\n[model]\nq = 4.5e-3\nD = 1e-5\n"
+        "[fields]\nprofile = \"profile.csv\"\n[time]\nt_end = 2.0\nt_out = 1.0\n"
+        "[output]\nfile = \"map2d.csv\"\n");
   const Result r = run_demix("continuum solve2d --config s2.toml");
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_EQ(run_demix("continuum solve --width 0.06 --cells 12 --profile profile.csv --q 4.5e-3 --D 1e-5 "
-                  "--t-end 2 --t-out 1 --dt 0.1 --out map1d.csv")
+                      "--t-end 2 --t-out 1 --dt 0.1 --out map1d.csv")
                 .code,
             0);
   const dc::CsvTable two = dc::CsvTable::read((test_dir() / "map2d.csv").string());
@@ -157,8 +159,7 @@ TEST_F(ContinuumCli, Solve2dMobilityBadValueExitsTwo) {
   write("bad.toml", head + "[fields]\ngrid = \"cells.csv\"\nmobility = \"sheer\"\n" + tail);
   const Result r = run_demix("continuum solve2d --config bad.toml");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("bad.toml:10: fields.mobility: 'sheer' is not known; allowed: none, shear"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("bad.toml:10: fields.mobility: 'sheer' is not known; allowed: none, shear"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(test_dir() / "o.csv"));
   write("good.toml", head + "[fields]\ngrid = \"cells.csv\"\n" + tail);
@@ -169,8 +170,7 @@ TEST_F(ContinuumCli, Solve2dMobilityBadValueExitsTwo) {
   const Result p = run_demix("continuum solve2d --config prof.toml");
   EXPECT_EQ(p.code, 2);
   EXPECT_NE(p.err.find("prof.toml:11: fields.mobility: only with grid"), std::string::npos) << p.err;
-  const Result f =
-      run_demix("continuum fit2d --map cells.csv --species large --q0 1e-3 --D0 1e-6 --mobility sheer");
+  const Result f = run_demix("continuum fit2d --map cells.csv --species large --q0 1e-3 --D0 1e-6 --mobility sheer");
   EXPECT_EQ(f.code, 2);
   EXPECT_NE(f.err.find("--mobility 'sheer' is unknown; allowed: none, shear"), std::string::npos) << f.err;
   // [gravity] takes s_g itself or g, incline_deg, c_D, not both.

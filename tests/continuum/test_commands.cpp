@@ -99,9 +99,9 @@ TEST_F(ContinuumCommands, FitsAnAnalyzeMapWithEmptyBinsWithinTheReportedErrors) 
   const Result r = fit(*args);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  std::printf("q = %.5e ± %.2e (truth %.2e), D = %.5e ± %.2e (truth %.1e), residual_std %.4f\n",
-              j["q"].get<double>(), j["q_std_error"].get<double>(), kQ, j["D"].get<double>(),
-              j["D_std_error"].get<double>(), kD, j["residual_std"].get<double>());
+  std::printf("q = %.5e ± %.2e (truth %.2e), D = %.5e ± %.2e (truth %.1e), residual_std %.4f\n", j["q"].get<double>(),
+              j["q_std_error"].get<double>(), kQ, j["D"].get<double>(), j["D_std_error"].get<double>(), kD,
+              j["residual_std"].get<double>());
   EXPECT_TRUE(j["converged"].get<bool>());
   EXPECT_EQ(j["profile_source"], "map");
   EXPECT_EQ(j["missing_cells"].get<int>(), missing);
@@ -162,13 +162,12 @@ TEST_F(ContinuumCommands, Solve2dRunsOnAnAnalyzeGrid) {
   }
   write("cells.csv", grid.str());
   write("profile12.csv", prof.str());
-  write("s2g.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.012]\nnz = 3\n[model]\nq = 4.5e-3\nD = 1e-5\n"
-                    "[fields]\ngrid = \"cells.csv\"\n[time]\nt_end = 2.0\nt_out = 1.0\n[output]\nfile = \"grid2d.csv\"\n");
+  write("s2g.toml",
+        "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.012]\nnz = 3\n[model]\nq = 4.5e-3\nD = 1e-5\n"
+        "[fields]\ngrid = \"cells.csv\"\n[time]\nt_end = 2.0\nt_out = 1.0\n[output]\nfile = \"grid2d.csv\"\n");
   const Result r = solve2d("s2g.toml");
   ASSERT_EQ(r.code, 0) << r.err;
-  ASSERT_EQ(solve_profile("profile12.csv", "grid1d.csv")
-                .code,
-            0);
+  ASSERT_EQ(solve_profile("profile12.csv", "grid1d.csv").code, 0);
   const dc::CsvTable two = dc::CsvTable::read((test_dir() / "grid2d.csv").string());
   const dc::CsvTable one = dc::CsvTable::read((test_dir() / "grid1d.csv").string());
   ASSERT_EQ(two.rows(), 3 * one.rows());
@@ -179,8 +178,9 @@ TEST_F(ContinuumCommands, Solve2dRunsOnAnAnalyzeGrid) {
   const std::size_t at = text.find(",0.6,", text.find('\n', text.find('\n') + 1));
   text.replace(at, 5, ",0,");
   write("cells_empty.csv", text);
-  write("s2e.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.012]\nnz = 3\n[model]\nD = 1e-5\n"
-                    "[fields]\ngrid = \"cells_empty.csv\"\n[time]\nt_end = 1.0\n[output]\nfile = \"e.csv\"\n");
+  write("s2e.toml",
+        "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.0, 0.012]\nnz = 3\n[model]\nD = 1e-5\n"
+        "[fields]\ngrid = \"cells_empty.csv\"\n[time]\nt_end = 1.0\n[output]\nfile = \"e.csv\"\n");
   const Result e = solve2d("s2e.toml");
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find("cells_empty.csv:3: density 0 kg/m^3 is not > 0"), std::string::npos) << e.err;
@@ -193,15 +193,17 @@ TEST_F(ContinuumCommands, Solve2dTakesThePolarFlowOfAnRzGrid) {
   // drops it.
   std::mt19937 rng(7);
   auto sigma = [](double r) { return 0.01 + 0.5 * std::exp(-(r - 0.12) * (r - 0.12) / 1e-4); };
-  const std::string grid = noisy_compacting_grid("r_lo,r_hi,r_center,z_lo,z_hi,z_center,f_mix,sigma_k_zz,u_r,u_theta,w_mix",
-                                                 0.095, 0.002, 0.003, sigma, ",0.05", rng);
+  const std::string grid =
+      noisy_compacting_grid("r_lo,r_hi,r_center,z_lo,z_hi,z_center,f_mix,sigma_k_zz,u_r,u_theta,w_mix", 0.095, 0.002,
+                            0.003, sigma, ",0.05", rng);
   write("rz.csv", grid);
   const std::string base =
       "[grid]\ngeometry = \"axisymmetric\"\nx = [0.095, 0.145]\nnx = 10\nz = [0.002, 0.014]\nnz = 4\n"
       "[model]\nq = 0.002\nD = 1e-6\n[fields]\ngrid = \"rz.csv\"\nsigma = \"sigma_k_zz\"\n";
   write("rzp.toml", base + "[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"rzp.csv\"\nreport = \"rzp.json\"\n");
-  write("rzn.toml", base + "flow = false\n[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"rzn.csv\"\n"
-                           "report = \"rzn.json\"\n");
+  write("rzn.toml", base +
+                        "flow = false\n[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"rzn.csv\"\n"
+                        "report = \"rzn.json\"\n");
   const Result p = solve2d("rzp.toml");
   ASSERT_EQ(p.code, 0) << p.err;
   const nlohmann::json jp = nlohmann::json::parse(slurp(test_dir() / "rzp.json"));
@@ -216,7 +218,8 @@ TEST_F(ContinuumCommands, Solve2dTakesThePolarFlowOfAnRzGrid) {
   const dc::CsvTable b = dc::CsvTable::read((test_dir() / "rzn.csv").string());
   ASSERT_EQ(a.rows(), b.rows());
   double diff = 0.0;
-  for (std::size_t r = 0; r < a.rows(); ++r) diff = std::max(diff, std::abs(a.column("phi_l")[r] - b.column("phi_l")[r]));
+  for (std::size_t r = 0; r < a.rows(); ++r)
+    diff = std::max(diff, std::abs(a.column("phi_l")[r] - b.column("phi_l")[r]));
   EXPECT_GT(diff, 1e-6);
 }
 
@@ -235,8 +238,9 @@ TEST_F(ContinuumCommands, Solve2dProjectsANoisyAnalyzeGridFlow) {
       "[grid]\nx = [-0.025, 0.025]\nnx = 10\nz = [0.002, 0.010]\nnz = 4\n[model]\nq = 0.0039\nD = 1e-5\n"
       "[fields]\ngrid = \"noisy.csv\"\n";
   write("np.toml", base + "[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"np.csv\"\nreport = \"np.json\"\n");
-  write("nr.toml", base + "project_flow = false\n[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"nr.csv\"\n"
-                          "report = \"nr.json\"\n");
+  write("nr.toml", base +
+                       "project_flow = false\n[time]\nt_end = 5.0\nt_out = 1.0\n[output]\nfile = \"nr.csv\"\n"
+                       "report = \"nr.json\"\n");
   const Result p = solve2d("np.toml");
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_NE(p.err.find("solve2d: flow projection removed"), std::string::npos) << p.err;
@@ -274,9 +278,10 @@ TEST_F(ContinuumCommands, Solve2dProjectsANoisyAnalyzeGridFlow) {
   EXPECT_NEAR(jf["phi_min"].get<double>(), 0.5, 1e-12);
   EXPECT_NEAR(jf["phi_max"].get<double>(), 0.5, 1e-12);
   // project_flow without a cell field is refused.
-  write("nb.toml", "[grid]\nx = [-0.03, 0.03]\nnx = 8\nz = [0.0, 0.04]\nnz = 4\n[model]\nD = 1e-5\n"
-                   "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nproject_flow = true\n[time]\nt_end = 1.0\n"
-                   "[output]\nfile = \"nb.csv\"\n");
+  write("nb.toml",
+        "[grid]\nx = [-0.03, 0.03]\nnx = 8\nz = [0.0, 0.04]\nnz = 4\n[model]\nD = 1e-5\n"
+        "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nproject_flow = true\n[time]\nt_end = 1.0\n"
+        "[output]\nfile = \"nb.csv\"\n");
   const Result b = solve2d("nb.toml");
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.err.find("project_flow: only with grid"), std::string::npos) << b.err;
@@ -351,14 +356,14 @@ TEST_F(ContinuumCommands, Solve2dShearMobilityFreezesTheRigidPart) {
   auto config = [](const std::string& mobility, const std::string& name) {
     return "[grid]\nx = [-0.03, 0.03]\nnx = 12\nz = [0.002, 0.010]\nnz = 4\n[model]\nq = 2e-3\nD = 1e-6\n"
            "[gravity]\ns_g = 1e-3\n[fields]\ngrid = \"shear.csv\"\nflow = false\n" +
-           mobility + "[time]\nt_end = 20.0\nt_out = 2.0\n[output]\nfile = \"" + name + ".csv\"\nreport = \"" +
-           name + ".json\"\n";
+           mobility + "[time]\nt_end = 20.0\nt_out = 2.0\n[output]\nfile = \"" + name + ".csv\"\nreport = \"" + name +
+           ".json\"\n";
   };
   write("mob.toml", config("mobility = \"shear\"\n", "mob"));
   write("none.toml", config("", "none"));
   write("cli.toml", config("", "cli"));
-  for (const auto& [file, cli_mobility] : std::vector<std::pair<std::string, std::string>>{
-           {"mob.toml", ""}, {"none.toml", ""}, {"cli.toml", "shear"}}) {
+  for (const auto& [file, cli_mobility] :
+       std::vector<std::pair<std::string, std::string>>{{"mob.toml", ""}, {"none.toml", ""}, {"cli.toml", "shear"}}) {
     const Result r = solve2d(file, {"", cli_mobility});  // "shear": as --mobility shear
     ASSERT_EQ(r.code, 0) << file << ": " << r.err;
   }
@@ -430,8 +435,7 @@ TEST_F(ContinuumCommands, Solve2dWithTheFittedShearMobilityReproducesFit2d) {
         const double sk = 1e-3 + 0.5 * band * (1.0 + 0.5 * (3 - k) / 3.0);
         rest[w][static_cast<std::size_t>(k * kNx + i)] =
             dc::format17(0.6 + 0.01 * normal(rng)) + ',' + dc::format17(sk * (1.0 + 0.1 * normal(rng))) + ',' +
-            dc::format17(u) + ',' + dc::format17(1e-4 * normal(rng)) + ',' +
-            dc::format17(-1e-4 + 1e-4 * normal(rng));
+            dc::format17(u) + ',' + dc::format17(1e-4 * normal(rng)) + ',' + dc::format17(-1e-4 + 1e-4 * normal(rng));
       }
   auto write_map = [&](const std::string& name, const dc::Map2D* phi) {
     std::ostringstream csv;

@@ -44,15 +44,17 @@ struct Options {
   bool cli_width = false;
   dc::OptionFile keys;
   Options() {
-    keys.bind("--width", width, [this] { return cli_width; }, "m");
+    keys.bind(
+        "--width", width, [this] { return cli_width; }, "m");
     keys.bind("--cells", cells, [] { return false; });
     keys.bind("--scheme", scheme, [] { return false; }, "", {"bdf2", "euler"});
   }
 };
 
 const std::string kGrid = "[grid]\nx = [-0.03, 0.03]\nnx = 8\nz = [0.0, 0.04]\nnz = 4\n";
-const std::string kRest = "[model]\nD = 1e-5\n[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\n[time]\nt_end = 1.0\n"
-                          "[output]\nfile = \"o.csv\"\n";
+const std::string kRest =
+    "[model]\nD = 1e-5\n[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\n[time]\nt_end = 1.0\n"
+    "[output]\nfile = \"o.csv\"\n";
 
 /// The error of loading the solve2d configuration `text` (written as NAME).
 std::string solve2d_error(const std::string& name, const std::string& text, const dc::Solve2dOverrides& o = {}) {
@@ -189,22 +191,24 @@ TEST_F(ContinuumConfig, Solve2dFieldsTakeExactlyOneSourceAndItsOwnOptions) {
             "bad.toml:10: fields.mobility: 'sheer' is not known; allowed: none, shear");
   EXPECT_EQ(solve2d_error("good.toml", kGrid + model + "[fields]\ngrid = \"cells.csv\"\n" + tail, {"", "sheer"}),
             "--mobility 'sheer' is unknown; allowed: none, shear");
-  EXPECT_EQ(solve2d_error("prof.toml", kGrid + model +
-                                           "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nmobility = \"shear\"\n" +
-                                           tail),
-            "prof.toml:11: fields.mobility: only with grid = \"cells.csv\" (an analyze --grid file)");
+  EXPECT_EQ(
+      solve2d_error("prof.toml",
+                    kGrid + model + "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nmobility = \"shear\"\n" + tail),
+      "prof.toml:11: fields.mobility: only with grid = \"cells.csv\" (an analyze --grid file)");
   EXPECT_EQ(solve2d_error("cli.toml", kGrid + model + "[fields]\nfile = \"f.csv\"\n" + tail, {"", "shear"}),
             "--mobility shear: only with [fields] grid = \"cells.csv\" (the shear rate comes from an analyze --grid "
             "file's streamwise velocity)");
-  EXPECT_EQ(solve2d_error("nb.toml", kGrid + model +
-                                         "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nproject_flow = true\n" +
-                                         tail),
-            "nb.toml:11: fields.project_flow: only with grid = \"cells.csv\" or file = \"fields.csv\" (a mean flow "
-            "read from cells)");
+  EXPECT_EQ(
+      solve2d_error("nb.toml",
+                    kGrid + model + "[fields]\nsigma_k_exp = [5.0, 60.0]\nrho = 1500.0\nproject_flow = true\n" + tail),
+      "nb.toml:11: fields.project_flow: only with grid = \"cells.csv\" or file = \"fields.csv\" (a mean flow "
+      "read from cells)");
   EXPECT_EQ(solve2d_error("ab.toml", kGrid + model + "[fields]\nsigma_k_exp = [5.0]\nrho = 1500.0\n" + tail),
             "ab.toml:9: fields.sigma_k_exp: expected an array of two numbers [A, B] (Pa, 1/m)");
   // [gravity] takes s_g itself or g, incline_deg, c_D, not both.
-  EXPECT_EQ(solve2d_error("both.toml", kGrid + model + "[gravity]\ns_g = 1e-3\nc_D = 2000.0\n[fields]\n"
-                                                       "sigma_k_exp = [5.0, 60.0]\nrho = 1500.0\n" + tail),
+  EXPECT_EQ(solve2d_error("both.toml", kGrid + model +
+                                           "[gravity]\ns_g = 1e-3\nc_D = 2000.0\n[fields]\n"
+                                           "sigma_k_exp = [5.0, 60.0]\nrho = 1500.0\n" +
+                                           tail),
             "both.toml:10: gravity.c_D: give either s_g or g, incline_deg and c_D, not both");
 }

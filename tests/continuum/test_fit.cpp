@@ -10,9 +10,9 @@
 #include <numbers>
 #include <random>
 
+#include "demix/continuum/fit.hpp"
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/csv.hpp"
-#include "demix/continuum/fit.hpp"
 #include "synthetic_map.hpp"
 
 namespace dc = demix::continuum;
@@ -25,8 +25,8 @@ using continuum_test::kRho;
 using continuum_test::kWidth;
 using continuum_test::Normal;
 
-dc::ConcentrationMap synthetic(double q, double d, double noise, std::uint64_t seed, int cells,
-                               int frames, double t_end) {
+dc::ConcentrationMap synthetic(double q, double d, double noise, std::uint64_t seed, int cells, int frames,
+                               double t_end) {
   dc::IntegratorOptions opt;
   opt.dt_max = t_end / (frames - 1) / 20.0;
   dc::ConcentrationMap m = continuum_test::model_of(q, d, cells, frames, t_end, opt);
@@ -45,8 +45,7 @@ TEST(ContinuumFit, RecoversQAndDWithinReportedUncertainty) {
   int inside_2se = 0;
   const int seeds = 4;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const dc::ConcentrationMap data =
-        synthetic(q_true, d_true, noise, static_cast<std::uint64_t>(seed), 30, 16, 6.0);
+    const dc::ConcentrationMap data = synthetic(q_true, d_true, noise, static_cast<std::uint64_t>(seed), 30, 16, 6.0);
     dc::FitSetup setup;
     setup.profile = dc::StressProfile::exponential(kA, kB, kRho);
     setup.q0 = 0.5 * q_true;  // start a factor 2 away in both
@@ -56,9 +55,8 @@ TEST(ContinuumFit, RecoversQAndDWithinReportedUncertainty) {
     EXPECT_EQ(r.reason, "");
     ASSERT_EQ(r.names[0], "q");
     const double q = r.values[0], d = r.values[1], sq = r.std_errors[0], sd = r.std_errors[1];
-    std::printf(
-        "seed %d: q = %.5e ± %.2e (truth %.3e), D = %.5e ± %.2e (truth %.1e), s = %.4f, %d evals\n",
-        seed, q, sq, q_true, d, sd, d_true, r.residual_std, r.evaluations);
+    std::printf("seed %d: q = %.5e ± %.2e (truth %.3e), D = %.5e ± %.2e (truth %.1e), s = %.4f, %d evals\n", seed, q,
+                sq, q_true, d, sd, d_true, r.residual_std, r.evaluations);
     // Within 3 standard errors (a 99.7 % interval) each time, and the errors are informative.
     EXPECT_LT(std::abs(q - q_true), 3.0 * sq);
     EXPECT_LT(std::abs(d - d_true), 3.0 * sd);
@@ -75,8 +73,7 @@ TEST(ContinuumFit, RecoversQAndDWithinReportedUncertainty) {
 
 TEST(ContinuumFit, ReadsTheSolverMapFormatBack) {
   const dc::ConcentrationMap m = synthetic(4.5e-3, 1e-5, 0.0, 1, 8, 3, 2.0);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "demix_continuum_map_test.csv").string();
+  const std::string path = (std::filesystem::temp_directory_path() / "demix_continuum_map_test.csv").string();
   demix::write_file_atomically(path, dc::map_csv(m));
   const dc::ConcentrationMap back = dc::read_map(path);
   std::filesystem::remove(path);
@@ -110,7 +107,8 @@ TEST(ContinuumFit, StartsFromTheFirstFrame) {
   opt.dt_max = 0.5 / 20.0;
   const auto profile = dc::StressProfile::exponential(kA, kB, kRho);
   const dc::ConcentrationMap data = dc::model_map(grid, profile, kWidth, start, 0.5, 4.5e-3, 1e-5, opt);
-  for (int j = 0; j < cells; ++j) EXPECT_EQ(data.phi[0][static_cast<std::size_t>(j)], start[static_cast<std::size_t>(j)]);
+  for (int j = 0; j < cells; ++j)
+    EXPECT_EQ(data.phi[0][static_cast<std::size_t>(j)], start[static_cast<std::size_t>(j)]);
   dc::FitSetup setup;
   setup.profile = profile;
   setup.q0 = 3e-3;
@@ -138,8 +136,8 @@ TEST(ContinuumFit, MapWithoutSegregationIsNotAResult) {
   setup.d0 = 2e-5;
   setup.phi0 = 0.5;
   const dc::FitResult r = dc::fit_map(data, setup);
-  std::printf("no segregation: raw q = %.4g s, D = %.4g m^2/s; converged %d: %s\n", r.raw_values[0],
-              r.raw_values[1], r.converged, r.reason.c_str());
+  std::printf("no segregation: raw q = %.4g s, D = %.4g m^2/s; converged %d: %s\n", r.raw_values[0], r.raw_values[1],
+              r.converged, r.reason.c_str());
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.reason, "");
   EXPECT_TRUE(std::isnan(r.values[0]) && std::isnan(r.values[1]));

@@ -39,8 +39,8 @@ struct Case {
       for (int i = 0; i < nx; ++i) {
         const double r = grid.x_min + (i + 0.5) * dx, z = grid.z_min + (k + 0.5) * dz;
         const double band = 0.121 - 0.8 * (z - grid.z_min);
-        fields.sigma_k.push_back(0.2 + 2.0 * std::exp(-std::pow((r - band) / 0.008, 2)) *
-                                           (1.0 + 30.0 * (z - grid.z_min)));
+        fields.sigma_k.push_back(0.2 +
+                                 2.0 * std::exp(-std::pow((r - band) / 0.008, 2)) * (1.0 + 30.0 * (z - grid.z_min)));
         fields.rho.push_back(1500.0);
       }
     for (int k = 0; k <= nz; ++k)
@@ -50,8 +50,8 @@ struct Case {
   }
 };
 
-dc::Map2D synthetic(const Case& c, const dc::Model2DParams& p, double noise, std::uint64_t seed,
-                    int frames, double t_end, const dc::IntegratorOptions& opt) {
+dc::Map2D synthetic(const Case& c, const dc::Model2DParams& p, double noise, std::uint64_t seed, int frames,
+                    double t_end, const dc::IntegratorOptions& opt) {
   dc::Map2D times;
   for (int k = 0; k < frames; ++k) times.times.push_back(t_end * (k + 0.5) / frames);
   const std::vector<double> phi0(static_cast<std::size_t>(c.grid.nx * c.grid.nz), 0.5);
@@ -77,8 +77,7 @@ TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
   opt.dt_max = 0.5;
   const double noise = 0.03;
   for (int seed = 1; seed <= 2; ++seed) {
-    const dc::Map2D data =
-        synthetic(c, truth, noise, static_cast<std::uint64_t>(seed), 12, 30.0, opt);
+    const dc::Map2D data = synthetic(c, truth, noise, static_cast<std::uint64_t>(seed), 12, 30.0, opt);
     dc::Fit2DSetup s;
     s.grid = c.grid;
     s.fields = c.fields;
@@ -95,12 +94,10 @@ TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
     ASSERT_EQ(r.names.size(), 3U);
     const double want[3] = {truth.q, truth.diffusivity, truth.gravity_speed};
     for (std::size_t i = 0; i < 3; ++i) {
-      std::printf("seed %d: %s = %.4e +- %.2e (truth %.3e)%s\n", seed, r.names[i].c_str(),
-                  r.values[i], r.std_errors[i], want[i],
+      std::printf("seed %d: %s = %.4e +- %.2e (truth %.3e)%s\n", seed, r.names[i].c_str(), r.values[i], r.std_errors[i],
+                  want[i],
                   r.bootstrap.replicates > 0
-                      ? (" (bootstrap: " + std::to_string(r.bootstrap.std_errors[i] / want[i]) +
-                         " relative)")
-                            .c_str()
+                      ? (" (bootstrap: " + std::to_string(r.bootstrap.std_errors[i] / want[i]) + " relative)").c_str()
                       : "");
       // Within 3 standard errors (99.7 %), and the errors are informative (< 20 %).
       EXPECT_LT(std::abs(r.values[i] - want[i]), 3.0 * r.std_errors[i]) << r.names[i];
@@ -125,8 +122,7 @@ TEST(ContinuumFit2D, RecoversQDAndGravitySpeedWithinReportedErrors) {
 /// A map that does not evolve: the first frame is `pattern` (per cell), every later one the same
 /// plus white noise — a bed that segregated before the window, so the map carries no segregation,
 /// gravity or diffusion signal.
-dc::Map2D static_map(const std::vector<double>& pattern, double noise, std::uint64_t seed, int frames,
-                     double t_end) {
+dc::Map2D static_map(const std::vector<double>& pattern, double noise, std::uint64_t seed, int frames, double t_end) {
   dc::Map2D m;
   Normal normal(seed);
   for (int k = 0; k < frames; ++k) {
@@ -179,8 +175,7 @@ TEST(ContinuumFit2D, GravityFitOfAMapWithoutSignalIsNotAResult) {
 TEST(ContinuumFit2D, ShearRateOfAGridMap) {
   // u_θ = Ω r (rigid rotation) has no shear; u_θ = c r² (ω = c r) has γ̇ = r ∂ω/∂r = c r, exact
   // for central differences of a linear ω; ω varying along z adds r ∂ω/∂z in quadrature.
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "demix_continuum_fit2d_test";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "demix_continuum_fit2d_test";
   std::filesystem::create_directories(dir);
   const double c = 40.0, omega = 1.0, a = 3.0;
   for (int kind = 0; kind < 3; ++kind) {
@@ -193,8 +188,8 @@ TEST(ContinuumFit2D, ShearRateOfAGridMap) {
           for (int k = 0; k < 3; ++k) {
             const double r = 0.1 + 0.01 * (i + 0.5), z = 0.004 * (k + 0.5);
             const double u = kind == 0 ? omega * r : kind == 1 ? c * r * r : (c * r + a * z) * r;
-            out << w + 0.5 << ',' << r - 0.005 << ',' << r + 0.005 << ',' << r << ',' << 0.004 * k
-                << ',' << 0.004 * (k + 1) << ',' << z << ",0.6," << u << '\n';
+            out << w + 0.5 << ',' << r - 0.005 << ',' << r + 0.005 << ',' << r << ',' << 0.004 * k << ','
+                << 0.004 * (k + 1) << ',' << z << ",0.6," << u << '\n';
           }
     }
     const dc::GridMapLayout layout = dc::grid_map_layout(path);

@@ -47,9 +47,7 @@ struct ClosedFormSteady {
     }
     c = 0.5 * (lo + hi);
   }
-  double operator()(double y, double cc) const {
-    return dc::logistic(kappa * std::exp(kB * std::abs(y)) + cc);
-  }
+  double operator()(double y, double cc) const { return dc::logistic(kappa * std::exp(kB * std::abs(y)) + cc); }
   double operator()(double y) const { return (*this)(y, c); }
 };
 
@@ -158,8 +156,7 @@ TEST(Continuum1D, PureDiffusionMatchesCosineModesAtSecondOrder) {
     opt.dt_max = t_end / (2.0 * n);
     const dc::Solution1D s = dc::solve(m, phi0, {t_end}, opt);
     double e = 0;
-    for (int j = 0; j < n; ++j)
-      e = std::max(e, std::abs(s.phi[0][j] - exact(m.centres()[j], t_end)));
+    for (int j = 0; j < n; ++j) e = std::max(e, std::abs(s.phi[0][j] - exact(m.centres()[j], t_end)));
     err.push_back(e);
   }
   for (std::size_t i = 1; i < err.size(); ++i) {

@@ -31,8 +31,7 @@ dc::Fields2D chute_fields(const dc::Grid2D& g, bool vortex, double u0) {
     for (int k = 0; k <= g.nz; ++k)
       for (int i = 0; i <= g.nx; ++i) {
         const double xi = static_cast<double>(i) / g.nx, zeta = static_cast<double>(k) / g.nz;
-        f.streamfunction.push_back(u0 * kWidth * std::sin(std::numbers::pi * xi) *
-                                   std::sin(std::numbers::pi * zeta));
+        f.streamfunction.push_back(u0 * kWidth * std::sin(std::numbers::pi * xi) * std::sin(std::numbers::pi * zeta));
       }
   }
   return f;
@@ -71,8 +70,8 @@ TEST(Continuum2D, ConservesMassAndStaysBoundedWithDivergenceFreeFlow) {
         hi = std::max(hi, v);
       }
     }
-    std::printf("2-D %s: mass drift %.3e, phi in [%.4f, %.4f]\n",
-                geom == dc::Geometry::planar ? "y-z" : "r-z", worst, lo, hi);
+    std::printf("2-D %s: mass drift %.3e, phi in [%.4f, %.4f]\n", geom == dc::Geometry::planar ? "y-z" : "r-z", worst,
+                lo, hi);
     EXPECT_LT(worst, 1e-12);
     EXPECT_GE(lo, 0.0);
     EXPECT_LE(hi, 1.0);
@@ -106,8 +105,7 @@ TEST(Continuum2D, UniformAlongZReducesToThe1DSolver) {
   const dc::Solution1D s1 = dc::solve(m1, std::vector<double>(40, 0.5), {4.0}, opt);
   double diff = 0;
   for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i)
-      diff = std::max(diff, std::abs(i2.phi()[m2.index(i, k)] - s1.phi[0][i]));
+    for (int i = 0; i < g.nx; ++i) diff = std::max(diff, std::abs(i2.phi()[m2.index(i, k)] - s1.phi[0][i]));
   std::printf("2-D vs 1-D (uniform in z): max difference %.3e, segregation index %.3f\n", diff,
               dc::segregation_index(s1.phi[0]));
   EXPECT_LT(diff, 1e-11);
@@ -143,8 +141,7 @@ TEST(Continuum2D, GravityOnlyReducesTo1DGrayThorntonAlongZ) {
   const dc::Solution1D s1 = dc::solve(m1, std::vector<double>(30, 0.5), {10.0}, opt);
   double diff = 0;
   for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i)
-      diff = std::max(diff, std::abs(i2.phi()[m2.index(i, k)] - s1.phi[0][k]));
+    for (int i = 0; i < g.nx; ++i) diff = std::max(diff, std::abs(i2.phi()[m2.index(i, k)] - s1.phi[0][k]));
   EXPECT_LT(diff, 1e-11);
   EXPECT_GT(s1.phi[0].back(), s1.phi[0].front() + 0.3);  // large particles rise [6.22]
 }
@@ -163,8 +160,7 @@ TEST(Continuum2D, GrayThorntonSteadyStateConvergesAtSecondOrder) {
     const dc::Model1D m(p1, dc::StressProfile::exponential(1.0, 0.0, kRho));
     const std::vector<double> phi = m.steady_state(0.5 * h_layer);
     double e = 0;
-    for (int j = 0; j < n; ++j)
-      e = std::max(e, std::abs(phi[j] - dc::logistic(s_g / kD * m.centres()[j])));
+    for (int j = 0; j < n; ++j) e = std::max(e, std::abs(phi[j] - dc::logistic(s_g / kD * m.centres()[j])));
     err.push_back(e);
   }
   for (std::size_t i = 1; i < err.size(); ++i) {
@@ -194,8 +190,7 @@ TEST(Continuum2D, MobilityScalesDiffusionAndGravitySegregation) {
   p.diffusivity = 2e-6;
   p.gravity_speed = 2e-4;
   std::vector<double> phi0(40);
-  for (std::size_t c = 0; c < 40; ++c)
-    phi0[c] = 0.3 + 0.4 * std::fmod(0.618034 * static_cast<double>(c), 1.0);
+  for (std::size_t c = 0; c < 40; ++c) phi0[c] = 0.3 + 0.4 * std::fmod(0.618034 * static_cast<double>(c), 1.0);
   dc::IntegratorOptions opt;
   opt.dt_max = 0.5;
   auto run = [&](const dc::Fields2D& fields) {
@@ -221,8 +216,8 @@ TEST(Continuum2D, MobilityScalesDiffusionAndGravitySegregation) {
       if (i < g.nx / 2 - 1) worst_frozen = std::max(worst_frozen, std::abs(frozen[c] - phi0[c]));
       if (i >= g.nx / 2) moved_right = std::max(moved_right, std::abs(frozen[c] - phi0[c]));
     }
-  std::printf("mobility: w = 1 vs none %.2e; frozen half changed by %.2e, sheared half by %.3f\n",
-              worst_ones, worst_frozen, moved_right);
+  std::printf("mobility: w = 1 vs none %.2e; frozen half changed by %.2e, sheared half by %.3f\n", worst_ones,
+              worst_frozen, moved_right);
   EXPECT_LT(worst_ones, 1e-14);
   EXPECT_LT(worst_frozen, 1e-13);
   EXPECT_GT(moved_right, 0.1);

@@ -62,8 +62,7 @@ dc::FaceFluxes2D gradient(const dc::Grid2D& g, std::mt19937& rng, double amp) {
   auto c = [&](int i, int k) { return p[static_cast<std::size_t>(k * g.nx + i)]; };
   dc::FaceFluxes2D f;
   for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i + 1 < g.nx; ++i)
-      f.x.push_back((axi ? xf(i + 1) : 1.0) * dz / dx * (c(i + 1, k) - c(i, k)));
+    for (int i = 0; i + 1 < g.nx; ++i) f.x.push_back((axi ? xf(i + 1) : 1.0) * dz / dx * (c(i + 1, k) - c(i, k)));
   for (int k = 0; k + 1 < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) {
       const double area = axi ? 0.5 * (xf(i + 1) * xf(i + 1) - xf(i) * xf(i)) : dx;

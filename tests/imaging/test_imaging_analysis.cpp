@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <random>
 
 #include "demix/core/error.hpp"
@@ -140,8 +140,8 @@ TEST(RimDetection, FindsSyntheticRimWithinOnePixel) {
     const cv::Mat img = synth_frame(c, 20.0, rng);
     const RimDetection d = detect_rim(img);
     std::cout << "rim truth (" << cx << ", " << cy << ", " << rim << ") found (" << d.circle.cx << ", " << d.circle.cy
-              << ", " << d.circle.r << "), Hough (" << d.hough.cx << ", " << d.hough.cy << ", " << d.hough.r
-              << "), " << d.edge_points << " points, rms " << d.rms_px << " px\n";
+              << ", " << d.circle.r << "), Hough (" << d.hough.cx << ", " << d.hough.cy << ", " << d.hough.r << "), "
+              << d.edge_points << " points, rms " << d.rms_px << " px\n";
     EXPECT_LT(std::abs(d.circle.cx - cx), 1.0);
     EXPECT_LT(std::abs(d.circle.cy - cy), 1.0);
     EXPECT_LT(std::abs(d.circle.r - rim), 1.0);

@@ -53,7 +53,8 @@ struct CommandRun {
 
 CommandRun run_demix(const std::string& args, const fs::path& scratch) {
   const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string cmd = std::string("'") + DEMIX_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd =
+      std::string("'") + DEMIX_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   CommandRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -154,10 +155,12 @@ TEST(ImagingCommand, BadInputExitsWithCode2) {
       {"image analyze --frames '" + (dir / "corrupt").string() + "'" + cal, "frame_002.png"},
       {"image analyze --frames '" + (dir / "mixed").string() + "'" + cal, "same size"},
       {"image analyze --frames '" + (dir / "good").string() + "' --fps 1 --center 100 196.7 --px-per-mm 1.24 " +
-           "--r-in 95 --r-out 135 --r-outer 145", "extends beyond"},
+           "--r-in 95 --r-out 135 --r-outer 145",
+       "extends beyond"},
       {"image analyze --frames '" + (dir / "good").string() + "' --r-in 95 --r-out 135 --r-outer 145", "--fps"},
       {"image render '" + (dir / "empty").string() + "' --out '" + (dir / "r").string() +
-           "' --center 200 200 --px-per-mm 1.3 --size 400 400", "snapshots.h5"},
+           "' --center 200 200 --px-per-mm 1.3 --size 400 400",
+       "snapshots.h5"},
       {"image render '" + (dir / "empty").string() + "' --out '" + (dir / "r").string() + "'", "--camera"},
   };
   for (const Case& k : cases) {
@@ -173,9 +176,10 @@ TEST(ImagingCommand, AnalyzeJsonRecoversTheLaw) {
   const SyntheticCell c;
   write_sequence(c, dir / "frames", 45, 1.0, 31, {20});
   // Calibration from the rim: no --center / --px-per-mm.
-  const CommandRun r = run_demix("image analyze --frames '" + (dir / "frames").string() +
-                              "' --fps 1 --r-in 95 --r-out 135 --r-outer 145 --json --out '" + (dir / "out").string() + "'",
-                          dir.path());
+  const CommandRun r =
+      run_demix("image analyze --frames '" + (dir / "frames").string() +
+                    "' --fps 1 --r-in 95 --r-out 135 --r-outer 145 --json --out '" + (dir / "out").string() + "'",
+                dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* k : {"A0", "t0", "td", "A0_err", "t0_err", "td_err", "frames_used", "band_center_mm"}) {
@@ -210,10 +214,10 @@ TEST(ImagingCommand, AnalyzeWithoutPurgingIsNotAResult) {
   c.t0 = 1.0;
   write_sequence(c, dir / "frames", 30, 1.0, 8);
   const std::string cal = " --center 203.4 196.7 --px-per-mm " + std::to_string(c.px_per_mm());
-  const CommandRun r = run_demix("image analyze --frames '" + (dir / "frames").string() + "' --fps 1" + cal +
-                                     " --r-in 95 --r-out 135 --r-outer 145 --json --out '" +
-                                     (dir / "out").string() + "'",
-                                 dir.path());
+  const CommandRun r =
+      run_demix("image analyze --frames '" + (dir / "frames").string() + "' --fps 1" + cal +
+                    " --r-in 95 --r-out 135 --r-outer 145 --json --out '" + (dir / "out").string() + "'",
+                dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   std::cout << "no purging: converged " << j.value("converged", nlohmann::json()).dump() << ", reason "

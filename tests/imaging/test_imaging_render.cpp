@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
-#include <fstream>
 #include <random>
 
 #include "demix/core/error.hpp"
@@ -103,11 +103,11 @@ TEST(Render, HighestSurfaceIsSeenAndAxesAreOriented) {
   o.grey = {0.2, 0.9};
   const cv::Mat img = render_top_view(to_snapshot(f), o, 2);
   const int dark = 51, bright = 230;
-  EXPECT_EQ(img.at<unsigned char>(50, 50), dark);     // A's centre
-  EXPECT_EQ(img.at<unsigned char>(50, 65), bright);   // B's centre, 1.5 mm to the right, on top
-  EXPECT_EQ(img.at<unsigned char>(50, 40), dark);     // C's centre is hidden under A
-  EXPECT_EQ(img.at<unsigned char>(50, 74), bright);   // B beyond A's rim
-  EXPECT_EQ(img.at<unsigned char>(50, 80), 0);        // nothing
+  EXPECT_EQ(img.at<unsigned char>(50, 50), dark);    // A's centre
+  EXPECT_EQ(img.at<unsigned char>(50, 65), bright);  // B's centre, 1.5 mm to the right, on top
+  EXPECT_EQ(img.at<unsigned char>(50, 40), dark);    // C's centre is hidden under A
+  EXPECT_EQ(img.at<unsigned char>(50, 74), bright);  // B beyond A's rim
+  EXPECT_EQ(img.at<unsigned char>(50, 80), 0);       // nothing
   // +y is up in the image: a particle at (10, 20) mm lands at (cx + 10 s, cy − 20 s).
   SnapFrame g;
   g.species = {1};

@@ -62,7 +62,8 @@ inline void expect_same_run(const fs::path& a, const fs::path& b) {
   auto dump_text = [](const fs::path& dir) {
     std::vector<std::string> all;
     for (int k = 0;; ++k) {
-      const fs::path seg = dir / "dump" / ("part-" + std::string(5 - std::to_string(k).size(), '0') + std::to_string(k) + ".lammpstrj");
+      const fs::path seg =
+          dir / "dump" / ("part-" + std::string(5 - std::to_string(k).size(), '0') + std::to_string(k) + ".lammpstrj");
       if (!fs::exists(seg)) break;
       for (auto& line : lines_of(seg)) all.push_back(std::move(line));
     }

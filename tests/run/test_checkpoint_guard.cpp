@@ -104,7 +104,8 @@ TEST_F(CheckpointGuard, NoCheckpointIsWrittenWithANonFiniteValue) {
     write_checkpoint(sim, path.string(), {});
     ADD_FAILURE() << "a checkpoint with an infinite angular velocity was written";
   } catch (const SimulationError& e) {
-    EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(sim.particles.id[k]) + " has a non-finite angular velocity"),
+    EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(sim.particles.id[k]) +
+                                         " has a non-finite angular velocity"),
               std::string::npos)
         << e.what();
   }
@@ -135,7 +136,8 @@ TEST_F(CheckpointGuard, ADamagedCheckpointIsSetAsideAndTheLastGoodOneResumes) {
       read_checkpoint(sim, newest.string());
       ADD_FAILURE() << "a checkpoint with a non-finite velocity was read";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(id) + " has a non-finite velocity"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(id) + " has a non-finite velocity"),
+                std::string::npos)
           << e.what();
     }
   }

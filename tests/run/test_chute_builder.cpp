@@ -34,7 +34,8 @@ TEST(ChuteBuilder, DensePackingAsAsked) {
   }
   EXPECT_NEAR(mass[0] / (mass[0] + mass[1]), 0.5, 0.01);
   // Rough spheres: 300 per cm² of wall... 0.3 per mm², fixed, at 1–2 mm from their wall.
-  EXPECT_EQ(info.rough, 2u * static_cast<std::size_t>(std::lround(spec.rough_areal_density * spec.depth_x * spec.length_z)));
+  EXPECT_EQ(info.rough,
+            2u * static_cast<std::size_t>(std::lround(spec.rough_areal_density * spec.depth_x * spec.length_z)));
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     const double wall_gap = 0.5 * spec.width_y - std::fabs(p.pos[i].y);
     if (!p.is_free(i)) {
@@ -98,7 +99,7 @@ struct ThesisCase {
 // t = 3.606 mm, c = 0.3636 mm, split 50/50 by mass with the mean volume (4/3)π r̄³ (1 + δ²), each
 // species rounded. The counts below were computed outside the code (Python, from the formula).
 TEST(ChuteBuilder, DissertationCountsForTheSevenCases) {
-  const ThesisCase cases[] = {{0.21, 2296, 680},   {0.34, 3611, 1070}, {0.37, 3914, 1160}, {0.41, 4318, 1280},
+  const ThesisCase cases[] = {{0.21, 2296, 680},  {0.34, 3611, 1070}, {0.37, 3914, 1160}, {0.41, 4318, 1280},
                               {0.47, 4925, 1459}, {0.55, 5734, 1699}, {0.60, 6240, 1849}};
   const ContactModel model = make_preset("thesis-soft").model;
   for (const ThesisCase& c : cases) {

@@ -57,14 +57,16 @@ TEST(ChuteFlow, SteadyStateAndWallsCarryTheWeight) {
   // Momentum balance M dV/dt = −M g + F_walls holds at every instant; its time average over the
   // window checks the force bookkeeping, and in steady state it says: the walls carry the weight.
   const double expected = mass * (9.81 + (v2 - v1) / 1.0);
-  std::printf("chute: mean vz %.4f -> %.4f m/s over 1 s (half-second means %.4f, %.4f); wall force %.5e N, weight %.5e N, ratio %.4f; "
-              "M (g + dV/dt) = %.5e N, ratio %.4f\n",
-              v1, v2, v_half[0], v_half[1], -wall_force, weight, -wall_force / weight, expected, -wall_force / expected);
-  EXPECT_LT(v2, -0.05);                                  // it flows down
-  EXPECT_NEAR(-wall_force / expected, 1.0, 0.02);        // momentum balance
+  std::printf(
+      "chute: mean vz %.4f -> %.4f m/s over 1 s (half-second means %.4f, %.4f); wall force %.5e N, weight %.5e N, "
+      "ratio %.4f; "
+      "M (g + dV/dt) = %.5e N, ratio %.4f\n",
+      v1, v2, v_half[0], v_half[1], -wall_force, weight, -wall_force / weight, expected, -wall_force / expected);
+  EXPECT_LT(v2, -0.05);                            // it flows down
+  EXPECT_NEAR(-wall_force / expected, 1.0, 0.02);  // momentum balance
   // Steady: the mean fall velocity of the second half-second within 2 % of the first. The means,
   // not the end snapshots v1 and v2: those fluctuate by about 3 % about the mean (−0.4536 and
   // −0.4679 m/s around half-second means of −0.4749 and −0.4762 m/s in one run).
   EXPECT_LT(std::fabs(v_half[1] - v_half[0]), 0.02 * std::fabs(v_half[1]));
-  EXPECT_NEAR(-wall_force / weight, 1.0, 0.02);          // the walls carry the weight
+  EXPECT_NEAR(-wall_force / weight, 1.0, 0.02);  // the walls carry the weight
 }

@@ -48,8 +48,8 @@ TEST(Cli, BadInputGivesExitCode2AndSaysWhatIsAllowed) {
 TEST(Cli, CollideAndParamsPrintTheDocumentedKeys) {
   const Result c = run("collide --preset glass-soft --d1 0.002 --d2 0.003 --v 0.1 --angle 30 --json");
   ASSERT_EQ(c.code, 0) << c.out;
-  for (const char* key : {"\"restitution\"", "\"contact_time\"", "\"max_overlap\"", "\"tangential_restitution\"",
-                          "\"omega_after\""}) {
+  for (const char* key :
+       {"\"restitution\"", "\"contact_time\"", "\"max_overlap\"", "\"tangential_restitution\"", "\"omega_after\""}) {
     EXPECT_NE(c.out.find(key), std::string::npos) << key;
   }
   const Result p = run("params --preset thesis-soft --json");

@@ -3,10 +3,10 @@
 // impact speed of its scenario; a user configuration that resolves its contacts poorly still warns.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <filesystem>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <string>
 
+#include "../support/cli.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/run_config.hpp"
-#include "../support/cli.hpp"
 
 namespace fs = std::filesystem;
 using namespace demix;
@@ -85,49 +85,90 @@ std::vector<BadCase> bad_cases() {
   const std::string par = kGoodParallel, cir = kGoodCircular;
   return {
       // Split-bottom cells and their filling.
-      {"parallel_unknown_key", replace(par, "length = 0.021", "length = 0.021\nheight = 0.03"), "unknown key 'parallel_split_bottom.height'; allowed: length, width, speed, fill_height, solids_fraction, particle_count, gravity, glued_diameter_min, glued_diameter_max, glued_area_fraction"},
-      {"parallel_negative_speed", replace(par, "length = 0.021", "length = 0.021\nspeed = -0.01"), "parallel_split_bottom.speed: value -0.01 is out of range"},
-      {"parallel_glued_swapped", replace(par, "length = 0.021", "length = 0.021\nglued_diameter_min = 0.003"), "must not exceed glued_diameter_max"},
-      {"parallel_unpackable_fill", replace(par, "length = 0.021", "length = 0.021\nsolids_fraction = 0.7"), "parallel_split_bottom.solids_fraction: value 0.7 is out of range"},
+      {"parallel_unknown_key", replace(par, "length = 0.021", "length = 0.021\nheight = 0.03"),
+       "unknown key 'parallel_split_bottom.height'; allowed: length, width, speed, fill_height, solids_fraction, "
+       "particle_count, gravity, glued_diameter_min, glued_diameter_max, glued_area_fraction"},
+      {"parallel_negative_speed", replace(par, "length = 0.021", "length = 0.021\nspeed = -0.01"),
+       "parallel_split_bottom.speed: value -0.01 is out of range"},
+      {"parallel_glued_swapped", replace(par, "length = 0.021", "length = 0.021\nglued_diameter_min = 0.003"),
+       "must not exceed glued_diameter_max"},
+      {"parallel_unpackable_fill", replace(par, "length = 0.021", "length = 0.021\nsolids_fraction = 0.7"),
+       "parallel_split_bottom.solids_fraction: value 0.7 is out of range"},
       {"parallel_too_narrow", replace(par, "length = 0.021", "length = 0.021\nwidth = 0.005"), "is too small"},
-      {"parallel_fill_too_low", replace(par, "fill_height = 0.012", "fill_height = 0.003"), "leaves no room above the glued layer"},
-      {"circular_split_outside", replace(cir, "inner_radius = 0.095", "inner_radius = 0.095\nsplit_radius = 0.2"), "must be below outer_radius"},
-      {"circular_inner_beyond_split", replace(cir, "inner_radius = 0.095", "inner_radius = 0.125"), "must exceed inner_radius"},
-      {"circular_sector_too_wide", replace(cir, "sector_angle = 0.1", "sector_angle = 4.0"), "circular_split_bottom.sector_angle: value 4 is out of range"},
-      {"circular_sector_too_narrow", replace(cir, "sector_angle = 0.1", "sector_angle = 0.02"), "two interaction ranges"},
-      {"circular_omega_type", replace(cir, "sector_angle = 0.1", "sector_angle = 0.1\nomega = \"fast\""), "circular_split_bottom.omega: expected a number"},
-      {"experiment_bad_split", "[run]\nscenario = \"experiment_cell\"\nduration = 1\n[experiment_cell]\nsplit_radius = 0.2\n", "experiment_cell.split_radius: must be below outer_radius"},
-      {"filling_unknown_condition", replace(par, "\"mixed\"", "\"striped\""), "'striped' is not known; allowed: mixed, overburden, layered"},
-      {"filling_overburden_too_thick", replace(par, "\"mixed\"", "\"overburden\"\noverburden = 0.02"), "filling.overburden: 0.02 m is not below the fill"},
-      {"filling_pour_denser", replace(replace(par, "\"mixed\"", "\"mixed\"\npour_solids_fraction = 0.55"), "fill_height = 0.012", "fill_height = 0.012\nsolids_fraction = 0.5"), "filling.pour_solids_fraction: 0.55 exceeds"},
-      {"filling_times_swapped", replace(cir, "kinetic_energy = 1e-10", "min_time = 2\nmax_time = 1"), "filling.min_time: must not exceed max_time"},
-      {"filling_negative_energy", replace(cir, "kinetic_energy = 1e-10", "kinetic_energy = -1"), "filling.kinetic_energy: value -1 is out of range"},
-      {"filling_count_with_layers", replace(replace(par, "\"mixed\"", "\"layered\""), "fill_height = 0.012", "fill_height = 0.012\nparticle_count = 100"), "particle_count is given"},
-      {"filling_in_chute", g + "[filling]\nkinetic_energy = 1e-10\n", "unknown key 'filling'; allowed: run, contact, mixture, chute, output"},
-      {"chute_table_in_parallel", par + "[chute]\ndepth = 0.01\n", "unknown key 'chute'; allowed: run, contact, mixture, parallel_split_bottom, filling, output"},
+      {"parallel_fill_too_low", replace(par, "fill_height = 0.012", "fill_height = 0.003"),
+       "leaves no room above the glued layer"},
+      {"circular_split_outside", replace(cir, "inner_radius = 0.095", "inner_radius = 0.095\nsplit_radius = 0.2"),
+       "must be below outer_radius"},
+      {"circular_inner_beyond_split", replace(cir, "inner_radius = 0.095", "inner_radius = 0.125"),
+       "must exceed inner_radius"},
+      {"circular_sector_too_wide", replace(cir, "sector_angle = 0.1", "sector_angle = 4.0"),
+       "circular_split_bottom.sector_angle: value 4 is out of range"},
+      {"circular_sector_too_narrow", replace(cir, "sector_angle = 0.1", "sector_angle = 0.02"),
+       "two interaction ranges"},
+      {"circular_omega_type", replace(cir, "sector_angle = 0.1", "sector_angle = 0.1\nomega = \"fast\""),
+       "circular_split_bottom.omega: expected a number"},
+      {"experiment_bad_split",
+       "[run]\nscenario = \"experiment_cell\"\nduration = 1\n[experiment_cell]\nsplit_radius = 0.2\n",
+       "experiment_cell.split_radius: must be below outer_radius"},
+      {"filling_unknown_condition", replace(par, "\"mixed\"", "\"striped\""),
+       "'striped' is not known; allowed: mixed, overburden, layered"},
+      {"filling_overburden_too_thick", replace(par, "\"mixed\"", "\"overburden\"\noverburden = 0.02"),
+       "filling.overburden: 0.02 m is not below the fill"},
+      {"filling_pour_denser",
+       replace(replace(par, "\"mixed\"", "\"mixed\"\npour_solids_fraction = 0.55"), "fill_height = 0.012",
+               "fill_height = 0.012\nsolids_fraction = 0.5"),
+       "filling.pour_solids_fraction: 0.55 exceeds"},
+      {"filling_times_swapped", replace(cir, "kinetic_energy = 1e-10", "min_time = 2\nmax_time = 1"),
+       "filling.min_time: must not exceed max_time"},
+      {"filling_negative_energy", replace(cir, "kinetic_energy = 1e-10", "kinetic_energy = -1"),
+       "filling.kinetic_energy: value -1 is out of range"},
+      {"filling_count_with_layers",
+       replace(replace(par, "\"mixed\"", "\"layered\""), "fill_height = 0.012",
+               "fill_height = 0.012\nparticle_count = 100"),
+       "particle_count is given"},
+      {"filling_in_chute", g + "[filling]\nkinetic_energy = 1e-10\n",
+       "unknown key 'filling'; allowed: run, contact, mixture, chute, output"},
+      {"chute_table_in_parallel", par + "[chute]\ndepth = 0.01\n",
+       "unknown key 'chute'; allowed: run, contact, mixture, parallel_split_bottom, filling, output"},
       // The chute and the common tables.
-      {"unknown_key", replace(g, "dt = 1e-5", "dt = 1e-5\ntimestep = 1e-5"), "unknown key 'run.timestep'; allowed: scenario, duration, dt, integrator, threads, seed, skin, expected_impact_speed, warn_steps_per_contact, min_steps_per_contact"},
-      {"unknown_table", g + "[chutes]\nwidth = 0.05\n", "unknown key 'chutes'; allowed: run, contact, mixture, chute, output"},
+      {"unknown_key", replace(g, "dt = 1e-5", "dt = 1e-5\ntimestep = 1e-5"),
+       "unknown key 'run.timestep'; allowed: scenario, duration, dt, integrator, threads, seed, skin, "
+       "expected_impact_speed, warn_steps_per_contact, min_steps_per_contact"},
+      {"unknown_table", g + "[chutes]\nwidth = 0.05\n",
+       "unknown key 'chutes'; allowed: run, contact, mixture, chute, output"},
       {"unknown_scenario", replace(g, "\"chute\"", "\"hopper\""), "'hopper' is not known; allowed: chute"},
       {"missing_duration", replace(g, "duration = 0.01\n", ""), "run.duration: missing required value"},
       {"wrong_type", replace(g, "dt = 1e-5", "dt = \"small\""), "run.dt: expected a number"},
       {"negative_dt", replace(g, "dt = 1e-5", "dt = -1e-5"), "run.dt: value -1e-05 is out of range"},
       {"negative_duration", replace(g, "duration = 0.01", "duration = -1"), "run.duration: value -1 is out of range"},
       {"unknown_preset", replace(g, "glass-soft", "glass-medium"), "'glass-medium' is not known"},
-      {"fraction_above_one", replace(g, "[0.5, 0.5]", "[1.5, -0.5]"), "mixture.mass_fractions: element 1.5 is out of range"},
+      {"fraction_above_one", replace(g, "[0.5, 0.5]", "[1.5, -0.5]"),
+       "mixture.mass_fractions: element 1.5 is out of range"},
       {"fractions_not_summing", replace(g, "[0.5, 0.5]", "[0.5, 0.4]"), "add up to 0.9"},
       {"fraction_count", replace(g, "[0.5, 0.5]", "[1.0]"), "1 values for 2 species"},
-      {"negative_diameter", replace(g, "[mixture]", "[mixture]\ndiameters = [-0.002, 0.003]"), "mixture.diameters: element -0.002"},
-      {"table_species", replace(replace(g, "glass-soft", "thesis-soft"), "[mixture]", "[mixture]\ndiameters = [0.002, 0.004]"), "not a species of the published table"},
-      {"polydispersity", replace(g, "[mixture]", "[mixture]\npolydispersity = 0.9"), "mixture.polydispersity: value 0.9"},
-      {"unpackable_fraction", replace(g, "solids_fraction = 0.3", "solids_fraction = 0.7"), "chute.solids_fraction: value 0.7 is out of range"},
-      {"unknown_fraction_convention", replace(g, "solids_fraction = 0.3", "solids_fraction = 0.3\nfraction_convention = \"box\""), "chute.fraction_convention: 'box' is not known; allowed: dissertation, free_slab"},
-      {"too_narrow_for_dissertation", replace(g, "depth = 0.010", "depth = 0.010\nwidth = 0.007\nrough_offset_min = 0\nrough_offset_max = 0\nrough_diameter = 0.0001"), "chute.width: 0.007 m leaves no room for the slab"},
+      {"negative_diameter", replace(g, "[mixture]", "[mixture]\ndiameters = [-0.002, 0.003]"),
+       "mixture.diameters: element -0.002"},
+      {"table_species",
+       replace(replace(g, "glass-soft", "thesis-soft"), "[mixture]", "[mixture]\ndiameters = [0.002, 0.004]"),
+       "not a species of the published table"},
+      {"polydispersity", replace(g, "[mixture]", "[mixture]\npolydispersity = 0.9"),
+       "mixture.polydispersity: value 0.9"},
+      {"unpackable_fraction", replace(g, "solids_fraction = 0.3", "solids_fraction = 0.7"),
+       "chute.solids_fraction: value 0.7 is out of range"},
+      {"unknown_fraction_convention",
+       replace(g, "solids_fraction = 0.3", "solids_fraction = 0.3\nfraction_convention = \"box\""),
+       "chute.fraction_convention: 'box' is not known; allowed: dissertation, free_slab"},
+      {"too_narrow_for_dissertation",
+       replace(g, "depth = 0.010",
+               "depth = 0.010\nwidth = 0.007\nrough_offset_min = 0\nrough_offset_max = 0\nrough_diameter = 0.0001"),
+       "chute.width: 0.007 m leaves no room for the slab"},
       {"negative_size", replace(g, "depth = 0.010", "depth = -0.01"), "chute.depth: value -0.01 is out of range"},
-      {"offsets_swapped", g + "rough_offset_min = 0.003\nrough_offset_max = 0.001\n", "must not exceed rough_offset_max"},
+      {"offsets_swapped", g + "rough_offset_min = 0.003\nrough_offset_max = 0.001\n",
+       "must not exceed rough_offset_max"},
       {"bad_integrator", replace(g, "dt = 1e-5", "dt = 1e-5\nintegrator = \"euler\""), "allowed: verlet, rk4"},
       {"bad_threads", replace(g, "dt = 1e-5", "dt = 1e-5\nthreads = -2"), "run.threads: value -2 is out of range"},
-      {"boolean_type", replace(g, "preset = \"glass-soft\"", "preset = \"glass-soft\"\nclamp_normal = 1"), "expected true or false"},
+      {"boolean_type", replace(g, "preset = \"glass-soft\"", "preset = \"glass-soft\"\nclamp_normal = 1"),
+       "expected true or false"},
       {"syntax_error", replace(g, "dt = 1e-5", "dt = = 1e-5"), "/syntax_error.toml:4"},
       {"output_negative", g + "[output]\nthermo_interval = -1\n", "output.thermo_interval: value -1"},
       {"run_not_table", "run = 3\n", "run: expected a table"},
@@ -144,7 +185,8 @@ TEST(RunConfig, GoodFileParses) {
   EXPECT_EQ(c.chute.fraction, ChuteFraction::dissertation);  // the default
   EXPECT_NE(resolved_toml(c).find("fraction_convention = 'dissertation'"), std::string::npos) << resolved_toml(c);
   const RunConfig slab = load_run_config(
-      write_config("free_slab.toml", replace(kGood, "solids_fraction = 0.3", "solids_fraction = 0.3\nfraction_convention = \"free_slab\""))
+      write_config("free_slab.toml", replace(kGood, "solids_fraction = 0.3",
+                                             "solids_fraction = 0.3\nfraction_convention = \"free_slab\""))
           .string());
   EXPECT_EQ(slab.chute.fraction, ChuteFraction::free_slab);
   EXPECT_NE(resolved_toml(c).find("rough_areal_density"), std::string::npos);  // defaults filled in
@@ -193,7 +235,8 @@ TEST(RunConfig, CommandExitsWithCode2AndCreatesNoRunDirectory) {
     const fs::path p = write_config(std::string(b.name) + ".toml", b.text);
     const fs::path out = config_dir() / (std::string("run-") + b.name);
     fs::remove_all(out);
-    const std::string cmd = std::string(DEMIX_BINARY) + " run " + p.string() + " --out " + out.string() + " --quiet 2>/dev/null";
+    const std::string cmd =
+        std::string(DEMIX_BINARY) + " run " + p.string() + " --out " + out.string() + " --quiet 2>/dev/null";
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status)) << b.name;
     EXPECT_EQ(WEXITSTATUS(status), 2) << b.name;

@@ -400,7 +400,8 @@ TEST(Filling, SettledFillHasSmallOverlapsAndLittleEnergyThenMotionsStart) {
   SettleSpec st;
   st.kinetic_energy = 1e-10;
   double peak = 0.0;
-  const SettleResult r = settle(sim, st, [&](const Simulation& s) { peak = std::max(peak, kinetic_energy_per_particle(s)); });
+  const SettleResult r =
+      settle(sim, st, [&](const Simulation& s) { peak = std::max(peak, kinetic_energy_per_particle(s)); });
   EXPECT_GE(r.time, st.min_time);
   EXPECT_GT(peak, 100.0 * st.kinetic_energy);  // it really fell
   EXPECT_LT(r.kinetic_energy_per_particle, st.kinetic_energy);
@@ -413,8 +414,9 @@ TEST(Filling, SettledFillHasSmallOverlapsAndLittleEnergyThenMotionsStart) {
     if (sim.particles.is_free(i)) top = std::max(top, sim.particles.pos[i].z + sim.particles.radius[i]);
   }
   EXPECT_NEAR(top, spec.fill.height, 0.003) << info.flowing << " particles";
-  std::printf("%zu particles settled at t = %.3f s: kinetic energy %.3g J per particle, largest overlap %.3g d, top %.2f mm\n",
-              info.flowing, r.time, r.kinetic_energy_per_particle, worst_relative_overlap(sim), top * 1e3);
+  std::printf(
+      "%zu particles settled at t = %.3f s: kinetic energy %.3g J per particle, largest overlap %.3g d, top %.2f mm\n",
+      info.flowing, r.time, r.kinetic_energy_per_particle, worst_relative_overlap(sim), top * 1e3);
   // Now the boundary motion runs from the settle time.
   EXPECT_DOUBLE_EQ(sim.motions[0].start_time, r.time);
   sim.run(10);
@@ -435,7 +437,8 @@ TEST(CircularSplitBottom, SectorBuiltAsAskedAndBaseRotatesAtOmegaR) {
   EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sim.model, 0.6 * area * 0.008), 2.0);
   // 2 mm beads at 0.6 of the base outside the groove r = R_s ± 2 sqrt(1 mm × 1.65 mm).
   const double clearance = 2.0 * std::sqrt(1e-3 * 1.65e-3);
-  const double groove = 0.5 * 0.08 * ((0.121 + clearance) * (0.121 + clearance) - (0.121 - clearance) * (0.121 - clearance));
+  const double groove =
+      0.5 * 0.08 * ((0.121 + clearance) * (0.121 + clearance) - (0.121 - clearance) * (0.121 - clearance));
   EXPECT_NEAR(static_cast<double>(info.glued), 0.6 * (area - groove) / (kPi * 1e-6), 1.0);
   EXPECT_NEAR(large_mass_fraction(p), 0.5, 0.03);
   for (std::size_t i = 0; i < p.n_owned; ++i) {
@@ -585,7 +588,8 @@ TEST(SplitBottom, ParticleCountIsExactAndSetsThePourHeight) {
   spec.fill.particle_count = 301;
   const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
   EXPECT_EQ(info.flowing, 301u);
-  EXPECT_NEAR(static_cast<double>(info.per_species[0]) / static_cast<double>(info.per_species[1]), 3.375, 0.05);  // (3/2)³ by number
+  EXPECT_NEAR(static_cast<double>(info.per_species[0]) / static_cast<double>(info.per_species[1]), 3.375,
+              0.05);  // (3/2)³ by number
   // Their settled height above the glued layer at f = 0.6, stretched by 0.6 / 0.45 for the pour.
   double solid = 0.0;
   for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {

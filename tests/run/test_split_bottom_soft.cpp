@@ -62,11 +62,12 @@ TEST(ParallelSplitBottomSoft, ShearAtFiveCentimetresPerSecondKeepsOverlapsSmall)
         if (sim.particles.is_free(i)) top = std::max(top, sim.particles.pos[i].z);
       }
     }
-    std::printf("seed %llu: %zu flowing, %zu glued; largest overlap %.4f R (after %.3f s of shear); highest grain "
-                "centre %.1f mm (pour top %.1f mm)\n",
-                static_cast<unsigned long long>(seed), info.flowing, info.glued, worst, worst_time, top * 1e3,
-                info.pour_top * 1e3);
-    EXPECT_LT(worst, 0.1) << "seed " << seed;  // before the groove: 1.17 R (seed 1)
+    std::printf(
+        "seed %llu: %zu flowing, %zu glued; largest overlap %.4f R (after %.3f s of shear); highest grain "
+        "centre %.1f mm (pour top %.1f mm)\n",
+        static_cast<unsigned long long>(seed), info.flowing, info.glued, worst, worst_time, top * 1e3,
+        info.pour_top * 1e3);
+    EXPECT_LT(worst, 0.1) << "seed " << seed;          // before the groove: 1.17 R (seed 1)
     EXPECT_LT(top, info.pour_top) << "seed " << seed;  // nothing thrown out of the bed
   }
 }

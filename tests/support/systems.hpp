@@ -40,8 +40,7 @@ inline void fill_lattice(Simulation& sim, int per_side, double box, double v, do
         const double m = sphere_mass(2520.0, r);
         const Vec3 x{(i + 0.5) * a + 0.02 * a * u(rng), (j + 0.5) * a + 0.02 * a * u(rng),
                      (k + 0.5) * a + 0.02 * a * u(rng)};
-        sim.particles.add(id++, s, r, m, x, {v * u(rng), v * u(rng), v * u(rng)},
-                          {w * u(rng), w * u(rng), w * u(rng)});
+        sim.particles.add(id++, s, r, m, x, {v * u(rng), v * u(rng), v * u(rng)}, {w * u(rng), w * u(rng), w * u(rng)});
       }
     }
   }

@@ -3,12 +3,12 @@
 // the path and the operating system's reason.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "demix/core/atomic_file.hpp"

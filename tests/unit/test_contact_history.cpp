@@ -25,7 +25,9 @@ Simulation oblique_pair(Integrator integrator) {
   sim.integrator = integrator;
   sim.threads = 1;
   const int species = find_species_by_diameter(p.model, 2 * kRadius);
-  const double density = p.model.materials.at(static_cast<std::size_t>(p.model.species.at(static_cast<std::size_t>(species)).material)).density;
+  const double density =
+      p.model.materials.at(static_cast<std::size_t>(p.model.species.at(static_cast<std::size_t>(species)).material))
+          .density;
   const double m = sphere_mass(density, kRadius);
   const double speed = 0.2, angle = 30.0 * M_PI / 180.0;
   const double vn = speed * std::cos(angle), vt = speed * std::sin(angle);
@@ -107,7 +109,8 @@ TEST_P(ContactHistory, SecondContactStartsFromAZeroSpring) {
     ASSERT_LE(norm(a - b), 1e-9 * std::max(norm(b), 1e-12)) << "step " << s;
     for (std::size_t i = 0; i < 2; ++i) {
       ASSERT_LE(norm(sim.particles.vel[i] - ref.particles.vel[i]), 1e-12 * norm(ref.particles.vel[i])) << s;
-      ASSERT_LE(norm(sim.particles.omega[i] - ref.particles.omega[i]), 1e-12 * (norm(ref.particles.omega[i]) + 1.0)) << s;
+      ASSERT_LE(norm(sim.particles.omega[i] - ref.particles.omega[i]), 1e-12 * (norm(ref.particles.omega[i]) + 1.0))
+          << s;
     }
     const bool touching = ref.contact_count() > 0;
     if (touched && !touching) break;

@@ -3,13 +3,13 @@
 // analysis tables), which published files depend on byte for byte.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
-#include <unistd.h>
 
 #include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
@@ -47,7 +47,8 @@ class Csv : public ::testing::Test {
 };
 
 TEST_F(Csv, ReadsColumnsByNameSkippingCommentsAndBlankLines) {
-  const std::string path = file("# written by a test\n\n t , phi_large\n0,0.5\n# a comment between rows\n1.5, 2e-3 \n\n");
+  const std::string path =
+      file("# written by a test\n\n t , phi_large\n0,0.5\n# a comment between rows\n1.5, 2e-3 \n\n");
   const demix::CsvTable t = demix::CsvTable::read(path);
   ASSERT_EQ(t.rows(), 2u);
   EXPECT_EQ(t.names(), (std::vector<std::string>{"t", "phi_large"}));

@@ -74,8 +74,7 @@ TEST(FitSolver, ReachesAKnownOptimum) {
   p.parameters = 2;
   p.residuals = 30;
   p.residual = [&](const Eigen::VectorXd& v, Eigen::VectorXd& r) {
-    for (std::size_t k = 0; k < t.size(); ++k)
-      r[static_cast<Eigen::Index>(k)] = v[0] * std::exp(-t[k] / v[1]) - y[k];
+    for (std::size_t k = 0; k < t.size(); ++k) r[static_cast<Eigen::Index>(k)] = v[0] * std::exp(-t[k] / v[1]) - y[k];
     return true;
   };
   Eigen::VectorXd start(2);

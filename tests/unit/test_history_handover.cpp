@@ -117,9 +117,9 @@ TEST(HistoryHandOver, StaleAndSeparatedSpringsStartFromZero) {
 struct SectorPair {
   static constexpr double kTheta = 0.1, kRadius = 0.1;
   Vec3 a{kRadius, 0.95 * kR, 0};
-  Vec3 b_image{kRadius, -0.95 * kR, 0};  // b seen from a's side of the face
-  ImageTransform to_a{std::cos(-kTheta), std::sin(-kTheta), {}};   // b → its image next to a
-  ImageTransform to_b{std::cos(kTheta), std::sin(kTheta), {}};     // a → its image next to b
+  Vec3 b_image{kRadius, -0.95 * kR, 0};                           // b seen from a's side of the face
+  ImageTransform to_a{std::cos(-kTheta), std::sin(-kTheta), {}};  // b → its image next to a
+  ImageTransform to_b{std::cos(kTheta), std::sin(kTheta), {}};    // a → its image next to b
   Vec3 b() const { return to_b.point(b_image); }
 };
 

@@ -17,7 +17,8 @@ TEST(JsonNumberOrNull, FiniteValuesStayNumbersExactly) {
 }
 
 TEST(JsonNumberOrNull, NanAndInfinitiesAreNull) {
-  for (const double v : {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
+  for (const double v :
+       {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     EXPECT_TRUE(demix::number_or_null(v).is_null()) << v;
     EXPECT_TRUE(demix::number_or_null<nlohmann::ordered_json>(v).is_null()) << v;
   }

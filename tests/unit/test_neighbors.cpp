@@ -2,10 +2,10 @@
 // pair that is within reach through a periodic image (Cartesian and rotational sector).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <array>
-#include <algorithm>
 #include <random>
 #include <set>
 
@@ -197,7 +197,7 @@ std::vector<std::uint32_t> kept_by_definition(const std::vector<double>& x, cons
   for (std::uint32_t s = b; s < index.size(); ++s) {
     const std::uint32_t j = index[s];
     if (j < self.n_owned && j <= self.i) continue;  // half list
-    if (!self.free && r[s] < 0.0) continue;          // two prescribed particles
+    if (!self.free && r[s] < 0.0) continue;         // two prescribed particles
     const double reach = self.reach + std::fabs(r[s]);
     const Vec3 d{x[s] - self.x.x, y[s] - self.x.y, z[s] - self.x.z};
     if (norm2(d) < reach * reach) kept.push_back(j);
@@ -218,8 +218,8 @@ TEST(NeighborList, CandidateTestKeepsExactlyTheListedPairsInRowOrder) {
     const auto m = static_cast<std::uint32_t>(u(rng) * 41);
     std::vector<double> x(m), y(m), z(m), r(m);
     std::vector<std::uint32_t> index(m);
-    const detail::ScanParticle self{{u(rng), u(rng), u(rng)}, 1e-3 + 3e-4, static_cast<std::uint32_t>(u(rng) * 100),
-                                    100, u(rng) < 0.8};
+    const detail::ScanParticle self{
+        {u(rng), u(rng), u(rng)}, 1e-3 + 3e-4, static_cast<std::uint32_t>(u(rng) * 100), 100, u(rng) < 0.8};
     for (std::uint32_t s = 0; s < m; ++s) {
       const double dist = 4e-3 * u(rng), a = 2 * M_PI * u(rng), b = std::acos(2 * u(rng) - 1);
       x[s] = self.x.x + dist * std::sin(b) * std::cos(a);
@@ -259,8 +259,8 @@ TEST(SpatialOrder, SlowestAxisIsTheLongOrAWalledOne) {
   // Thread ranges are contiguous in this order: they meet across planes normal to the slowest axis.
   const double chute[3] = {0.040, 0.050, 0.050};
   using Axes = std::array<int, 3>;
-  EXPECT_EQ(grid_axes(chute, {true, false, true}), (Axes{0, 2, 1}));  // walls at ±y: one plane
-  EXPECT_EQ(grid_axes(chute, {true, true, true}), (Axes{0, 1, 2}));   // all periodic: z
+  EXPECT_EQ(grid_axes(chute, {true, false, true}), (Axes{0, 2, 1}));    // walls at ±y: one plane
+  EXPECT_EQ(grid_axes(chute, {true, true, true}), (Axes{0, 1, 2}));     // all periodic: z
   EXPECT_EQ(grid_axes(chute, {false, false, false}), (Axes{0, 1, 2}));  // longest, z on a tie
   const double replicated[3] = {4.96, 0.050, 0.050};
   EXPECT_EQ(grid_axes(replicated, {true, false, true}), (Axes{1, 2, 0}));  // the long axis first
@@ -277,7 +277,8 @@ TEST(SpatialOrder, SlowestAxisIsTheLongOrAWalledOne) {
   for (std::size_t i = 0; i < p.n_owned; ++i) lo_y = std::min(lo_y, p.pos[i].y);
   auto y_cell = [&](std::size_t i) { return static_cast<long>((p.pos[i].y - lo_y) / edge); };
   long worst_step_back = 0;
-  for (std::size_t k = 1; k < order.size(); ++k) worst_step_back = std::max(worst_step_back, y_cell(order[k - 1]) - y_cell(order[k]));
+  for (std::size_t k = 1; k < order.size(); ++k)
+    worst_step_back = std::max(worst_step_back, y_cell(order[k - 1]) - y_cell(order[k]));
   EXPECT_EQ(worst_step_back, 0);
   EXPECT_GT(y_cell(order.back()), 10);
 }

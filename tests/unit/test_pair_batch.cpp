@@ -42,8 +42,7 @@ Case random_case(std::mt19937_64& g) {
   } else {
     c.spring = 1e-5 * (u(g) + 1.0) * Vec3{u(g), u(g), u(g)};
   }
-  c.p = {2e8 * (u(g) + 1.5), 1e8 * (u(g) + 1.5), 30.0 * (u(g) + 1.5), 20.0 * (u(g) + 1.5),
-         0.5 * (u(g) + 1.0)};
+  c.p = {2e8 * (u(g) + 1.5), 1e8 * (u(g) + 1.5), 30.0 * (u(g) + 1.5), 20.0 * (u(g) + 1.5), 0.5 * (u(g) + 1.0)};
   if (g() % 8 == 0) c.p.kt = 0.0;
   return c;
 }
@@ -84,11 +83,11 @@ void check_many(bool clamp, std::uint64_t seed) {
       const Vec3 ti = cross(x.ri * n, f.tangential), tj = cross(x.rj * n, f.tangential);
       const double got[15] = {b.fx[c],  b.fy[c],  b.fz[c],  b.tix[c], b.tiy[c], b.tiz[c], b.tjx[c], b.tjy[c],
                               b.tjz[c], b.nsx[c], b.nsy[c], b.nsz[c], b.vtx[c], b.vty[c], b.vtz[c]};
-      const double want[15] = {f.force.x, f.force.y, f.force.z, ti.x,       ti.y,       ti.z,   tj.x, tj.y,
+      const double want[15] = {f.force.x, f.force.y,  f.force.z,  ti.x,       ti.y, ti.z, tj.x, tj.y,
                                tj.z,      f.spring.x, f.spring.y, f.spring.z, vt.x, vt.y, vt.z};
       for (int q = 0; q < 15; ++q) {
-        ASSERT_TRUE(same_bits(got[q], want[q])) << "contact " << c << " of round " << round << ", output " << q
-                                                << ": " << got[q] << " vs " << want[q];
+        ASSERT_TRUE(same_bits(got[q], want[q]))
+            << "contact " << c << " of round " << round << ", output " << q << ": " << got[q] << " vs " << want[q];
       }
       ++(f.sliding ? sliding : sticking);
       ++checked;
@@ -99,9 +98,7 @@ void check_many(bool clamp, std::uint64_t seed) {
   EXPECT_GT(sticking, checked / 20);
 }
 
-TEST(PairBatch, HertzMindlinVerletEqualsScalarReferenceBitForBit) {
-  check_many<HertzMindlinTsuji, true>(false, 1);
-}
+TEST(PairBatch, HertzMindlinVerletEqualsScalarReferenceBitForBit) { check_many<HertzMindlinTsuji, true>(false, 1); }
 TEST(PairBatch, HertzMindlinClampedEqualsScalarReference) { check_many<HertzMindlinTsuji, true>(true, 2); }
 TEST(PairBatch, RungeKuttaStageEqualsScalarReference) { check_many<HertzMindlinTsuji, false>(false, 3); }
 TEST(PairBatch, LinearSpringDashpotEqualsScalarReference) { check_many<LinearSpringDashpot, true>(true, 4); }

@@ -9,9 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "../support/systems.hpp"
 #include "demix/engine/rebuild_check.hpp"
 #include "demix/engine/simulation.hpp"
-#include "../support/systems.hpp"
 
 using namespace demix;
 
@@ -43,7 +43,8 @@ std::vector<Vec3> plug_past_fixed(double z) {
 std::vector<Vec3> shifted_star(double h) {
   const Vec3 u{0, 0, 0.3 * kSkin};
   const double a = h * kSkin;
-  return {u + Vec3{a, 0, 0}, u + Vec3{-a, 0, 0}, u + Vec3{0, a, 0}, u + Vec3{0, -a, 0}, u + Vec3{0, 0, a}, u + Vec3{0, 0, -a}};
+  return {u + Vec3{a, 0, 0},  u + Vec3{-a, 0, 0}, u + Vec3{0, a, 0},
+          u + Vec3{0, -a, 0}, u + Vec3{0, 0, a},  u + Vec3{0, 0, -a}};
 }
 
 }  // namespace

@@ -141,8 +141,8 @@ TEST(TimeStep, ShortestContactIsTheBruteForceMinimumOverTheRadii) {
       // The returned case is consistent with the reference at its own radii.
       const double r_eff =
           c.partner == Partner::wall ? c.radius_a : c.radius_a * c.radius_b / (c.radius_a + c.radius_b);
-      const PairEntry& e = c.partner == Partner::wall ? m.wall_entry(c.species_a, c.species_b)
-                                                      : m.pair_entry(c.species_a, c.species_b);
+      const PairEntry& e =
+          c.partner == Partner::wall ? m.wall_entry(c.species_a, c.species_b) : m.pair_entry(c.species_a, c.species_b);
       EXPECT_NEAR(reference_duration(m, e, r_eff, c.m_eff, v) / c.duration, 1.0, 1e-12) << name;
     }
   }

@@ -54,8 +54,7 @@ TEST_P(HeadOn, RestitutionIndependentOfSpeedAndContactTimeMatchesHertz) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothIntegrators, HeadOn,
-                         ::testing::Values(Integrator::velocity_verlet, Integrator::rk4));
+INSTANTIATE_TEST_SUITE_P(BothIntegrators, HeadOn, ::testing::Values(Integrator::velocity_verlet, Integrator::rk4));
 
 TEST(Collisions, ProductionTimeStepErrors) {
   // SPEC §1.5: at dt = 1e-5 s (soft) and 1e-6 s (hard) a 2 mm pair is resolved with only
@@ -73,9 +72,8 @@ TEST(Collisions, ProductionTimeStepErrors) {
         const CollisionResult r = simulate_collision(p.model, c);
         const PairEntry& e = p.model.pair_entry(0, 0);
         const double tc = 3.21 * std::pow(e.m_eff / e.kn, 0.4) * std::pow(v, -0.2);
-        std::printf("%-11s %5.2f  %-10s %6.1f  %.5f  %+.4f  %+.4f\n", name, v,
-                    in == Integrator::rk4 ? "rk4" : "verlet", r.contact_time / dt, r.restitution,
-                    r.restitution / 0.9 - 1, r.contact_time / tc - 1);
+        std::printf("%-11s %5.2f  %-10s %6.1f  %.5f  %+.4f  %+.4f\n", name, v, in == Integrator::rk4 ? "rk4" : "verlet",
+                    r.contact_time / dt, r.restitution, r.restitution / 0.9 - 1, r.contact_time / tc - 1);
         EXPECT_NEAR(r.restitution, 0.9, 0.9 * 0.03);
         e_by[in == Integrator::rk4] = r.restitution;
         steps = r.contact_time / dt;

@@ -46,7 +46,8 @@ TEST(Determinism, ThreadCountsAgreeToRoundOff) {
   // Different thread counts sum forces in another order: states agree to round-off only.
   const Simulation a = dense_box(1), b = dense_box(2);
   double worst = 0.0;
-  for (std::size_t i = 0; i < a.particles.n_owned; ++i) worst = std::max(worst, norm(a.particles.pos[i] - b.particles.pos[i]));
+  for (std::size_t i = 0; i < a.particles.n_owned; ++i)
+    worst = std::max(worst, norm(a.particles.pos[i] - b.particles.pos[i]));
   EXPECT_LT(worst, 1e-9);
 }
 

@@ -30,7 +30,8 @@ TEST(EnergyConservation, DensePeriodicPolydisperseBoxNoDampingNoFriction) {
   }
   const double box = std::cbrt(volume / 0.62);
   for (int i = 0; i < 400; ++i) {
-    sim.particles.add(i, i % 2, radii[static_cast<std::size_t>(i)], sphere_mass(2520.0, radii[static_cast<std::size_t>(i)]),
+    sim.particles.add(i, i % 2, radii[static_cast<std::size_t>(i)],
+                      sphere_mass(2520.0, radii[static_cast<std::size_t>(i)]),
                       {box * u(rng), box * u(rng), box * u(rng)},
                       {0.05 * (2 * u(rng) - 1), 0.05 * (2 * u(rng) - 1), 0.05 * (2 * u(rng) - 1)});
   }
@@ -52,12 +53,13 @@ TEST(EnergyConservation, DensePeriodicPolydisperseBoxNoDampingNoFriction) {
     worst = std::max(worst, std::fabs(test_support::total_energy(sim) / e0 - 1.0));
   }
   const double drift = test_support::total_energy(sim) / e0 - 1.0;
-  std::printf("energy: E0 = %.6e J, relative drift after 1e5 steps %.3e, largest excursion %.3e, "
-              "%lld rebuilds, %zu contacts at the end\n",
-              e0, drift, worst, static_cast<long long>(sim.rebuild_count()), sim.contact_count());
+  std::printf(
+      "energy: E0 = %.6e J, relative drift after 1e5 steps %.3e, largest excursion %.3e, "
+      "%lld rebuilds, %zu contacts at the end\n",
+      e0, drift, worst, static_cast<long long>(sim.rebuild_count()), sim.contact_count());
   EXPECT_LT(std::fabs(drift), 1e-4);
   EXPECT_LT(worst, 1e-4);
-  EXPECT_GT(sim.rebuild_count(), 10);  // particles really moved
+  EXPECT_GT(sim.rebuild_count(), 10);    // particles really moved
   EXPECT_GT(sim.contact_count(), 200u);  // and the box is dense: most spheres touch
   // Momentum is conserved exactly up to round-off (pair forces are equal and opposite).
   EXPECT_LT(norm(sim.momentum() - p0), 1e-12 * norm(p0) + 1e-15);

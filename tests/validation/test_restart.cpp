@@ -102,7 +102,8 @@ TEST(Restart, ContinuesBitForBit) {
         resumed.run(n_steps);
 
         const std::size_t n = ref.particles.n_owned;
-        EXPECT_GT(ref.rebuild_count(), first.rebuild_count()) << name << " threads " << threads;  // rebuilds after the restart
+        EXPECT_GT(ref.rebuild_count(), first.rebuild_count())
+            << name << " threads " << threads;  // rebuilds after the restart
         EXPECT_TRUE(same(ref.particles.pos, resumed.particles.pos, n)) << name << " threads " << threads;
         EXPECT_TRUE(same(ref.particles.vel, resumed.particles.vel, n)) << name << " threads " << threads;
         EXPECT_TRUE(same(ref.particles.omega, resumed.particles.omega, n)) << name << " threads " << threads;

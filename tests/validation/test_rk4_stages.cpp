@@ -66,7 +66,8 @@ TEST(Rk4Stages, ReportedSpringsObeyTheCoulombLimit) {
     if (c.id_j < 0) continue;  // pairs: their parameters are the table's
     const PairParams pp = sim.model.table_params(P.species[c.i], P.species[c.j], false);
     const Vec3& n = c.normal;
-    const Vec3 vrel = (P.vel[c.j] + cross(P.omega[c.j], -P.radius[c.j] * n)) - (P.vel[c.i] + cross(P.omega[c.i], P.radius[c.i] * n));
+    const Vec3 vrel =
+        (P.vel[c.j] + cross(P.omega[c.j], -P.radius[c.j] * n)) - (P.vel[c.i] + cross(P.omega[c.i], P.radius[c.i] * n));
     const Vec3 vt = vrel - dot(vrel, n) * n;
     const Vec3 elastic = (pp.kt * std::sqrt(c.overlap)) * c.spring;
     const Vec3 damping = (pp.eta_t * std::pow(c.overlap, 0.25)) * vt;

@@ -51,8 +51,8 @@ Simulation sheared_sector(double skin, int sort_every, int steps = 4000) {
         const double th = (k + 0.5) * kTheta / n_theta;
         const Vec3 x{r * std::cos(th), r * std::sin(th), z};
         const Vec3 swirl = 8.0 * Vec3{-x.y, x.x, 0.0};
-        sim.particles.add(id++, s, rad, sphere_mass(2520.0, rad), x,
-                          swirl + 0.3 * Vec3{u(rng), u(rng), u(rng)}, 50.0 * Vec3{u(rng), u(rng), u(rng)});
+        sim.particles.add(id++, s, rad, sphere_mass(2520.0, rad), x, swirl + 0.3 * Vec3{u(rng), u(rng), u(rng)},
+                          50.0 * Vec3{u(rng), u(rng), u(rng)});
       }
     }
   }

@@ -45,8 +45,7 @@ TEST(SingleSphere, RestsAtHertzOverlap) {
   const double kn = sim.model.table_wall_params(0, 0).kn;
   const double expected = std::pow(m * g / kn, 2.0 / 3.0);
   const double overlap = 1e-3 - sim.particles.pos[0].z;
-  std::printf("resting overlap %.6e m, Hertz %.6e m, relative error %.2e\n", overlap, expected,
-              overlap / expected - 1);
+  std::printf("resting overlap %.6e m, Hertz %.6e m, relative error %.2e\n", overlap, expected, overlap / expected - 1);
   EXPECT_NEAR(overlap / expected, 1.0, 1e-3);
   EXPECT_LT(norm(sim.particles.vel[0]), 1e-6);
 }
@@ -80,7 +79,8 @@ TEST(SingleSphere, RollsBelowSlipAngleAndSlidesAbove) {
     const double th = theta * M_PI / 180;
     const double a = incline_acceleration(theta);
     const double expected = g * (std::sin(th) - mu * std::cos(th));
-    std::printf("incline %4.1f deg sliding: a = %.6f, g(sin - mu cos) = %.6f (%.2e)\n", theta, a, expected, a / expected - 1);
+    std::printf("incline %4.1f deg sliding: a = %.6f, g(sin - mu cos) = %.6f (%.2e)\n", theta, a, expected,
+                a / expected - 1);
     EXPECT_NEAR(a / expected, 1.0, 0.01) << theta;
   }
 }
@@ -108,8 +108,8 @@ TEST(SingleSphere, OnRotatingPlateRollsWithoutSlip) {
   const Vec3 v2 = sim.particles.vel[0];
   const double turned = std::atan2(cross(v1, v2).z, dot(v1, v2));
   const double rate = turned / (sim.time() - t1);
-  std::printf("rotating plate: slip %.2e, velocity turns at %.6f rad/s, 2/7 Omega = %.6f\n", slip(),
-              rate, 2.0 / 7.0 * omega);
+  std::printf("rotating plate: slip %.2e, velocity turns at %.6f rad/s, 2/7 Omega = %.6f\n", slip(), rate,
+              2.0 / 7.0 * omega);
   EXPECT_LT(slip(), 1e-3);
   EXPECT_NEAR(rate / (2.0 / 7.0 * omega), 1.0, 0.01);
 }

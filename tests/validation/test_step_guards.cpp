@@ -53,7 +53,9 @@ TEST(StepGuards, NonFiniteStateIsCaughtAtTheNextStepWithTheParticleNamed) {
           const std::size_t k = sim.particles.n_owned / 2;
           const std::int64_t id = sim.particles.id[k];
           const std::int64_t step = sim.step_count();
-          std::vector<Vec3>& field = which == 0 ? sim.particles.pos : which == 1 ? sim.particles.vel : sim.particles.omega;
+          std::vector<Vec3>& field = which == 0   ? sim.particles.pos
+                                     : which == 1 ? sim.particles.vel
+                                                  : sim.particles.omega;
           field[k].y = value;
           const std::string msg = next_step_error(sim);
           const char* quantity = which == 0 ? "position" : which == 1 ? "velocity" : "angular velocity";
@@ -66,7 +68,8 @@ TEST(StepGuards, NonFiniteStateIsCaughtAtTheNextStepWithTheParticleNamed) {
           for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
             if (i == k) continue;
             const Vec3 &x = sim.particles.pos[i], &v = sim.particles.vel[i], &w = sim.particles.omega[i];
-            ASSERT_TRUE(std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z)) << "particle " << sim.particles.id[i];
+            ASSERT_TRUE(std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z))
+                << "particle " << sim.particles.id[i];
           }
         }
       }

@@ -6,8 +6,8 @@
 // (tests/validation/CMakeLists.txt), where every parallel region has one thread.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <omp.h>
+#include <cstring>
 #include <string>
 #include <vector>
 

@@ -193,7 +193,8 @@ void Bins::sphere(const Vec3& c, double R, std::vector<std::pair<int, double>>& 
     const bool shell = axis == Axis::r;
     const double d = shell ? std::hypot(c.x - cx, c.y - cy) : 0.0;
     const double s1 = shell ? 0.0 : c[static_cast<int>(axis)];
-    const std::vector<double> shifts1 = shell ? std::vector<double>{0.0} : image_shifts(s1, R, lo, hi, periodic, period);
+    const std::vector<double> shifts1 =
+        shell ? std::vector<double>{0.0} : image_shifts(s1, R, lo, hi, periodic, period);
     for (double sh2 : image_shifts(c[a2], R, lo2, hi2, periodic2, period2)) {
       const double s2 = c[a2] + sh2;
       const int r0 = std::max(0, static_cast<int>(std::floor((s2 - R - lo2) / w2)));

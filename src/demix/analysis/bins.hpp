@@ -47,9 +47,9 @@ double sphere_in_cylinder_slab(double R, double d, double rho, double z0, double
 struct Bins {
   Axis axis = Axis::y;
   int n = 1;
-  double lo = 0.0, hi = 1.0;   ///< range of the binned coordinate (r ≥ 0 for shells)
-  double cx = 0.0, cy = 0.0;   ///< shells: the axis passes through (cx, cy), parallel to z
-  bool periodic = false;       ///< slabs: the binned axis is periodic with the period below
+  double lo = 0.0, hi = 1.0;  ///< range of the binned coordinate (r ≥ 0 for shells)
+  double cx = 0.0, cy = 0.0;  ///< shells: the axis passes through (cx, cy), parallel to z
+  bool periodic = false;      ///< slabs: the binned axis is periodic with the period below
   double period_lo = 0.0, period = 0.0;
   /// Slabs: the cross-section area normal to the axis; shells: the height along z. Sets V_bin.
   double extent = 1.0;

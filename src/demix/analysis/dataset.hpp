@@ -20,7 +20,7 @@ struct Contact {
 };
 
 struct Frame {
-  double time = 0.0;      ///< s (LAMMPS dumps: step × --dt when given, else the step)
+  double time = 0.0;  ///< s (LAMMPS dumps: step × --dt when given, else the step)
   std::int64_t step = 0;
   std::vector<std::int64_t> id;
   std::vector<int> species;  ///< index into Dataset::species_names
@@ -42,9 +42,9 @@ struct Box {
 };
 
 struct Dataset {
-  std::string source;                     ///< file name, for messages
+  std::string source;  ///< file name, for messages
   std::vector<std::string> species_names;
-  std::vector<Frame> frames;              ///< in time order
+  std::vector<Frame> frames;  ///< in time order
   Box box;
 };
 

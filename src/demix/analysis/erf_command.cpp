@@ -63,8 +63,8 @@ std::string erf_command(const Dataset& d, const DerivedOutput& o, const ErfArgs&
   check_erf_args(a);
   const OmegaGrid g = omega_grid(d, o, a);
   NumericTable t;
-  t.head = {"z_lo", "z_hi",         "z_center", "R_c",      "R_c_err",
-            "W",    "W_err",        "points",   "residual_std", "R_c_pred", "converged"};
+  t.head = {"z_lo",  "z_hi",   "z_center",     "R_c",      "R_c_err",  "W",
+            "W_err", "points", "residual_std", "R_c_pred", "converged"};
   int fitted = 0;
   nlohmann::json slices = nlohmann::json::array();
   for (std::size_t j = 0; j < g.z_center.size(); ++j) {

@@ -132,9 +132,8 @@ std::string kinetic_command(const Dataset& d, const DerivedOutput& o, const Kine
   if (!ps || !pl) throw InputError(fmt::format("{}: a species has no particles in the bins", d.source));
   const kinetic::Prediction pr = kinetic::predict(pair, p.center, ps->f, pl->f, ps->T, pl->T);
   write_text_atomically(o.out, table_csv_text(kinetic_table(p, pr, *ps, *pl, a.axis[0] - 'x')));
-  return fmt::format("kinetic: {} frames, small '{}' (r = {:.4g} m), large '{}' (r = {:.4g} m), {} bins → {}",
-                     p.frames, d.species_names[sp.small], pair.ri, d.species_names[sp.large], pair.rk,
-                     p.center.size(), o.out);
+  return fmt::format("kinetic: {} frames, small '{}' (r = {:.4g} m), large '{}' (r = {:.4g} m), {} bins → {}", p.frames,
+                     d.species_names[sp.small], pair.ri, d.species_names[sp.large], pair.rk, p.center.size(), o.out);
 }
 
 }  // namespace demix::analysis

@@ -1,11 +1,11 @@
 #include "demix/analysis/profiles.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
+#include <numbers>
 #include <unordered_map>
 
 #include "demix/core/atomic_file.hpp"
@@ -25,10 +25,10 @@ struct Entry {
 
 /// Running time sums of one species in one bin.
 struct Acc {
-  double vol = 0.0;            // Σ over frames of Σ_j V_ij
-  int frames = 0;              // frames with particles of this species in the bin
+  double vol = 0.0;              // Σ over frames of Σ_j V_ij
+  int frames = 0;                // frames with particles of this species in the bin
   std::array<double, 3> mean{};  // Σ over frames of the snapshot means [3.17]
-  Sym6 corr{};                 // Σ over frames of the snapshot correlations [3.18]
+  Sym6 corr{};                   // Σ over frames of the snapshot correlations [3.18]
 };
 
 void init(SpeciesProfile& s, const std::string& name, std::size_t n) {
@@ -115,7 +115,8 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     throw InputError("--flow theta: shells (--axis r, optionally with --z-range) only");
   if (o.balance || (o.flow_axis >= 0 && !polar)) {
     const char* what = o.balance ? "--check-balance" : "--flow";
-    if (!slabs_1d) throw InputError(fmt::format("{}: slab bins (--axis x, y or z) without --grid or --z-range only", what));
+    if (!slabs_1d)
+      throw InputError(fmt::format("{}: slab bins (--axis x, y or z) without --grid or --z-range only", what));
   }
   if (o.flow_axis >= 0 && !polar) {
     if (o.flow_axis > 2) throw InputError(fmt::format("--flow {}: allowed: x, y, z, theta", o.flow_axis));
@@ -228,7 +229,11 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       // point (shells: F and l in (e_θ, e_r, ẑ) there, so that t is σ_θθ σ_rr σ_zz σ_θr σ_θz σ_rz).
       const Basis basis = bins.basis_at(c.point);
       const Vec3 F = basis(c.force), l = basis(c.branch);
-      const Sym6 t{-F.x * l.x, -F.y * l.y, -F.z * l.z, -0.5 * (F.x * l.y + F.y * l.x), -0.5 * (F.x * l.z + F.z * l.x),
+      const Sym6 t{-F.x * l.x,
+                   -F.y * l.y,
+                   -F.z * l.z,
+                   -0.5 * (F.x * l.y + F.y * l.x),
+                   -0.5 * (F.x * l.z + F.z * l.x),
                    -0.5 * (F.y * l.z + F.z * l.y)};
       parts.clear();
       if (o.method == StressMethod::branch) {
@@ -312,9 +317,9 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       SpeciesProfile& sp = p.species[q];
       sp.f[k] = a.vol / (N * vbin);  // [3.16]
       if (a.frames == 0) continue;
-      for (std::size_t c = 0; c < 3; ++c) sp.vel[k][c] = a.mean[c] / a.frames;  // [3.17]
+      for (std::size_t c = 0; c < 3; ++c) sp.vel[k][c] = a.mean[c] / a.frames;   // [3.17]
       for (std::size_t c = 0; c < 6; ++c) sp.corr[k][c] = a.corr[c] / a.frames;  // [3.18]
-      sp.T[k] = (sp.corr[k][0] + sp.corr[k][1] + sp.corr[k][2]) / 3.0;  // [3.19]
+      sp.T[k] = (sp.corr[k][0] + sp.corr[k][1] + sp.corr[k][2]) / 3.0;           // [3.19]
       fmix += sp.f[k];
       for (std::size_t c = 0; c < 3; ++c) vm[c] += sp.f[k] * sp.vel[k][c];
       for (std::size_t c = 0; c < 6; ++c) cm[c] += sp.f[k] * sp.corr[k][c];
@@ -526,8 +531,10 @@ Table window_map(const Dataset& d, const ProfileOptions& o, double dt, std::ostr
       map.head = t.head;
       first = false;
     } else if (t.head != map.head) {
-      throw InputError(fmt::format("{}: the window at t = {} s has other columns than the first ({} vs {}); are "
-                                   "contacts in some frames only?", d.source, w.centre, t.head.size(), map.head.size()));
+      throw InputError(
+          fmt::format("{}: the window at t = {} s has other columns than the first ({} vs {}); are "
+                      "contacts in some frames only?",
+                      d.source, w.centre, t.head.size(), map.head.size()));
     }
     for (auto& row : t.rows) {
       row.insert(row.begin(), w.centre);

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "demix/analysis/bins.hpp"
-#include "demix/core/csv.hpp"
 #include "demix/analysis/dataset.hpp"
+#include "demix/core/csv.hpp"
 
 namespace demix::analysis {
 
@@ -29,12 +29,12 @@ struct ProfileOptions {
   double t_to = std::numeric_limits<double>::infinity();
   bool include_fixed = false;  ///< also average prescribed (rough wall, frozen) particles
   StressMethod method = StressMethod::branch;
-  double density = 2520.0;     ///< ρ_m of the particle material, kg/m³ (kinetic stress)
-  bool t_to_exclusive = false; ///< frames with time < t_to only (consecutive time windows)
+  double density = 2520.0;      ///< ρ_m of the particle material, kg/m³ (kinetic stress)
+  bool t_to_exclusive = false;  ///< frames with time < t_to only (consecutive time windows)
   /// List every species that has counted particles in any frame of the data set, not only those
   /// in the window (so that the windows of a space–time map share their columns).
   bool all_species = false;
-  double kernel_width = 0.0;   ///< StressMethod::kernel: the Gaussian's standard deviation W, m
+  double kernel_width = 0.0;  ///< StressMethod::kernel: the Gaussian's standard deviation W, m
   /// ≥ 0: the streamwise axis (0 x, 1 y, 2 z; 3 θ about the shells' axis); adds the rheology
   /// columns shear_rate, pressure, tau, mu, I, d_mean [1.1, 1.3]. 0–2: 1-D slab bins; 3: shells,
   /// optionally z-restricted. Needs contacts. (Shells and r–z cells always get u_r, u_theta.)
@@ -53,16 +53,16 @@ inline constexpr const char* kCorrNames[6] = {"uu", "vv", "ww", "uv", "uw", "vw"
 /// Profiles of one species (or of the mixture), one value per bin; NaN where undefined.
 struct SpeciesProfile {
   std::string name;
-  std::vector<double> f, phi, T;                 ///< [3.16], φ = f/f_mix, [3.19]
-  std::vector<std::array<double, 3>> vel;        ///< ū v̄ w̄ [3.17]
-  std::vector<Sym6> corr;                        ///< [3.18]
-  std::vector<std::array<double, 3>> flux;       ///< f_i (ū_i − ū_mix) etc. [3.22] (species only)
-  std::vector<Sym6> sigma_c, sigma_k;            ///< Pa, compressive positive [6.23]–[6.25]
-  std::vector<double> psi_c, psi_k, R_c, R_k;    ///< yy partition coefficients (species only)
+  std::vector<double> f, phi, T;               ///< [3.16], φ = f/f_mix, [3.19]
+  std::vector<std::array<double, 3>> vel;      ///< ū v̄ w̄ [3.17]
+  std::vector<Sym6> corr;                      ///< [3.18]
+  std::vector<std::array<double, 3>> flux;     ///< f_i (ū_i − ū_mix) etc. [3.22] (species only)
+  std::vector<Sym6> sigma_c, sigma_k;          ///< Pa, compressive positive [6.23]–[6.25]
+  std::vector<double> psi_c, psi_k, R_c, R_k;  ///< yy partition coefficients (species only)
 };
 
 struct Profiles {
-  std::vector<double> lo, hi, center;   ///< per bin (2-D cells: of the first axis)
+  std::vector<double> lo, hi, center;  ///< per bin (2-D cells: of the first axis)
   /// 2-D cells (Bins::n2 > 0, not restrict_only): the second axis's edges and centre per cell,
   /// and the axes' names (x, y, z, r) for the columns <a>_lo, <a>_hi, <a>_center.
   bool grid = false;
@@ -70,8 +70,8 @@ struct Profiles {
   std::string axis1_name, axis2_name;
   std::vector<SpeciesProfile> species;  ///< the species that have counted particles
   SpeciesProfile mix;
-  std::vector<double> Z;                ///< contacts per particle
-  std::vector<double> d_mean;           ///< volume-weighted mean diameter of the counted particles, m
+  std::vector<double> Z;       ///< contacts per particle
+  std::vector<double> d_mean;  ///< volume-weighted mean diameter of the counted particles, m
   int frames = 0, contact_frames = 0;
   bool have_contacts = false;
   /// Further named columns (one value per bin), written after the standard ones.

@@ -1,8 +1,8 @@
 // Readers for LAMMPS/LIGGGHTS text dumps: `dump custom` atoms and local contact dumps (SPEC §3.2a).
+#include <fmt/format.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <set>
@@ -49,7 +49,8 @@ class TextReader {
   }
   [[noreturn]] void fail(const std::string& what) const {
     if (frame_ >= 0) {
-      throw InputError(fmt::format("{}: {} frame {} (timestep {}), line {}: {}", path_, kind_, frame_, step_, line_no_, what));
+      throw InputError(
+          fmt::format("{}: {} frame {} (timestep {}), line {}: {}", path_, kind_, frame_, step_, line_no_, what));
     }
     throw InputError(fmt::format("{}: line {}: {}", path_, line_no_, what));
   }
@@ -139,8 +140,7 @@ bool read_header(TextReader& r, const char* count_item, const char* data_item, F
         h.box.lo[k] = r.number(t[0], "box bound");
         h.box.hi[k] = r.number(t[1], "box bound");
         if (!(h.box.hi[k] > h.box.lo[k])) r.fail("box bound hi <= lo");
-        h.box.periodic[static_cast<std::size_t>(k)] =
-            flags.size() == 3 && flags[static_cast<std::size_t>(k)] == "pp";
+        h.box.periodic[static_cast<std::size_t>(k)] = flags.size() == 3 && flags[static_cast<std::size_t>(k)] == "pp";
       }
     } else if (item.rfind(data_item, 0) == 0) {
       if (!have_count) r.fail(fmt::format("'{}' before the count item", data_item));
@@ -237,7 +237,8 @@ Dataset read_lammps_dump(const std::string& path, const DumpOptions& opt) {
     } else {
       // Keep the box of the first frame for bins; a changing periodic length is not supported.
       for (int k = 0; k < 3; ++k) {
-        if (d.box.periodic[static_cast<std::size_t>(k)] && std::fabs(h.box.length(k) - d.box.length(k)) > 1e-9 * d.box.length(k))
+        if (d.box.periodic[static_cast<std::size_t>(k)] &&
+            std::fabs(h.box.length(k) - d.box.length(k)) > 1e-9 * d.box.length(k))
           r.fail("the periodic box length changes between frames");
       }
     }
@@ -274,17 +275,26 @@ ContactColumns parse_contact_columns(const std::string& text) {
     const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
     if (r.ec != std::errc() || r.ptr != value.data() + value.size() || v < 1)
       throw InputError(fmt::format("--contact-columns: '{}': the column must be a number >= 1", item));
-    int* slot = name == "id_i" ? &c.id_i : name == "id_j" ? &c.id_j : name == "force" ? &c.force
-              : name == "fn" ? &c.fn : name == "ft" ? &c.ft : name == "dx" ? &c.dx
-              : name == "branch" ? &c.branch : name == "point" ? &c.point : nullptr;
-    if (!slot) throw InputError(fmt::format("--contact-columns: unknown name '{}'; allowed: id_i id_j force fn ft dx branch point", name));
+    int* slot = name == "id_i"     ? &c.id_i
+                : name == "id_j"   ? &c.id_j
+                : name == "force"  ? &c.force
+                : name == "fn"     ? &c.fn
+                : name == "ft"     ? &c.ft
+                : name == "dx"     ? &c.dx
+                : name == "branch" ? &c.branch
+                : name == "point"  ? &c.point
+                                   : nullptr;
+    if (!slot)
+      throw InputError(
+          fmt::format("--contact-columns: unknown name '{}'; allowed: id_i id_j force fn ft dx branch point", name));
     *slot = v;
     b = e + 1;
   }
   if (!c.id_i || !c.id_j) throw InputError("--contact-columns: id_i and id_j are required");
   if (!c.force && !(c.fn && c.ft)) throw InputError("--contact-columns: give force, or fn and ft");
   if (c.force && (c.fn || c.ft)) throw InputError("--contact-columns: give force or fn+ft, not both");
-  if (!c.dx == !c.branch) throw InputError("--contact-columns: give exactly one of dx (x_i - x_j) and branch (x_j - x_i)");
+  if (!c.dx == !c.branch)
+    throw InputError("--contact-columns: give exactly one of dx (x_i - x_j) and branch (x_j - x_i)");
   return c;
 }
 
@@ -301,7 +311,8 @@ void read_lammps_contacts(const std::string& path, const ContactColumns& cols, D
     h = FrameHeader{};
     if (!read_header(r, "ITEM: NUMBER OF ENTRIES", "ITEM: ENTRIES", h, frame)) break;
     const auto it = by_step.find(h.step);
-    if (it == by_step.end()) r.fail(fmt::format("timestep {} is not a frame of the atom dump {}", h.step, atoms.source));
+    if (it == by_step.end())
+      r.fail(fmt::format("timestep {} is not a frame of the atom dump {}", h.step, atoms.source));
     Frame& f = *it->second;
     if (f.has_contacts) r.fail(fmt::format("timestep {} appears twice", h.step));
     const std::size_t ncols = split(std::string_view(h.header_line).substr(13)).size();
@@ -313,7 +324,8 @@ void read_lammps_contacts(const std::string& path, const ContactColumns& cols, D
     f.has_contacts = true;
     for (std::int64_t k = 0; k < h.count; ++k) {
       const auto tok = split(r.need("a contact line"));
-      if (tok.size() != ncols) r.fail(fmt::format("contact line has {} values, the header names {}", tok.size(), ncols));
+      if (tok.size() != ncols)
+        r.fail(fmt::format("contact line has {} values, the header names {}", tok.size(), ncols));
       auto v3 = [&](int c, const char* what) {
         const auto b = static_cast<std::size_t>(c - 1);
         return Vec3{r.number(tok[b], what), r.number(tok[b + 1], what), r.number(tok[b + 2], what)};

@@ -1,9 +1,9 @@
 // Reader for our snapshots.h5 (docs/file-formats.md).
+#include <fmt/format.h>
+#include <hdf5.h>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
-#include <hdf5.h>
 
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
@@ -54,7 +54,8 @@ void read_vec3(hid_t group, const std::string& where, const char* name, std::siz
 }
 
 template <class T>
-void read_column(hid_t group, const std::string& where, const char* name, hid_t type, std::size_t n, std::vector<T>& out) {
+void read_column(hid_t group, const std::string& where, const char* name, hid_t type, std::size_t n,
+                 std::vector<T>& out) {
   const hsize_t m = read_array(group, where, name, type, 1, out);
   if (m != n) throw InputError(fmt::format("{}: dataset '{}' has {} rows, expected {}", where, name, m, n));
 }
@@ -65,7 +66,8 @@ std::vector<std::string> read_strings(hid_t file, const std::string& path) {
   Handle ds(H5Dopen2(file, "species_names", H5P_DEFAULT), H5Dclose);
   Handle type(H5Dget_type(ds.id), H5Tclose);
   Handle space(H5Dget_space(ds.id), H5Sclose);
-  if (ds.id < 0 || type.id < 0 || H5Tget_class(type.id) != H5T_STRING) throw InputError(where + " is not a string dataset");
+  if (ds.id < 0 || type.id < 0 || H5Tget_class(type.id) != H5T_STRING)
+    throw InputError(where + " is not a string dataset");
   const hssize_t n = H5Sget_simple_extent_npoints(space.id);
   std::vector<std::string> names;
   if (n <= 0) return names;
@@ -73,7 +75,8 @@ std::vector<std::string> read_strings(hid_t file, const std::string& path) {
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.id, H5T_VARIABLE);
     std::vector<char*> buf(static_cast<std::size_t>(n), nullptr);
-    if (H5Dread(ds.id, mem.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) throw InputError(where + " cannot be read");
+    if (H5Dread(ds.id, mem.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+      throw InputError(where + " cannot be read");
     for (char* s : buf) names.emplace_back(s ? s : "");
     H5Dvlen_reclaim(mem.id, space.id, H5P_DEFAULT, buf.data());
   } else {
@@ -81,7 +84,8 @@ std::vector<std::string> read_strings(hid_t file, const std::string& path) {
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.id, len);
     std::vector<char> buf(static_cast<std::size_t>(n) * len, '\0');
-    if (H5Dread(ds.id, mem.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) throw InputError(where + " cannot be read");
+    if (H5Dread(ds.id, mem.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+      throw InputError(where + " cannot be read");
     for (hssize_t k = 0; k < n; ++k) {
       const char* s = &buf[static_cast<std::size_t>(k) * len];
       names.emplace_back(s, strnlen(s, len));
@@ -99,8 +103,7 @@ herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
 
 Dataset read_snapshots(const std::string& path) {
   const hdf5::QuietErrors quiet;  // we report errors ourselves
-  if (H5Fis_hdf5(path.c_str()) <= 0)
-    throw InputError(fmt::format("{}: not an HDF5 file (or cannot be read)", path));
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(fmt::format("{}: not an HDF5 file (or cannot be read)", path));
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (file.id < 0) throw InputError(fmt::format("{}: cannot open", path));
   Dataset d;

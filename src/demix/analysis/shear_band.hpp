@@ -58,7 +58,7 @@ struct ShearBandFit {
   /// The radii of the first and last shell fitted, m.
   double r_lo = std::numeric_limits<double>::quiet_NaN(), r_hi = std::numeric_limits<double>::quiet_NaN();
   int points = 0;
-  bool ok = false;     ///< the fit is a result (the same as converged)
+  bool ok = false;  ///< the fit is a result (the same as converged)
   bool converged = false;
   std::string reason;  ///< why the fit is not a result ("" for a result)
 };

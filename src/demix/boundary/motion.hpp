@@ -10,11 +10,11 @@ namespace demix {
 struct Motion {
   enum class Kind { fixed, translation, rotation };
   Kind kind = Kind::fixed;
-  Vec3 velocity;              ///< translation velocity V, m/s
-  double omega = 0.0;         ///< rotation rate Ω about the axis, rad/s (right-handed)
-  Vec3 axis_point;            ///< a point on the rotation axis, m
-  Vec3 axis_dir{0, 0, 1};     ///< unit direction of the rotation axis
-  double start_time = 0.0;    ///< before this time the motion is at rest (e.g. while filling), s
+  Vec3 velocity;            ///< translation velocity V, m/s
+  double omega = 0.0;       ///< rotation rate Ω about the axis, rad/s (right-handed)
+  Vec3 axis_point;          ///< a point on the rotation axis, m
+  Vec3 axis_dir{0, 0, 1};   ///< unit direction of the rotation axis
+  double start_time = 0.0;  ///< before this time the motion is at rest (e.g. while filling), s
   std::string name;
 
   static Motion at_rest() { return {}; }

@@ -1,10 +1,10 @@
 #include "demix/boundary/periodic.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
-#include <fmt/format.h>
 
 #include "demix/core/error.hpp"
 
@@ -50,15 +50,14 @@ void Domain::validate(double cutoff) const {
   for (int k = 0; k < 3; ++k) {
     if (!periodic[k]) continue;
     if (!(length(k) >= 2.0 * cutoff)) {
-      throw InputError(fmt::format(
-          "periodic length along axis {} is {} m; it must be at least twice the interaction range "
-          "({} m = largest diameter + skin) so that no particle meets two images of one partner",
-          "xyz"[k], length(k), 2.0 * cutoff));
+      throw InputError(
+          fmt::format("periodic length along axis {} is {} m; it must be at least twice the interaction range "
+                      "({} m = largest diameter + skin) so that no particle meets two images of one partner",
+                      "xyz"[k], length(k), 2.0 * cutoff));
     }
   }
   if (sector_angle < 0.0 || sector_angle > std::numbers::pi) {
-    throw InputError(fmt::format("sector angle {} rad is invalid; allowed: 0 < angle <= pi",
-                                 sector_angle));
+    throw InputError(fmt::format("sector angle {} rad is invalid; allowed: 0 < angle <= pi", sector_angle));
   }
   if (has_sector() && !(sector_chord(sector_inner_radius) >= 2.0 * cutoff)) {
     // Spring look-up is keyed by the partner's id: a partner met through two images would be

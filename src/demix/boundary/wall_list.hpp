@@ -28,7 +28,8 @@ bool wall_in_reach(const Walls& walls, std::size_t w, const Vec3& x, double r, d
 /// The law's coefficients for particle i against a wall of material slot `slot`.
 inline PairParams wall_pair_params(const ContactModel& model, const Particles& P, std::size_t i, int slot) {
   if (!model.per_contact_radii) return model.table_wall_params(P.species[i], slot);
-  return model.wall_entry(P.species[i], model.wall_materials[static_cast<std::size_t>(slot)]).at(P.radius[i], P.mass[i]);
+  return model.wall_entry(P.species[i], model.wall_materials[static_cast<std::size_t>(slot)])
+      .at(P.radius[i], P.mass[i]);
 }
 
 class WallList {
@@ -110,11 +111,11 @@ struct WallForceInputs {
   const Walls& walls;
   const std::vector<Motion>& motions;
   const ContactModel& model;
-  const int* wall_slot;   ///< material slot of each wall
-  Vec3 gravity;           ///< m/s²
-  double time;            ///< of the force evaluation (wall velocities), s
-  double overlap_limit;   ///< deepest overlap allowed, as a fraction of R (infinity: none)
-  Vec3* applied;          ///< if set: the force of each entry is kept here
+  const int* wall_slot;  ///< material slot of each wall
+  Vec3 gravity;          ///< m/s²
+  double time;           ///< of the force evaluation (wall velocities), s
+  double overlap_limit;  ///< deepest overlap allowed, as a fraction of R (infinity: none)
+  Vec3* applied;         ///< if set: the force of each entry is kept here
 };
 
 /// How far ahead the kernel (and the drift) ask for the lines of particles that lower thread
@@ -165,8 +166,8 @@ void add_wall_forces_and_gravity(Particles& P, const WallList& list, const WallF
       const Vec3 vrel = v_wall - (P.vel[i] + cross(P.omega[i], ri * g.normal));
       const Vec3 vt = tangential_part(vrel, g.normal);
       const Vec3 xi_t = ws.load(k, g.normal, vt);
-      const ContactForce c =
-          evaluate_contact<Law>(wall_pair_params(in.model, P, i, in.wall_slot[w]), g.overlap, g.normal, vrel, xi_t, clamp);
+      const ContactForce c = evaluate_contact<Law>(wall_pair_params(in.model, P, i, in.wall_slot[w]), g.overlap,
+                                                   g.normal, vrel, xi_t, clamp);
       ws.store(k, c.spring, vt);
       if (in.applied != nullptr) in.applied[k] = c.force;
       P.force[i] += c.force;

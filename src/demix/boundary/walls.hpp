@@ -17,9 +17,9 @@ namespace demix {
 struct PlaneRegion {
   enum class Kind { everywhere, annulus, band };
   Kind kind = Kind::everywhere;
-  double lo = 0.0;   ///< annulus: r_min; band: lowest coordinate along `dir`, m (inclusive)
-  double hi = 0.0;   ///< annulus: r_max; band: highest coordinate along `dir`, m (exclusive)
-  Vec3 dir{1, 0, 0}; ///< band: unit direction in the plane (fixed in space)
+  double lo = 0.0;    ///< annulus: r_min; band: lowest coordinate along `dir`, m (inclusive)
+  double hi = 0.0;    ///< annulus: r_max; band: highest coordinate along `dir`, m (exclusive)
+  Vec3 dir{1, 0, 0};  ///< band: unit direction in the plane (fixed in space)
 
   static PlaneRegion everywhere() { return {}; }
   /// r_min ≤ r < r_max, r = distance in the plane from the wall's point.
@@ -32,18 +32,18 @@ struct PlaneRegion {
 };
 
 struct PlaneWall {
-  Vec3 point;              ///< a point on the plane, m
-  Vec3 normal{0, 0, 1};    ///< unit normal pointing into the region where particles are
-  int material = 0;        ///< index into ContactModel::materials
-  int motion = -1;         ///< index into the motion list, -1 = at rest
+  Vec3 point;            ///< a point on the plane, m
+  Vec3 normal{0, 0, 1};  ///< unit normal pointing into the region where particles are
+  int material = 0;      ///< index into ContactModel::materials
+  int motion = -1;       ///< index into the motion list, -1 = at rest
   std::string name;
-  PlaneRegion region{};    ///< where the plane exists (default: everywhere)
+  PlaneRegion region{};  ///< where the plane exists (default: everywhere)
 };
 
 struct CylinderWall {
-  Vec3 axis_point;         ///< a point on the axis, m
-  Vec3 axis_dir{0, 0, 1};  ///< unit axis direction
-  double radius = 0.0;     ///< m
+  Vec3 axis_point;               ///< a point on the axis, m
+  Vec3 axis_dir{0, 0, 1};        ///< unit axis direction
+  double radius = 0.0;           ///< m
   bool particles_inside = true;  ///< particles live inside (r < radius) or outside
   int material = 0;
   int motion = -1;

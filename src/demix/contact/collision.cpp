@@ -1,7 +1,7 @@
 #include "demix/contact/collision.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <numbers>
 
 #include "demix/contact/time_step.hpp"
@@ -13,8 +13,8 @@ namespace {
 
 struct PairState {
   double overlap;
-  Vec3 normal;      // from 1 to 2 (or to the wall)
-  Vec3 v_contact;   // velocity of 2's contact point minus 1's
+  Vec3 normal;     // from 1 to 2 (or to the wall)
+  Vec3 v_contact;  // velocity of 2's contact point minus 1's
 };
 
 }  // namespace
@@ -27,11 +27,13 @@ CollisionResult simulate_collision(const ContactModel& model, const CollisionSet
   if (!(s.angle_deg >= 0.0 && s.angle_deg < 90.0)) {
     throw InputError(fmt::format("impact angle {} degrees is invalid; allowed: 0 <= angle < 90", s.angle_deg));
   }
-  const Material& mat1 = model.materials.at(static_cast<std::size_t>(model.species.at(static_cast<std::size_t>(s.species_1)).material));
+  const Material& mat1 =
+      model.materials.at(static_cast<std::size_t>(model.species.at(static_cast<std::size_t>(s.species_1)).material));
   const double m1 = sphere_mass(mat1.density, s.radius_1);
   double m2 = 0.0;
   if (!s.wall) {
-    const Material& mat2 = model.materials.at(static_cast<std::size_t>(model.species.at(static_cast<std::size_t>(s.species_2)).material));
+    const Material& mat2 =
+        model.materials.at(static_cast<std::size_t>(model.species.at(static_cast<std::size_t>(s.species_2)).material));
     m2 = sphere_mass(mat2.density, s.radius_2);
   }
   const double theta = s.angle_deg * std::numbers::pi / 180.0;
@@ -39,8 +41,8 @@ CollisionResult simulate_collision(const ContactModel& model, const CollisionSet
   const double vt = s.speed * std::sin(theta);
 
   // Time step: the estimate uses the parameters the engine will use for this pair.
-  const PairEntry& entry = s.wall ? model.wall_entry(s.species_1, s.wall_material)
-                                  : model.pair_entry(s.species_1, s.species_2);
+  const PairEntry& entry =
+      s.wall ? model.wall_entry(s.species_1, s.wall_material) : model.pair_entry(s.species_1, s.species_2);
   const double m_eff = s.wall ? m1 : m1 * m2 / (m1 + m2);
   double kn = entry.kn;
   if (model.per_contact_radii) {
@@ -50,10 +52,10 @@ CollisionResult simulate_collision(const ContactModel& model, const CollisionSet
   const double tc = contact_duration_estimate(model.law, kn, m_eff, vn);
   const double dt = s.dt > 0.0 ? s.dt : tc / s.steps_per_contact;
   if (tc / dt < s.min_steps) {
-    throw InputError(fmt::format(
-        "dt = {:g} s resolves this contact (about {:.3g} s at {:g} m/s) with only {:.1f} steps; "
-        "at least {:g} are required, i.e. dt <= {:.3g} s (100 steps: dt <= {:.3g} s)",
-        dt, tc, vn, tc / dt, s.min_steps, tc / s.min_steps, tc / 100.0));
+    throw InputError(
+        fmt::format("dt = {:g} s resolves this contact (about {:.3g} s at {:g} m/s) with only {:.1f} steps; "
+                    "at least {:g} are required, i.e. dt <= {:.3g} s (100 steps: dt <= {:.3g} s)",
+                    dt, tc, vn, tc / dt, s.min_steps, tc / s.min_steps, tc / 100.0));
   }
 
   Simulation sim;
@@ -150,10 +152,10 @@ int species_for_diameter(Preset& preset, double d) {
   if (preset.name.starts_with("thesis")) {
     std::vector<std::string> allowed;
     for (const auto& sp : preset.model.species) allowed.push_back(fmt::format("{:g}", sp.diameter));
-    throw InputError(fmt::format(
-        "preset '{}' is a published table for fixed species; diameter {:g} m is not one of them; "
-        "allowed: {} (m); use a glass-* preset for other sizes",
-        preset.name, d, fmt::join(allowed, ", ")));
+    throw InputError(
+        fmt::format("preset '{}' is a published table for fixed species; diameter {:g} m is not one of them; "
+                    "allowed: {} (m); use a glass-* preset for other sizes",
+                    preset.name, d, fmt::join(allowed, ", ")));
   }
   ContactModel& m = preset.model;
   m.species.push_back({fmt::format("{:g}mm", d * 1e3), m.species.front().material, d, 0.0});

@@ -1,7 +1,7 @@
 #include "demix/contact/contact_model.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "demix/contact/restitution.hpp"
 #include "demix/core/error.hpp"
@@ -34,8 +34,7 @@ namespace {
 
 void validate_material(const Material& m) {
   auto bad = [&](const char* what, double v, const char* allowed) {
-    throw InputError(fmt::format("material '{}': {} = {} is invalid; allowed: {}", m.name, what, v,
-                                 allowed));
+    throw InputError(fmt::format("material '{}': {} = {} is invalid; allowed: {}", m.name, what, v, allowed));
   };
   if (!(m.density > 0)) bad("density", m.density, "> 0 kg/m^3");
   if (!(m.youngs_modulus > 0)) bad("youngs_modulus", m.youngs_modulus, "> 0 Pa");
@@ -89,16 +88,14 @@ void ContactModel::build() {
   for (const auto& m : materials) validate_material(m);
   for (const auto& s : species) {
     if (s.material < 0 || s.material >= static_cast<int>(materials.size())) {
-      throw InputError(fmt::format("species '{}' refers to material {}, which does not exist", s.name,
-                                   s.material));
+      throw InputError(fmt::format("species '{}' refers to material {}, which does not exist", s.name, s.material));
     }
     if (!(s.diameter > 0)) {
-      throw InputError(fmt::format("species '{}': diameter {} m is invalid; allowed: > 0", s.name,
-                                   s.diameter));
+      throw InputError(fmt::format("species '{}': diameter {} m is invalid; allowed: > 0", s.name, s.diameter));
     }
     if (!(s.polydispersity >= 0 && s.polydispersity < 1)) {
-      throw InputError(fmt::format("species '{}': polydispersity {} is invalid; allowed: 0 <= p < 1",
-                                   s.name, s.polydispersity));
+      throw InputError(
+          fmt::format("species '{}': polydispersity {} is invalid; allowed: 0 <= p < 1", s.name, s.polydispersity));
     }
   }
   const std::size_t ns = species.size();
@@ -109,13 +106,11 @@ void ContactModel::build() {
       const Species& sb = species[b];
       const double ra = sa.mean_radius(), rb = sb.mean_radius();
       const double ma = mean_mass(sa, materials), mb = mean_mass(sb, materials);
-      pairs_[a * ns + b] =
-          material_entry(sa.material, sb.material, ra * rb / (ra + rb), ma * mb / (ma + mb));
+      pairs_[a * ns + b] = material_entry(sa.material, sb.material, ra * rb / (ra + rb), ma * mb / (ma + mb));
     }
   }
   for (const auto& o : overrides) {
-    if (o.species_a < 0 || o.species_b < 0 || o.species_a >= n_species() ||
-        o.species_b >= n_species()) {
+    if (o.species_a < 0 || o.species_b < 0 || o.species_a >= n_species() || o.species_b >= n_species()) {
       throw InputError("a pair table entry names a species that does not exist");
     }
     if (!(o.kn > 0 && o.kt >= 0)) throw InputError("a pair table entry needs kn > 0 and kt >= 0");
@@ -135,8 +130,7 @@ void ContactModel::build() {
   for (std::size_t s = 0; s < ns; ++s) {
     for (std::size_t w = 0; w < wall_materials.size(); ++w) {
       const Species& sp = species[s];
-      PairEntry e = material_entry(sp.material, wall_materials[w], sp.mean_radius(),
-                                   mean_mass(sp, materials));
+      PairEntry e = material_entry(sp.material, wall_materials[w], sp.mean_radius(), mean_mass(sp, materials));
       // An explicit table fixes the damping prefactor of like pairs; walls of the same material
       // keep that prefactor, so that tables and walls describe one material.
       const PairEntry& like = pairs_[index(static_cast<int>(s), static_cast<int>(s))];

@@ -22,12 +22,12 @@ namespace demix {
 
 /// Coefficients of one species pair at the mean radii, with the damping as prefactors alpha.
 struct PairEntry {
-  double kn = 0, kt = 0;           ///< stiffness at r_eff
-  double alpha_n = 0, alpha_t = 0; ///< η = α sqrt(m_eff k)
+  double kn = 0, kt = 0;            ///< stiffness at r_eff
+  double alpha_n = 0, alpha_t = 0;  ///< η = α sqrt(m_eff k)
   double mu = 0;
-  double r_eff = 0;                ///< effective radius the stiffness refers to, m
-  double m_eff = 0;                ///< effective mass of two free mean particles, kg
-  double restitution_target = 0;   ///< e the entry was built for (0 if from an explicit table)
+  double r_eff = 0;               ///< effective radius the stiffness refers to, m
+  double m_eff = 0;               ///< effective mass of two free mean particles, kg
+  double restitution_target = 0;  ///< e the entry was built for (0 if from an explicit table)
 
   /// Parameters of a contact with effective mass m_eff (stiffness at the table radius).
   PairParams at_mass(double m) const;
@@ -77,8 +77,8 @@ class ContactModel {
   }
   PairEntry material_entry(int mat_a, int mat_b, double r_eff, double m_eff) const;
 
-  std::vector<PairEntry> pairs_;       // n_species²
-  std::vector<PairEntry> walls_;       // n_species × n_wall_materials
+  std::vector<PairEntry> pairs_;  // n_species²
+  std::vector<PairEntry> walls_;  // n_species × n_wall_materials
   std::vector<PairParams> table_free_, table_fixed_, table_wall_;
 };
 

@@ -35,10 +35,10 @@ struct PairParams {
 };
 
 struct ContactForce {
-  Vec3 force;        ///< total contact force on i (normal + tangential)
-  Vec3 tangential;   ///< tangential part of it (its torque arm is the branch vector)
-  Vec3 spring;       ///< tangential spring after the Coulomb reset
-  double normal = 0; ///< signed normal component F_n·n; negative = repulsive (pushes i away)
+  Vec3 force;         ///< total contact force on i (normal + tangential)
+  Vec3 tangential;    ///< tangential part of it (its torque arm is the branch vector)
+  Vec3 spring;        ///< tangential spring after the Coulomb reset
+  double normal = 0;  ///< signed normal component F_n·n; negative = repulsive (pushes i away)
   bool sliding = false;
 };
 
@@ -75,11 +75,11 @@ struct LinearSpringDashpot {
 
 /// One contact, component-wise: the inputs of the law after the geometry and the spring update.
 struct LawInput {
-  double delta;               ///< normal overlap δ > 0 [3.9], m
-  double nx, ny, nz;          ///< unit normal from i to j
-  double vn;                  ///< v_rel · n [3.10], m/s
-  double vtx, vty, vtz;       ///< tangential relative velocity v_t = v_rel − (v_rel·n) n
-  double xx, xy, xz;          ///< tangential spring ξ in the tangent plane (rotated, advanced) [3.12]
+  double delta;                     ///< normal overlap δ > 0 [3.9], m
+  double nx, ny, nz;                ///< unit normal from i to j
+  double vn;                        ///< v_rel · n [3.10], m/s
+  double vtx, vty, vtz;             ///< tangential relative velocity v_t = v_rel − (v_rel·n) n
+  double xx, xy, xz;                ///< tangential spring ξ in the tangent plane (rotated, advanced) [3.12]
   double kn, kt, eta_n, eta_t, mu;  ///< PairParams
 };
 
@@ -186,7 +186,7 @@ void with_contact_law(ContactLaw kind, F&& f) {
 
 /// The deepest overlap of a force evaluation beyond a limit (Simulation::max_overlap_fraction).
 struct DeepContact {
-  double fraction = 0.0;  ///< overlap over the smaller radius (0: none)
+  double fraction = 0.0;              ///< overlap over the smaller radius (0: none)
   std::int64_t id_i = -1, id_j = -1;  ///< id_j = -1 - wall index for a wall
 };
 

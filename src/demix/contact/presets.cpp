@@ -1,8 +1,8 @@
 #include "demix/contact/presets.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <cmath>
 
 #include "demix/core/error.hpp"
 
@@ -19,9 +19,7 @@ Material glass(double softening) {
   return m;
 }
 
-std::vector<std::string> preset_names() {
-  return {"glass-hard", "glass-soft", "thesis-hard", "thesis-soft"};
-}
+std::vector<std::string> preset_names() { return {"glass-hard", "glass-soft", "thesis-hard", "thesis-soft"}; }
 
 namespace {
 
@@ -58,8 +56,7 @@ Preset make_preset(const std::string& name, bool clamp_normal, bool per_contact)
   const bool hard = name == "glass-hard" || name == "thesis-hard";
   const bool soft = name == "glass-soft" || name == "thesis-soft";
   if (!hard && !soft) {
-    throw InputError(fmt::format("unknown preset '{}'; allowed: {}", name,
-                                 fmt::join(preset_names(), ", ")));
+    throw InputError(fmt::format("unknown preset '{}'; allowed: {}", name, fmt::join(preset_names(), ", ")));
   }
   Preset p;
   p.name = name;
@@ -75,8 +72,8 @@ Preset make_preset(const std::string& name, bool clamp_normal, bool per_contact)
   m.add_wall_material(0);
   if (name.starts_with("thesis")) {
     for (const TableRow& row : (hard ? kTable31 : kTable32)) {
-      m.overrides.push_back({find_species_by_diameter(m, row.d_a), find_species_by_diameter(m, row.d_b),
-                             row.kn, row.kt, row.eta_n, row.eta_t, row.mu});
+      m.overrides.push_back({find_species_by_diameter(m, row.d_a), find_species_by_diameter(m, row.d_b), row.kn, row.kt,
+                             row.eta_n, row.eta_t, row.mu});
     }
     p.description = hard ? "Table 3.1 verbatim (hard glass)" : "Table 3.2 verbatim (softened glass)";
   } else {

@@ -1,7 +1,7 @@
 #include "demix/contact/restitution.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <tuple>
@@ -58,8 +58,7 @@ DimensionlessCollision dimensionless_collision(ContactLaw law, double alpha, boo
 
 double solve_alpha(ContactLaw law, double restitution, bool clamp_normal) {
   if (!(restitution > 0.0 && restitution <= 1.0)) {
-    throw InputError(fmt::format("restitution coefficient {} is out of range; allowed: 0 < e <= 1",
-                                 restitution));
+    throw InputError(fmt::format("restitution coefficient {} is out of range; allowed: 0 < e <= 1", restitution));
   }
   if (restitution == 1.0) return 0.0;
 

@@ -1,9 +1,9 @@
 #include "demix/contact/time_step.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 
 #include "demix/core/error.hpp"

@@ -35,12 +35,12 @@ double contact_duration_estimate(ContactLaw law, double kn, double m_eff, double
 struct ContactCase {
   enum class Partner { particle, prescribed, wall };
   Partner partner = Partner::particle;
-  int species_a = 0;       ///< the free particle
-  int species_b = 0;       ///< its partner's species (particle or prescribed), or the wall material
-  double radius_a = 0.0;   ///< m
-  double radius_b = 0.0;   ///< m (infinite for a wall)
-  double kn = 0.0;         ///< normal stiffness the engine applies, N/m^{3/2} (Hertz) or N/m
-  double m_eff = 0.0;      ///< kg (m_a against an infinitely heavy partner)
+  int species_a = 0;      ///< the free particle
+  int species_b = 0;      ///< its partner's species (particle or prescribed), or the wall material
+  double radius_a = 0.0;  ///< m
+  double radius_b = 0.0;  ///< m (infinite for a wall)
+  double kn = 0.0;        ///< normal stiffness the engine applies, N/m^{3/2} (Hertz) or N/m
+  double m_eff = 0.0;     ///< kg (m_a against an infinitely heavy partner)
   double duration = std::numeric_limits<double>::infinity();  ///< contact_duration_estimate, s
 
   /// E.g. "2mm (R = 0.9 mm) on 2mm (R = 0.9 mm)", "2mm (R = 0.9 mm) on the wall of glass".

@@ -28,8 +28,7 @@ int automatic_block_length(double r, int n) {
   const int cap = std::max(1, n / 2);
   if (!(r > 0.0)) return 1;
   r = std::min(r, 0.999);
-  const double b =
-      std::cbrt(6.0 * r * r / ((1.0 - r * r) * (1.0 - r * r))) * std::cbrt(static_cast<double>(n));
+  const double b = std::cbrt(6.0 * r * r / ((1.0 - r * r) * (1.0 - r * r))) * std::cbrt(static_cast<double>(n));
   return std::clamp(static_cast<int>(std::ceil(b)), 1, cap);
 }
 
@@ -40,24 +39,20 @@ BootstrapScheme parse_bootstrap_scheme(const std::string& s) {
 }
 
 BootstrapResult block_bootstrap(const std::vector<std::vector<double>>& model,
-                                const std::vector<std::vector<double>>& residual,
-                                const BootstrapOptions& options, const Refit& refit) {
+                                const std::vector<std::vector<double>>& residual, const BootstrapOptions& options,
+                                const Refit& refit) {
   if (options.replicates < 0)
-    throw InputError(
-        fmt::format("--bootstrap {}: the number of replicates must be >= 0", options.replicates));
+    throw InputError(fmt::format("--bootstrap {}: the number of replicates must be >= 0", options.replicates));
   if (options.block_length < 0)
-    throw InputError(
-        fmt::format("--block-length {}: must be >= 0 (0: automatic)", options.block_length));
+    throw InputError(fmt::format("--block-length {}: must be >= 0 (0: automatic)", options.block_length));
   const auto n = static_cast<int>(residual.size());
   if (model.size() != residual.size())
     throw InputError("bootstrap: model and residual maps differ in their number of frames");
   BootstrapResult out;
   out.lag1 = lag1_autocorrelation(residual);
-  out.block_length =
-      options.block_length > 0 ? options.block_length : automatic_block_length(out.lag1, n);
+  out.block_length = options.block_length > 0 ? options.block_length : automatic_block_length(out.lag1, n);
   if (options.block_length > n)
-    throw InputError(fmt::format("--block-length {}: longer than the {} fitted frames",
-                                 options.block_length, n));
+    throw InputError(fmt::format("--block-length {}: longer than the {} fitted frames", options.block_length, n));
   if (options.replicates == 0 || n == 0) return out;
   const int blocks = (n + out.block_length - 1) / out.block_length;
   std::mt19937_64 rng(options.seed);
@@ -70,8 +65,8 @@ BootstrapResult block_bootstrap(const std::vector<std::vector<double>>& model,
       for (std::size_t j = 0; j < width; ++j) {
         const double w = (rng() >> 63) != 0 ? 1.0 : -1.0;
         for (std::size_t k = 0; k < residual.size(); ++k)
-          rows[k][j] = std::isnan(residual[k][j]) ? std::numeric_limits<double>::quiet_NaN()
-                                                  : model[k][j] + w * residual[k][j];
+          rows[k][j] =
+              std::isnan(residual[k][j]) ? std::numeric_limits<double>::quiet_NaN() : model[k][j] + w * residual[k][j];
       }
       std::vector<double> p = refit(rows);
       if (p.empty()) {
@@ -89,12 +84,10 @@ BootstrapResult block_bootstrap(const std::vector<std::vector<double>>& model,
         const auto src = static_cast<std::size_t>((start + l) % n);
         const auto dst = static_cast<std::size_t>(row);
         for (std::size_t j = 0; j < rows[dst].size(); ++j) {
-          const double e = j < residual[src].size() ? residual[src][j]
-                                                    : std::numeric_limits<double>::quiet_NaN();
+          const double e = j < residual[src].size() ? residual[src][j] : std::numeric_limits<double>::quiet_NaN();
           // No data in the map here, or none in the resampled cell: none in the replicate.
-          rows[dst][j] = std::isnan(residual[dst][j]) || std::isnan(e)
-                             ? std::numeric_limits<double>::quiet_NaN()
-                             : model[dst][j] + e;
+          rows[dst][j] = std::isnan(residual[dst][j]) || std::isnan(e) ? std::numeric_limits<double>::quiet_NaN()
+                                                                       : model[dst][j] + e;
         }
       }
     }

@@ -26,8 +26,8 @@
 //   L = ⌈ (6 r² / (1 − r²)²)^{1/3} n^{1/3} ⌉,  clamped to 1 ≤ L ≤ n/2  (L = 1 for r ≤ 0),
 // the block length that minimises the mean squared error of the bootstrap variance of a mean; r is
 // the pooled lag-1 autocorrelation of the residuals between consecutive frames of each cell.
-#include <cstdint>
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -54,10 +54,10 @@ struct BootstrapOptions {
 };
 
 struct BootstrapResult {
-  int replicates = 0;    ///< replicates whose refit succeeded (used for the spread)
-  int failed = 0;        ///< replicates whose refit failed or did not converge (left out)
-  int block_length = 0;  ///< L used, frames
-  double lag1 = 0.0;     ///< lag-1 autocorrelation r the automatic L was computed from
+  int replicates = 0;                           ///< replicates whose refit succeeded (used for the spread)
+  int failed = 0;                               ///< replicates whose refit failed or did not converge (left out)
+  int block_length = 0;                         ///< L used, frames
+  double lag1 = 0.0;                            ///< lag-1 autocorrelation r the automatic L was computed from
   std::vector<double> mean, std_errors;         ///< over the successful replicates
   std::vector<std::vector<double>> covariance;  ///< sample covariance of the refitted parameters
 };
@@ -77,7 +77,7 @@ using Refit = std::function<std::vector<double>(const std::vector<std::vector<do
 /// where the map has no data). Throws InputError for bad options; with replicates = 0 it returns
 /// the block length and r only.
 BootstrapResult block_bootstrap(const std::vector<std::vector<double>>& model,
-                                const std::vector<std::vector<double>>& residual,
-                                const BootstrapOptions& options, const Refit& refit);
+                                const std::vector<std::vector<double>>& residual, const BootstrapOptions& options,
+                                const Refit& refit);
 
 }  // namespace demix::continuum

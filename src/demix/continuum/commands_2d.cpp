@@ -31,9 +31,10 @@ void check_same_grid(const Grid2D& have, const Grid2D& want, const std::string& 
                        g.geometry == Geometry::planar ? "planar" : "axisymmetric", g.x_min, g.x_max, g.nx, g.z_min,
                        g.z_max, g.nz);
   };
-  throw InputError(fmt::format("{}: the cells of '{}' ({}) are not those of [grid] ({}): give the grid "
-                               "the analyze file was binned on",
-                               where, file, name(have), name(want)));
+  throw InputError(
+      fmt::format("{}: the cells of '{}' ({}) are not those of [grid] ({}): give the grid "
+                  "the analyze file was binned on",
+                  where, file, name(have), name(want)));
 }
 
 /// The cells of `demix analyze --grid y,z` (planar) or `r,z` (axisymmetric): σ^k (default
@@ -85,14 +86,16 @@ Fields2D source_fields(const Solve2dConfig& c, GridMapLayout& layout) {
       pa.profile = s.path;
       pa.rho_material = s.rho_material;
       const StressProfile prof = pa.make();
-      return uniform_in_z(g, [&](double x) { return prof.sigma(x); }, [&](double x) { return prof.rho(x); });
+      return uniform_in_z(
+          g, [&](double x) { return prof.sigma(x); }, [&](double x) { return prof.rho(x); });
     }
     case Fields2DSource::Kind::sigma_k_exp:
       break;
   }
   // Analytic: σ^k = A exp(B |x − x_c|) (x_c the centre of the x range), constant ρ.
   const double xc = 0.5 * (g.x_min + g.x_max), a = s.sigma_exp[0], b = s.sigma_exp[1], rho = s.rho;
-  return uniform_in_z(g, [&](double x) { return a * std::exp(b * std::abs(x - xc)); }, [&](double) { return rho; });
+  return uniform_in_z(
+      g, [&](double x) { return a * std::exp(b * std::abs(x - xc)); }, [&](double) { return rho; });
 }
 
 /// The frames of the output: at 0, t_out, 2 t_out, …, or with t_first at 0, t_first,
@@ -104,8 +107,8 @@ void integrate_frames(Integrator& integ, const Time2D& t, Frame frame) {
                           ? 1 + static_cast<long>(std::floor((t.t_end - t.t_first) / t.t_out * (1.0 + 1e-12) + 1e-12))
                           : static_cast<long>(std::floor(t.t_end / t.t_out * (1.0 + 1e-12)));
   for (long k = 1; k <= frames; ++k) {
-    integ.advance_to(std::min(t.t_end, t.has_first ? t.t_first + static_cast<double>(k - 1) * t.t_out
-                                                   : static_cast<double>(k) * t.t_out));
+    integ.advance_to(std::min(
+        t.t_end, t.has_first ? t.t_first + static_cast<double>(k - 1) * t.t_out : static_cast<double>(k) * t.t_out));
     frame();
   }
   if (integ.time() < t.t_end * (1.0 - 1e-12)) {

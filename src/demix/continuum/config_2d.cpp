@@ -83,9 +83,10 @@ std::string parse_mobility(TomlTable& t, const std::string& cli) {
   const std::string mobility = !cli.empty() ? cli : t.string("mobility", "none", {"none", "shear"});
   check_mobility(mobility, "--mobility");
   if (mobility != "none" && !t.has("grid"))
-    throw InputError(fmt::format("--mobility {}: only with [fields] grid = \"cells.csv\" (the shear rate "
-                                 "comes from an analyze --grid file's streamwise velocity)",
-                                 mobility));
+    throw InputError(
+        fmt::format("--mobility {}: only with [fields] grid = \"cells.csv\" (the shear rate "
+                    "comes from an analyze --grid file's streamwise velocity)",
+                    mobility));
   return mobility;
 }
 
@@ -120,11 +121,12 @@ Fields2DSource parse_fields(TomlTable& t, const toml::table& root, const TomlTab
   s.rho_material = t.number("rho_material", 2520.0, 0.0, kBig, "kg/m^3");
   const int sources = fields_sources(t);
   if (sources != 1)
-    throw InputError(fmt::format("{}: [fields] needs exactly one of file = \"fields.csv\" (2-D cell values), "
-                                 "grid = \"cells.csv\" (analyze --grid y,z or r,z), profile = \"profile.csv\" "
-                                 "(an analyze profile along x, uniform in z) or sigma_k_exp = [A, B] with rho; "
-                                 "{} given",
-                                 top.where(root.get("fields")), sources));
+    throw InputError(
+        fmt::format("{}: [fields] needs exactly one of file = \"fields.csv\" (2-D cell values), "
+                    "grid = \"cells.csv\" (analyze --grid y,z or r,z), profile = \"profile.csv\" "
+                    "(an analyze profile along x, uniform in z) or sigma_k_exp = [A, B] with rho; "
+                    "{} given",
+                    top.where(root.get("fields")), sources));
   for (const char* key : {"sigma", "flow", "mobility"})
     if (t.has(key) && !t.has("grid")) t.fail(key, "only with grid = \"cells.csv\" (an analyze --grid file)");
   s.mobility = parse_mobility(t, cli_mobility);
@@ -173,9 +175,9 @@ Solve2dConfig load_solve2d_config(const std::string& file, const Solve2dOverride
   TomlTable tm = section(top, "model", {"q", "D", "phi0"});
   const bool has_gravity = top.has("gravity");
   TomlTable tgr = section(top, "gravity", {"g", "incline_deg", "c_D", "s_g"});
-  TomlTable tf = section(top, "fields",
-                         {"file", "grid", "profile", "sigma_k_exp", "rho", "rho_material", "sigma", "flow",
-                          "project_flow", "mobility"});
+  TomlTable tf = section(
+      top, "fields",
+      {"file", "grid", "profile", "sigma_k_exp", "rho", "rho_material", "sigma", "flow", "project_flow", "mobility"});
   TomlTable tt = section(top, "time", {"t_end", "t_out", "t_first", "dt", "scheme"});
   TomlTable to = section(top, "output", {"file", "report"});
   Solve2dConfig c;

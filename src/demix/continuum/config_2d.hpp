@@ -17,15 +17,15 @@ namespace demix::continuum {
 struct Fields2DSource {
   enum class Kind { file, grid, profile, sigma_k_exp };
   Kind kind = Kind::sigma_k_exp;
-  std::string path;                 ///< fields.csv (file), cells.csv (grid) or profile.csv (profile)
-  std::string sigma = "sigma_k_yy"; ///< grid: the column taken as σ^k
-  bool flow = true;                 ///< grid: take the mean flow
-  std::vector<double> sigma_exp;    ///< sigma_k_exp: A (Pa), B (1/m)
-  double rho = 0.0;                 ///< sigma_k_exp: constant ρ, kg/m^3
-  double rho_material = 2520.0;     ///< ρ = ρ_m f_mix, kg/m^3
-  bool project_flow = false;        ///< project the flow onto a divergence-free field
-  std::string mobility = "none";    ///< none | shear (grid only)
-  std::string grid_where;           ///< grid: "FILE:LINE" of the key, for messages
+  std::string path;                  ///< fields.csv (file), cells.csv (grid) or profile.csv (profile)
+  std::string sigma = "sigma_k_yy";  ///< grid: the column taken as σ^k
+  bool flow = true;                  ///< grid: take the mean flow
+  std::vector<double> sigma_exp;     ///< sigma_k_exp: A (Pa), B (1/m)
+  double rho = 0.0;                  ///< sigma_k_exp: constant ρ, kg/m^3
+  double rho_material = 2520.0;      ///< ρ = ρ_m f_mix, kg/m^3
+  bool project_flow = false;         ///< project the flow onto a divergence-free field
+  std::string mobility = "none";     ///< none | shear (grid only)
+  std::string grid_where;            ///< grid: "FILE:LINE" of the key, for messages
 };
 
 /// The output frames and the time stepping ([time]).

@@ -33,8 +33,7 @@ ConcentrationMap read_map(const std::string& path, const MapColumns& columns = {
 /// `analyze --window` map, averaged over the windows at the bin centres: a window in which the bin
 /// is empty (f_mix = 0) counts 0 for both, other NaN cells are skipped. Throws InputError if a bin
 /// holds no particles in any window (ρ = 0).
-StressProfile profile_from_map(const std::string& path, const MapColumns& columns,
-                               double rho_material);
+StressProfile profile_from_map(const std::string& path, const MapColumns& columns, double rho_material);
 
 /// Number of cells of the map that hold data (not NaN).
 int defined_cells(const ConcentrationMap& map);
@@ -47,8 +46,8 @@ std::string residual_csv(const ConcentrationMap& data, const ConcentrationMap& m
 
 struct FitSetup {
   StressProfile profile = StressProfile::exponential(1.0, 0.0, 1.0);
-  double width = 0.0;       ///< W; 0: inferred from the map's cell centres
-  double phi0 = -1.0;       ///< uniform initial φ^l; < 0: the mean of the map over all frames
+  double width = 0.0;  ///< W; 0: inferred from the map's cell centres
+  double phi0 = -1.0;  ///< uniform initial φ^l; < 0: the mean of the map over all frames
   /// Start the model from the map's first frame at its time (empty cells: the frame's mean) and fit
   /// the later frames, instead of a uniform φ0 at t = 0.
   bool from_first_frame = false;
@@ -67,9 +66,9 @@ struct FitResult {
   /// The optimiser's own values and standard errors (NaN where undefined), kept for a non-result.
   std::vector<double> raw_values, raw_std_errors;
   std::vector<std::vector<double>> covariance;  ///< s² (JᵀJ)⁻¹ at the raw optimum
-  double condition = 0;  ///< condition number of the scaled JᵀJ (∞ if singular)
-  double rss = 0, residual_std = 0;  ///< Σ r², sqrt(RSS/dof)
-  double residual_rms = 0;           ///< sqrt(RSS/points)
+  double condition = 0;                         ///< condition number of the scaled JᵀJ (∞ if singular)
+  double rss = 0, residual_std = 0;             ///< Σ r², sqrt(RSS/dof)
+  double residual_rms = 0;                      ///< sqrt(RSS/points)
   int points = 0, dof = 0, evaluations = 0;
   int missing = 0;  ///< cells of the map without data (NaN), left out of the residual
   /// Lag-1 autocorrelation r of the residuals between consecutive frames of the same cell, and
@@ -83,8 +82,8 @@ struct FitResult {
   std::string reason;
   bool optimizer_converged = false;  ///< the Levenberg–Marquardt iteration stopped on a tolerance
   std::string optimizer_status;      ///< its stop in words
-  double phi0 = 0, width = 0;  ///< mean initial φ^l, W
-  int fitted_frames = 0;       ///< frames in the residual (all, or all but the first)
+  double phi0 = 0, width = 0;        ///< mean initial φ^l, W
+  int fitted_frames = 0;             ///< frames in the residual (all, or all but the first)
   ConcentrationMap model, residual;  ///< raw-optimum model and data − model (NaN where no data)
   /// Block-bootstrap spread of (q, D[, B]) over time-block resamples of the residual rows (its
   /// block length and lag-1 autocorrelation also without replicates; no replicates are drawn for
@@ -95,8 +94,8 @@ struct FitResult {
 FitResult fit_map(const ConcentrationMap& map, const FitSetup& setup);
 
 /// The model map for given parameters on the map's grid (the forward problem of the fit).
-ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
-                           double phi0, double q, double d, const IntegratorOptions& opt);
+ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width, double phi0,
+                           double q, double d, const IntegratorOptions& opt);
 /// The same from the cell values `initial` at time `t_start` (≤ the map's first time).
 ConcentrationMap model_map(const ConcentrationMap& grid, const StressProfile& profile, double width,
                            const std::vector<double>& initial, double t_start, double q, double d,

@@ -7,8 +7,8 @@
 #include <limits>
 #include <sstream>
 
-#include "demix/core/csv.hpp"
 #include "demix/continuum/fit_common.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::continuum {
@@ -73,8 +73,8 @@ GridMapLayout grid_map_layout(const std::string& path) {
   GridMapLayout l;
   const bool radial = t.has("r_center");
   if (!radial && !t.has("y_center"))
-    throw InputError(fmt::format(
-        "map '{}' is not an analyze --grid r,z or y,z map (no column r_center or y_center)", path));
+    throw InputError(
+        fmt::format("map '{}' is not an analyze --grid r,z or y,z map (no column r_center or y_center)", path));
   l.grid.geometry = radial ? Geometry::axisymmetric : Geometry::planar;
   const char* axis = radial ? "r" : "y";
   l.x_center = fmt::format("{}_center", axis);
@@ -95,8 +95,8 @@ GridMapLayout grid_map_layout(const std::string& path) {
 Map2D read_grid_map(const std::string& path, const GridMapLayout& layout, const std::string& phi) {
   const CsvTable t = CsvTable::read(path);
   if (!t.has("t"))
-    throw InputError(fmt::format(
-        "map '{}' has no column t: give a space-time map (analyze --grid ... --window DT)", path));
+    throw InputError(
+        fmt::format("map '{}' has no column t: give a space-time map (analyze --grid ... --window DT)", path));
   if (!t.has(phi)) {
     std::string present;
     for (const std::string& name : t.names())
@@ -113,34 +113,32 @@ Map2D read_grid_map(const std::string& path, const GridMapLayout& layout, const 
   m.times = distinct(tc);
   const auto cells = static_cast<std::size_t>(layout.grid.nx * layout.grid.nz);
   if (t.rows() != m.times.size() * cells)
-    throw InputError(fmt::format("map '{}': {} rows, but {} windows x {} cells need {}", path,
-                                 t.rows(), m.times.size(), cells, m.times.size() * cells));
+    throw InputError(fmt::format("map '{}': {} rows, but {} windows x {} cells need {}", path, t.rows(), m.times.size(),
+                                 cells, m.times.size() * cells));
   m.phi.assign(m.times.size(), std::vector<double>(cells, kNaN));
   std::vector<std::vector<char>> seen(m.times.size(), std::vector<char>(cells, 0));
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const long c = cell_of(layout.grid, xc[r], zc[r]);
     if (c < 0 || !std::isfinite(tc[r]))
-      throw InputError(fmt::format("{}:{}: ({} = {}, z = {}) is not a cell centre of the grid",
-                                   path, t.line_of(r), layout.x_center, xc[r], zc[r]));
+      throw InputError(fmt::format("{}:{}: ({} = {}, z = {}) is not a cell centre of the grid", path, t.line_of(r),
+                                   layout.x_center, xc[r], zc[r]));
     if (!std::isnan(pc[r]) && !(pc[r] >= 0.0 && pc[r] <= 1.0))
-      throw InputError(fmt::format("{}:{}: {} = {}; allowed: 0 <= {} <= 1, or nan (no data)", path,
-                                   t.line_of(r), phi, pc[r], phi));
-    const auto k = static_cast<std::size_t>(
-        std::lower_bound(m.times.begin(), m.times.end(), tc[r]) - m.times.begin());
+      throw InputError(
+          fmt::format("{}:{}: {} = {}; allowed: 0 <= {} <= 1, or nan (no data)", path, t.line_of(r), phi, pc[r], phi));
+    const auto k = static_cast<std::size_t>(std::lower_bound(m.times.begin(), m.times.end(), tc[r]) - m.times.begin());
     const auto cc = static_cast<std::size_t>(c);
     if (seen[k][cc] != 0)
-      throw InputError(fmt::format("{}:{}: window t = {}, cell ({}, {}) appears twice", path,
-                                   t.line_of(r), tc[r], xc[r], zc[r]));
+      throw InputError(
+          fmt::format("{}:{}: window t = {}, cell ({}, {}) appears twice", path, t.line_of(r), tc[r], xc[r], zc[r]));
     seen[k][cc] = 1;
     m.phi[k][cc] = pc[r];
   }
-  if (m.times.front() < 0.0)
-    throw InputError(fmt::format("map '{}': time {} < 0", path, m.times.front()));
+  if (m.times.front() < 0.0) throw InputError(fmt::format("map '{}': time {} < 0", path, m.times.front()));
   return m;
 }
 
-Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layout,
-                              double rho_material, const FieldColumns& columns) {
+Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layout, double rho_material,
+                              const FieldColumns& columns) {
   if (!(rho_material > 0.0) || !std::isfinite(rho_material))
     throw InputError(fmt::format("rho_material {}: must be > 0 (kg/m^3)", rho_material));
   const CsvTable t = CsvTable::read(path);
@@ -152,14 +150,13 @@ Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layo
   const std::vector<double>* uxc = vel ? &t.column(columns.ux) : nullptr;
   const std::vector<double>* uzc = vel ? &t.column(columns.uz) : nullptr;
   const auto cells = static_cast<std::size_t>(layout.grid.nx * layout.grid.nz);
-  std::vector<double> f_sum(cells, 0), s_sum(cells, 0), ux_sum(cells, 0), uz_sum(cells, 0),
-      fu_sum(cells, 0);
+  std::vector<double> f_sum(cells, 0), s_sum(cells, 0), ux_sum(cells, 0), uz_sum(cells, 0), fu_sum(cells, 0);
   std::vector<int> f_n(cells, 0), s_n(cells, 0);
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const long c = cell_of(layout.grid, xc[r], zc[r]);
     if (c < 0)
-      throw InputError(fmt::format("{}:{}: ({} = {}, z = {}) is not a cell centre of the grid",
-                                   path, t.line_of(r), layout.x_center, xc[r], zc[r]));
+      throw InputError(fmt::format("{}:{}: ({} = {}, z = {}) is not a cell centre of the grid", path, t.line_of(r),
+                                   layout.x_center, xc[r], zc[r]));
     const auto cc = static_cast<std::size_t>(c);
     if (!std::isfinite(fc[r])) continue;
     f_sum[cc] += fc[r];
@@ -191,8 +188,7 @@ Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layo
       throw InputError(fmt::format(
           "map '{}': cell {} (x index {}, z index {}) holds no particles in any window; keep the "
           "grid inside the bed (analyze --range, --range2)",
-          path, c, c % static_cast<std::size_t>(layout.grid.nx),
-          c / static_cast<std::size_t>(layout.grid.nx)));
+          path, c, c % static_cast<std::size_t>(layout.grid.nx), c / static_cast<std::size_t>(layout.grid.nx)));
     f.rho[c] = rho_material * fm;
     f.sigma_k[c] = s_sum[c] / s_n[c];
     if (vel && fu_sum[c] > 0.0) {
@@ -221,8 +217,7 @@ std::vector<double> shear_rate_from_grid_map(const std::string& path, const Grid
     const int n = along_x ? g.nx : g.nz, j = along_x ? i : k;
     if (n < 2) return 0.0;
     const int lo = std::max(0, j - 1), hi = std::min(n - 1, j + 1);
-    const double a = along_x ? value(lo, k) : value(i, lo),
-                 b = along_x ? value(hi, k) : value(i, hi);
+    const double a = along_x ? value(lo, k) : value(i, lo), b = along_x ? value(hi, k) : value(i, hi);
     return (b - a) / ((hi - lo) * (along_x ? dx : dz));
   };
   std::vector<double> rate(f.ux.size());
@@ -239,17 +234,16 @@ ShearMobility shear_mobility_from_grid_map(const std::string& path, const GridMa
   m.w = shear_rate_from_grid_map(path, layout);
   m.rate_max = *std::max_element(m.w.begin(), m.w.end());
   if (!(m.rate_max > 0.0) || !std::isfinite(m.rate_max))
-    throw InputError(fmt::format(
-        "grid map '{}': the time-averaged streamwise velocity ({}) does not shear (shear rate {} 1/s "
-        "at most): the shear mobility gamma_dot/gamma_dot_max needs a sheared flow",
-        path, layout.grid.geometry == Geometry::axisymmetric ? "u_theta" : "u_mix", m.rate_max));
+    throw InputError(
+        fmt::format("grid map '{}': the time-averaged streamwise velocity ({}) does not shear (shear rate {} 1/s "
+                    "at most): the shear mobility gamma_dot/gamma_dot_max needs a sheared flow",
+                    path, layout.grid.geometry == Geometry::axisymmetric ? "u_theta" : "u_mix", m.rate_max));
   for (double& w : m.w) w /= m.rate_max;
   return m;
 }
 
-Map2D model_map2d(const Map2D& times, const Grid2D& grid, const Fields2D& fields,
-                  const Model2DParams& p, const std::vector<double>& initial, double t_start,
-                  const IntegratorOptions& opt) {
+Map2D model_map2d(const Map2D& times, const Grid2D& grid, const Fields2D& fields, const Model2DParams& p,
+                  const std::vector<double>& initial, double t_start, const IntegratorOptions& opt) {
   const Model2D model(grid, fields, p);
   Integrator integ(model.system(), initial, opt);
   Map2D out;
@@ -272,23 +266,20 @@ std::string residual_csv2d(const Grid2D& grid, const Map2D& data, const Map2D& m
         const auto c = static_cast<std::size_t>(m * grid.nx + i);
         out << format17(data.times[k]) << ',' << format17(grid.x_min + (i + 0.5) * dx) << ','
             << format17(grid.z_min + (m + 0.5) * dz) << ',' << format17(data.phi[k][c]) << ','
-            << format17(model.phi[k][c]) << ',' << format17(data.phi[k][c] - model.phi[k][c])
-            << '\n';
+            << format17(model.phi[k][c]) << ',' << format17(data.phi[k][c] - model.phi[k][c]) << '\n';
       }
   return out.str();
 }
 
 Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
-  if (!(setup.d0 > 0.0))
-    throw InputError(fmt::format("--D0 {}: the starting D must be > 0 (m^2/s)", setup.d0));
+  if (!(setup.d0 > 0.0)) throw InputError(fmt::format("--D0 {}: the starting D must be > 0 (m^2/s)", setup.d0));
   const auto cells = static_cast<std::size_t>(setup.grid.nx * setup.grid.nz);
   if (map.times.empty()) throw InputError("fit2d map: no frames");
   for (const auto& row : map.phi)
     if (row.size() != cells) throw InputError("fit2d map: a frame does not match the grid");
   Fit2DResult r;
-  const fit_common::Start start =
-      fit_common::model_start(map.times, map.phi, cells, setup.from_first_frame, setup.phi0,
-                              "fit2d map", "fit2d map: the first frame has no data");
+  const fit_common::Start start = fit_common::model_start(map.times, map.phi, cells, setup.from_first_frame, setup.phi0,
+                                                          "fit2d map", "fit2d map: the first frame has no data");
   r.phi0 = start.phi0;
   const std::vector<double>& initial = start.initial;
   const double t_start = start.t_start;
@@ -297,8 +288,7 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
   Residuals2D f{&map, &setup, initial, t_start, setup.from_first_frame ? 1U : 0U, opt};
   const int p = f.inputs();
   const int m = f.values();
-  if (m <= p)
-    throw InputError(fmt::format("fit2d map: {} points cannot determine {} parameters", m, p));
+  if (m <= p) throw InputError(fmt::format("fit2d map: {} points cannot determine {} parameters", m, p));
   Eigen::VectorXd x(p);
   x[0] = setup.q0 / f.q_scale();
   x[1] = std::log(setup.d0);
@@ -323,8 +313,7 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
   Eigen::VectorXd f0(m);
   f.residual(best, f0);
   const Eigen::MatrixXd jac = fit_common::physical_jacobian(
-      r.raw_values, m,
-      [&](const std::vector<double>& v, Eigen::VectorXd& out) { f.residual(params_of(v), out); },
+      r.raw_values, m, [&](const std::vector<double>& v, Eigen::VectorXd& out) { f.residual(params_of(v), out); },
       [&](int k) { return k == 2 ? 1e-3 * f.s_scale() : 1e-300; });
   r.fitted_frames = static_cast<int>(map.times.size() - f.first);
   r.missing = r.fitted_frames * static_cast<int>(cells) - m;
@@ -346,8 +335,8 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
     for (std::size_t c = 0; c < cells; ++c)
       r.residual.phi[k][c] = k < f.first ? kNaN : map.phi[k][c] - r.model.phi[k][c];
   const auto from = static_cast<std::ptrdiff_t>(f.first);
-  r.residual_autocorrelation = lag1_autocorrelation(
-      fit_common::Rows(r.residual.phi.begin() + from, r.residual.phi.end()));
+  r.residual_autocorrelation =
+      lag1_autocorrelation(fit_common::Rows(r.residual.phi.begin() + from, r.residual.phi.end()));
   r.std_error_inflation = fit_common::std_error_inflation(r.residual_autocorrelation);
   Fit2DSetup again = setup;
   again.integrator = opt;
@@ -357,9 +346,8 @@ Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup) {
   again.q0 = best.q;
   again.d0 = best.diffusivity;
   if (setup.fit_gravity) again.s0 = best.gravity_speed;
-  r.bootstrap = fit_common::refit_bootstrap(
-      map, r.model.phi, r.residual.phi, f.first, boot,
-      [&](const Map2D& rep) { return fit_map2d(rep, again); });
+  r.bootstrap = fit_common::refit_bootstrap(map, r.model.phi, r.residual.phi, f.first, boot,
+                                            [&](const Map2D& rep) { return fit_map2d(rep, again); });
   return r;
 }
 

@@ -41,8 +41,8 @@ Map2D read_grid_map(const std::string& path, const GridMapLayout& layout, const 
 /// σ^k = ⟨σ⟩ (a window in which the cell is empty, f_mix = 0, counts 0 for both, as
 /// profile_from_map), and, when columns.velocity, the f_mix-weighted mean velocity
 /// Σ f u / Σ f (columns ux, uz). A cell empty in every window is an InputError.
-Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layout,
-                              double rho_material, const FieldColumns& columns);
+Fields2D fields_from_grid_map(const std::string& path, const GridMapLayout& layout, double rho_material,
+                              const FieldColumns& columns);
 
 /// The shear rate of each cell from the time-averaged (f_mix-weighted) streamwise velocity of a
 /// windowed grid map: r–z, ω = u_theta / r and γ̇ = r |∇ω| = r sqrt((∂ω/∂r)² + (∂ω/∂z)²); y–z,
@@ -64,8 +64,8 @@ ShearMobility shear_mobility_from_grid_map(const std::string& path, const GridMa
 
 struct Fit2DSetup {
   Grid2D grid;
-  Fields2D fields;     ///< ρ, σ^k and the mean flow (cell velocities or a streamfunction)
-  double phi0 = -1.0;  ///< uniform initial φ; < 0: the mean of the map's defined cells
+  Fields2D fields;                ///< ρ, σ^k and the mean flow (cell velocities or a streamfunction)
+  double phi0 = -1.0;             ///< uniform initial φ; < 0: the mean of the map's defined cells
   bool from_first_frame = false;  ///< start from the first frame (empty cells: its mean)
   double q0 = 0.0, d0 = 0.0;      ///< starting values (D0 > 0)
   double s0 = 0.0;                ///< s_g: its starting value (fit_gravity) or its fixed value
@@ -81,7 +81,7 @@ struct Fit2DResult {
   /// The optimiser's own values and standard errors (NaN where undefined), kept for a non-result.
   std::vector<double> raw_values, raw_std_errors;
   std::vector<std::vector<double>> covariance;  ///< s² (JᵀJ)⁻¹ at the raw optimum
-  double condition = 0;  ///< condition number of the scaled JᵀJ (∞ if singular)
+  double condition = 0;                         ///< condition number of the scaled JᵀJ (∞ if singular)
   double rss = 0, residual_std = 0, residual_rms = 0;
   /// RMS of (data − its mean over the fitted cells): the no-segregation baseline φ = const.
   double baseline_rms = 0;
@@ -102,9 +102,8 @@ struct Fit2DResult {
 Fit2DResult fit_map2d(const Map2D& map, const Fit2DSetup& setup);
 
 /// The model map at the map's times from `initial` at t_start (the forward problem of the fit).
-Map2D model_map2d(const Map2D& times, const Grid2D& grid, const Fields2D& fields,
-                  const Model2DParams& p, const std::vector<double>& initial, double t_start,
-                  const IntegratorOptions& opt);
+Map2D model_map2d(const Map2D& times, const Grid2D& grid, const Fields2D& fields, const Model2DParams& p,
+                  const std::vector<double>& initial, double t_start, const IntegratorOptions& opt);
 
 /// CSV text: t, x, z, phi_l_data, phi_l_model, residual (x is y or r).
 std::string residual_csv2d(const Grid2D& grid, const Map2D& data, const Map2D& model);

@@ -57,8 +57,7 @@ inline double mean_defined(const Rows& rows, std::size_t from) {
 /// Default step: 1/20 of the smallest frame interval (BDF2, second order in time), the first
 /// interval counted from t_start.
 inline double default_dt_max(const std::vector<double>& times, double t_start) {
-  double gap = times.front() > t_start ? times.front() - t_start
-                                       : std::numeric_limits<double>::infinity();
+  double gap = times.front() > t_start ? times.front() - t_start : std::numeric_limits<double>::infinity();
   for (std::size_t k = 1; k < times.size(); ++k) gap = std::min(gap, times[k] - times[k - 1]);
   return std::isfinite(gap) ? gap / 20.0 : 1.0;
 }
@@ -74,13 +73,11 @@ struct Start {
 /// the cells without data; at least 2 frames), the uniform `phi0` (0 ≤ phi0 ≤ 1) or, for phi0 < 0,
 /// the uniform mean of the map. `what` names the map in the errors; `no_first_frame_data` is the
 /// error for a first frame without data.
-inline Start model_start(const std::vector<double>& times, const Rows& phi, std::size_t cells,
-                         bool from_first_frame, double phi0, const std::string& what,
-                         const std::string& no_first_frame_data) {
+inline Start model_start(const std::vector<double>& times, const Rows& phi, std::size_t cells, bool from_first_frame,
+                         double phi0, const std::string& what, const std::string& no_first_frame_data) {
   Start st;
   if (from_first_frame) {
-    if (times.size() < 2)
-      throw InputError(what + ": starting from the first frame needs at least 2 frames");
+    if (times.size() < 2) throw InputError(what + ": starting from the first frame needs at least 2 frames");
     st.phi0 = mean_defined({phi.front()}, 0);
     if (std::isnan(st.phi0)) throw InputError(no_first_frame_data);
     st.initial = phi.front();
@@ -88,8 +85,7 @@ inline Start model_start(const std::vector<double>& times, const Rows& phi, std:
       if (std::isnan(v)) v = st.phi0;
     st.t_start = times.front();
   } else if (phi0 >= 0.0) {
-    if (!(phi0 <= 1.0))
-      throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", phi0));
+    if (!(phi0 <= 1.0)) throw InputError(fmt::format("--phi0 {}: allowed 0 <= phi0 <= 1", phi0));
     st.phi0 = phi0;
   } else {
     st.phi0 = mean_defined(phi, 0);
@@ -134,8 +130,8 @@ Minimum minimize(const F& f, Eigen::VectorXd& x) {
 /// Jacobian (m × p) in the physical parameters `values` by central differences with the step
 /// 1e-5 scale(k), scale(k) = max(|values[k]|, step_floor(k)); residual(v, out) evaluates at v.
 template <class Residual, class Floor>
-Eigen::MatrixXd physical_jacobian(const std::vector<double>& values, Eigen::Index m,
-                                  const Residual& residual, const Floor& step_floor) {
+Eigen::MatrixXd physical_jacobian(const std::vector<double>& values, Eigen::Index m, const Residual& residual,
+                                  const Floor& step_floor) {
   const auto p = static_cast<int>(values.size());
   Eigen::VectorXd fp(m), fm(m);
   Eigen::MatrixXd jac(m, p);
@@ -211,24 +207,22 @@ inline double std_error_inflation(double r) {
 /// model and residual maps: a replicate is `map` with those rows replaced, refitted by
 /// fit(replicate) (a result with converged and values); a failed or unconverged refit is left out.
 template <class Map, class Fit>
-BootstrapResult refit_bootstrap(const Map& map, const Rows& model, const Rows& residual,
-                                std::size_t first, const BootstrapOptions& options,
-                                const Fit& fit) {
+BootstrapResult refit_bootstrap(const Map& map, const Rows& model, const Rows& residual, std::size_t first,
+                                const BootstrapOptions& options, const Fit& fit) {
   const auto from = static_cast<std::ptrdiff_t>(first);
   const Rows model_rows(model.begin() + from, model.end());
   const Rows residual_rows(residual.begin() + from, residual.end());
-  return block_bootstrap(model_rows, residual_rows, options,
-                         [&](const Rows& rows) -> std::vector<double> {
-                           Map rep = map;
-                           std::copy(rows.begin(), rows.end(), rep.phi.begin() + from);
-                           try {
-                             const auto fr = fit(rep);
-                             if (!fr.converged) return {};
-                             return fr.values;
-                           } catch (const SimulationError&) {
-                             return {};
-                           }
-                         });
+  return block_bootstrap(model_rows, residual_rows, options, [&](const Rows& rows) -> std::vector<double> {
+    Map rep = map;
+    std::copy(rows.begin(), rows.end(), rep.phi.begin() + from);
+    try {
+      const auto fr = fit(rep);
+      if (!fr.converged) return {};
+      return fr.values;
+    } catch (const SimulationError&) {
+      return {};
+    }
+  });
 }
 
 }  // namespace demix::continuum::fit_common

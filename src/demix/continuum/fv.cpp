@@ -75,8 +75,7 @@ struct Integrator::Linear {
   }
 
   /// Solves J δ = rhs with J = diag(V) + c ∂(outflow)/∂φ at φ; returns false if singular.
-  bool solve(const FvSystem& sys, const std::vector<double>& phi, double c,
-             std::vector<double>& rhs) {
+  bool solve(const FvSystem& sys, const std::vector<double>& phi, double c, std::vector<double>& rhs) {
     const std::size_t n = sys.cells();
     if (tridiagonal) {
       sub.assign(n, 0.0);
@@ -144,12 +143,10 @@ struct Integrator::Linear {
 Integrator::Integrator(const FvSystem& sys, std::vector<double> phi0, IntegratorOptions opt)
     : sys_(sys), opt_(opt), phi_(std::move(phi0)), lin_(std::make_unique<Linear>(sys)) {
   if (phi_.size() != sys_.cells())
-    throw InputError(
-        fmt::format("initial profile has {} values, the grid {} cells", phi_.size(), sys_.cells()));
+    throw InputError(fmt::format("initial profile has {} values, the grid {} cells", phi_.size(), sys_.cells()));
   for (std::size_t j = 0; j < phi_.size(); ++j)
     if (!(phi_[j] >= 0.0 && phi_[j] <= 1.0))
-      throw InputError(
-          fmt::format("initial phi_l of cell {} is {}; allowed: 0 <= phi_l <= 1", j, phi_[j]));
+      throw InputError(fmt::format("initial phi_l of cell {} is {}; allowed: 0 <= phi_l <= 1", j, phi_[j]));
   if (!(opt_.dt_max > 0.0) || !std::isfinite(opt_.dt_max))
     throw InputError(fmt::format("time step {} s is invalid; allowed: dt > 0", opt_.dt_max));
 }
@@ -185,8 +182,7 @@ bool Integrator::implicit_step(double dt, bool use_bdf2, std::vector<double>& ou
 }
 
 void Integrator::advance_to(double t) {
-  if (!(t >= time_))
-    throw InputError(fmt::format("output time {} s precedes the current {} s", t, time_));
+  if (!(t >= time_)) throw InputError(fmt::format("output time {} s precedes the current {} s", t, time_));
   if (t == time_) return;
   const double span = t - time_;
   auto n = static_cast<long>(std::ceil(span / opt_.dt_max * (1.0 - 1e-12)));
@@ -222,9 +218,8 @@ void Integrator::advance_to(double t) {
     have_prev_ = had_prev;
     last_dt_ = last;
   }
-  throw SimulationError(
-      fmt::format("implicit step failed to converge near t = {} s even with step {} s", time_,
-                  span / static_cast<double>(n)));
+  throw SimulationError(fmt::format("implicit step failed to converge near t = {} s even with step {} s", time_,
+                                    span / static_cast<double>(n)));
 }
 
 }  // namespace demix::continuum

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "demix/core/csv.hpp"
 #include "demix/continuum/eigen.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::continuum {
@@ -50,20 +50,17 @@ StressProfile StressProfile::exponential(double a, double b, double rho) {
   return p;
 }
 
-StressProfile StressProfile::table(std::vector<double> y, std::vector<double> sigma,
-                                   std::vector<double> rho, const std::string& source) {
-  if (y.size() < 2)
-    throw InputError(fmt::format("{}: a profile needs at least 2 bins, got {}", source, y.size()));
+StressProfile StressProfile::table(std::vector<double> y, std::vector<double> sigma, std::vector<double> rho,
+                                   const std::string& source) {
+  if (y.size() < 2) throw InputError(fmt::format("{}: a profile needs at least 2 bins, got {}", source, y.size()));
   for (std::size_t i = 0; i < y.size(); ++i) {
     if (!std::isfinite(y[i]) || !std::isfinite(sigma[i]))
-      throw InputError(
-          fmt::format("{}: row {}: bin_center and sigma_k_yy must be finite", source, i + 1));
+      throw InputError(fmt::format("{}: row {}: bin_center and sigma_k_yy must be finite", source, i + 1));
     if (!(rho[i] > 0.0) || !std::isfinite(rho[i]))
-      throw InputError(
-          fmt::format("{}: row {}: density {} kg/m^3 is not > 0", source, i + 1, rho[i]));
+      throw InputError(fmt::format("{}: row {}: density {} kg/m^3 is not > 0", source, i + 1, rho[i]));
     if (i > 0 && !(y[i] > y[i - 1]))
-      throw InputError(fmt::format("{}: row {}: bin_center {} does not increase (previous {})",
-                                   source, i + 1, y[i], y[i - 1]));
+      throw InputError(
+          fmt::format("{}: row {}: bin_center {} does not increase (previous {})", source, i + 1, y[i], y[i - 1]));
   }
   StressProfile p;
   p.analytic_ = false;
@@ -81,12 +78,10 @@ StressProfile StressProfile::read_csv(const std::string& path, double rho_materi
   if (t.has("rho")) {
     rho = t.column("rho");
   } else if (t.has("f_mix")) {
-    if (!(rho_material > 0.0))
-      throw InputError(fmt::format("--rho-material {}: must be > 0 (kg/m^3)", rho_material));
+    if (!(rho_material > 0.0)) throw InputError(fmt::format("--rho-material {}: must be > 0 (kg/m^3)", rho_material));
     rho = t.column("f_mix");
     for (std::size_t i = 0; i < rho.size(); ++i) {
-      if (!(rho[i] > 0.0))
-        throw InputError(fmt::format("{}:{}: f_mix {} is not > 0", path, t.line_of(i), rho[i]));
+      if (!(rho[i] > 0.0)) throw InputError(fmt::format("{}:{}: f_mix {} is not > 0", path, t.line_of(i), rho[i]));
       rho[i] *= rho_material;
     }
   } else {
@@ -94,8 +89,8 @@ StressProfile StressProfile::read_csv(const std::string& path, double rho_materi
   }
   for (std::size_t i = 1; i < y.size(); ++i)
     if (!(y[i] > y[i - 1]))
-      throw InputError(fmt::format("{}:{}: bin_center {} does not increase (previous {})", path,
-                                   t.line_of(i), y[i], y[i - 1]));
+      throw InputError(
+          fmt::format("{}:{}: bin_center {} does not increase (previous {})", path, t.line_of(i), y[i], y[i - 1]));
   return table(y, s, rho, path);
 }
 
@@ -112,10 +107,8 @@ Model1D::Model1D(const Model1DParams& p, const StressProfile& profile) : p_(p) {
   if (p.cells < 2) throw InputError(fmt::format("--cells {}: need at least 2 cells", p.cells));
   if (!(p.diffusivity > 0.0) || !std::isfinite(p.diffusivity))
     throw InputError(fmt::format("--D {}: the diffusivity must be > 0 (m^2/s)", p.diffusivity));
-  if (!std::isfinite(p.q))
-    throw InputError(fmt::format("--q {}: must be a finite number (s)", p.q));
-  if (!std::isfinite(p.drift))
-    throw InputError(fmt::format("--drift {}: must be a finite number (m/s)", p.drift));
+  if (!std::isfinite(p.q)) throw InputError(fmt::format("--q {}: must be a finite number (s)", p.q));
+  if (!std::isfinite(p.drift)) throw InputError(fmt::format("--drift {}: must be a finite number (m/s)", p.drift));
   const auto n = static_cast<std::size_t>(p.cells);
   h_ = p.width / static_cast<double>(n);
   y_.resize(n);
@@ -143,8 +136,7 @@ std::vector<double> Model1D::steady_state(double mass) const {
   const std::size_t n = y_.size();
   const double total = h_ * static_cast<double>(n);
   if (!(mass >= 0.0 && mass <= total))
-    throw InputError(
-        fmt::format("steady state: mass {} outside the allowed range [0, W = {}]", mass, total));
+    throw InputError(fmt::format("steady state: mass {} outside the allowed range [0, W = {}]", mass, total));
   if (mass == 0.0) return std::vector<double>(n, 0.0);
   if (mass == total) return std::vector<double>(n, 1.0);
   // Quadrature solution: logit φ = ψ + C with ψ' = a/D (exact in the continuum), C by bisection.
@@ -187,8 +179,7 @@ std::vector<double> Model1D::steady_state(double mass) const {
       t.emplace_back(static_cast<int>(f), static_cast<int>(f), dl);
       t.emplace_back(static_cast<int>(f), static_cast<int>(f + 1), dr);
     }
-    for (std::size_t j = 0; j < n; ++j)
-      t.emplace_back(static_cast<int>(n - 1), static_cast<int>(j), h_ / total);
+    for (std::size_t j = 0; j < n; ++j) t.emplace_back(static_cast<int>(n - 1), static_cast<int>(j), h_ / total);
     jm.setFromTriplets(t.begin(), t.end());
     lu.compute(jm);
     if (lu.info() != Eigen::Success) break;
@@ -223,14 +214,13 @@ std::vector<double> Model1D::steady_state(double mass) const {
   return phi;
 }
 
-Solution1D solve(const Model1D& model, const std::vector<double>& phi0,
-                 const std::vector<double>& times, const IntegratorOptions& opt) {
+Solution1D solve(const Model1D& model, const std::vector<double>& phi0, const std::vector<double>& times,
+                 const IntegratorOptions& opt) {
   Solution1D out;
   Integrator integ(model.system(), phi0, opt);
   for (std::size_t k = 0; k < times.size(); ++k) {
     if (!(times[k] >= 0.0) || (k > 0 && !(times[k] > times[k - 1])))
-      throw InputError(
-          fmt::format("output times must be >= 0 and increasing; time {} is {}", k, times[k]));
+      throw InputError(fmt::format("output times must be >= 0 and increasing; time {} is {}", k, times[k]));
     integ.advance_to(times[k]);
     out.times.push_back(times[k]);
     out.phi.push_back(integ.phi());

@@ -15,8 +15,8 @@ namespace demix::continuum {
 class StressProfile {
  public:
   static StressProfile exponential(double a, double b, double rho);
-  static StressProfile table(std::vector<double> y, std::vector<double> sigma,
-                             std::vector<double> rho, const std::string& source);
+  static StressProfile table(std::vector<double> y, std::vector<double> sigma, std::vector<double> rho,
+                             const std::string& source);
   /// Reads an `analyze` profile CSV: columns `bin_center`, `sigma_k_yy` and `rho` or `f_mix`
   /// (then ρ = rho_material · f_mix).
   static StressProfile read_csv(const std::string& path, double rho_material);
@@ -72,8 +72,8 @@ struct Solution1D {
 };
 
 /// Integrates from `phi0` at t = 0 and records φ at each of `times` (ascending, ≥ 0).
-Solution1D solve(const Model1D& model, const std::vector<double>& phi0,
-                 const std::vector<double>& times, const IntegratorOptions& opt);
+Solution1D solve(const Model1D& model, const std::vector<double>& phi0, const std::vector<double>& times,
+                 const IntegratorOptions& opt);
 
 /// Segregation index σ̄ = sqrt( Σ_j (φ_j − ⟨φ⟩)² / (N_y − 1) ) (SPEC §3.3).
 double segregation_index(const std::vector<double>& phi);

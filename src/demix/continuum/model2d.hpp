@@ -59,9 +59,7 @@ class Model2D {
   [[nodiscard]] const Grid2D& grid() const { return grid_; }
   [[nodiscard]] const std::vector<double>& x_centres() const { return xc_; }
   [[nodiscard]] const std::vector<double>& z_centres() const { return zc_; }
-  [[nodiscard]] std::size_t index(int i, int k) const {
-    return static_cast<std::size_t>(k * grid_.nx + i);
-  }
+  [[nodiscard]] std::size_t index(int i, int k) const { return static_cast<std::size_t>(k * grid_.nx + i); }
 
  private:
   Grid2D grid_;

@@ -18,8 +18,7 @@ int line_of(const toml::node& n) { return n.source().begin.line > 0 ? static_cas
 }  // namespace
 
 toml::table read_config_file(const std::string& file) {
-  if (!std::filesystem::is_regular_file(file))
-    throw InputError(fmt::format("--config '{}': no such file", file));
+  if (!std::filesystem::is_regular_file(file)) throw InputError(fmt::format("--config '{}': no such file", file));
   return parse_toml_file(file);
 }
 

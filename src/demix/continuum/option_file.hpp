@@ -3,10 +3,10 @@
 // (`--config FILE.toml`): the key is the long option name without its dashes, inner dashes as
 // underscores (--t-end → t_end). A value given on the command line overrides the file's; the
 // file's values are type-checked all the same, and its keys are strict (TomlTable::reject_unknown).
+#include <toml++/toml.h>
 #include <functional>
 #include <map>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "demix/core/error.hpp"

@@ -27,18 +27,14 @@ struct Geom {
         dz((g.z_max - g.z_min) / g.nz),
         x_min(g.x_min),
         axi(g.geometry == Geometry::axisymmetric) {
-    if (g.nx < 1 || g.nz < 1)
-      throw InputError(fmt::format("grid {} x {}: need nx, nz >= 1", g.nx, g.nz));
-    if (!(g.x_max > g.x_min) || !(g.z_max > g.z_min))
-      throw InputError("grid: need x_max > x_min and z_max > z_min");
+    if (g.nx < 1 || g.nz < 1) throw InputError(fmt::format("grid {} x {}: need nx, nz >= 1", g.nx, g.nz));
+    if (!(g.x_max > g.x_min) || !(g.z_max > g.z_min)) throw InputError("grid: need x_max > x_min and z_max > z_min");
   }
   [[nodiscard]] double xf(int i) const { return x_min + i * dx; }
   /// Area of the x-face between cells i and i+1.
   [[nodiscard]] double area_x(int i) const { return (axi ? xf(i + 1) : 1.0) * dz; }
   /// Area of a z-face over column i.
-  [[nodiscard]] double area_z(int i) const {
-    return axi ? 0.5 * (xf(i + 1) * xf(i + 1) - xf(i) * xf(i)) : dx;
-  }
+  [[nodiscard]] double area_z(int i) const { return axi ? 0.5 * (xf(i + 1) * xf(i + 1) - xf(i) * xf(i)) : dx; }
   [[nodiscard]] std::size_t cell(int i, int k) const { return static_cast<std::size_t>(k * nx + i); }
   [[nodiscard]] std::size_t fx(int i, int k) const { return static_cast<std::size_t>(k * (nx - 1) + i); }
   [[nodiscard]] std::size_t fz(int i, int k) const { return static_cast<std::size_t>(k * nx + i); }
@@ -46,8 +42,8 @@ struct Geom {
   [[nodiscard]] std::size_t nfz() const { return static_cast<std::size_t>(nx * (nz - 1)); }
   void check(const FaceFluxes2D& u) const {
     if (u.x.size() != nfx() || u.z.size() != nfz())
-      throw InputError(fmt::format("face fluxes: {} x-faces and {} z-faces given, the grid has {} and {}",
-                                   u.x.size(), u.z.size(), nfx(), nfz()));
+      throw InputError(fmt::format("face fluxes: {} x-faces and {} z-faces given, the grid has {} and {}", u.x.size(),
+                                   u.z.size(), nfx(), nfz()));
   }
 };
 
@@ -58,22 +54,18 @@ double max_abs(const std::vector<double>& a, double m = 0.0) {
 
 }  // namespace
 
-FaceFluxes2D face_fluxes(const Grid2D& grid, const std::vector<double>& ux,
-                         const std::vector<double>& uz) {
+FaceFluxes2D face_fluxes(const Grid2D& grid, const std::vector<double>& ux, const std::vector<double>& uz) {
   const Geom g(grid);
   const auto n = static_cast<std::size_t>(g.nx * g.nz);
   if (ux.size() != n || uz.size() != n)
-    throw InputError(fmt::format("velocities: u_x/u_z have {}/{} values, the grid {} cells", ux.size(),
-                                 uz.size(), n));
+    throw InputError(fmt::format("velocities: u_x/u_z have {}/{} values, the grid {} cells", ux.size(), uz.size(), n));
   FaceFluxes2D u;
   u.x.resize(g.nfx());
   u.z.resize(g.nfz());
   for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i + 1 < g.nx; ++i)
-      u.x[g.fx(i, k)] = g.area_x(i) * 0.5 * (ux[g.cell(i, k)] + ux[g.cell(i + 1, k)]);
+    for (int i = 0; i + 1 < g.nx; ++i) u.x[g.fx(i, k)] = g.area_x(i) * 0.5 * (ux[g.cell(i, k)] + ux[g.cell(i + 1, k)]);
   for (int k = 0; k + 1 < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i)
-      u.z[g.fz(i, k)] = g.area_z(i) * 0.5 * (uz[g.cell(i, k)] + uz[g.cell(i, k + 1)]);
+    for (int i = 0; i < g.nx; ++i) u.z[g.fz(i, k)] = g.area_z(i) * 0.5 * (uz[g.cell(i, k)] + uz[g.cell(i, k + 1)]);
   return u;
 }
 
@@ -136,8 +128,7 @@ FlowProjection project_fluxes(const Grid2D& grid, const FaceFluxes2D& u) {
     Eigen::SparseMatrix<double> K(n - 1, n - 1);
     K.setFromTriplets(trip.begin(), trip.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
-    if (ldlt.info() != Eigen::Success)
-      throw SimulationError("flow projection: the Laplacian factorisation failed");
+    if (ldlt.info() != Eigen::Success) throw SimulationError("flow projection: the Laplacian factorisation failed");
     Eigen::VectorXd rhs(n - 1);
     for (int c = 1; c < n; ++c) rhs[c - 1] = -div[static_cast<std::size_t>(c)];
     Eigen::VectorXd x = ldlt.solve(rhs);
@@ -154,8 +145,7 @@ FlowProjection project_fluxes(const Grid2D& grid, const FaceFluxes2D& u) {
     for (int i = 0; i + 1 < g.nx; ++i)
       removed.x[g.fx(i, k)] = g.area_x(i) / g.dx * (p[g.cell(i + 1, k)] - p[g.cell(i, k)]);
   for (int k = 0; k + 1 < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i)
-      removed.z[g.fz(i, k)] = g.area_z(i) / g.dz * (p[g.cell(i, k + 1)] - p[g.cell(i, k)]);
+    for (int i = 0; i < g.nx; ++i) removed.z[g.fz(i, k)] = g.area_z(i) / g.dz * (p[g.cell(i, k + 1)] - p[g.cell(i, k)]);
   for (std::size_t f = 0; f < g.nfx(); ++f) out.flux.x[f] -= removed.x[f];
   for (std::size_t f = 0; f < g.nfz(); ++f) out.flux.z[f] -= removed.z[f];
   out.norm_removed = flux_norm(grid, removed);
@@ -170,8 +160,7 @@ FlowProjection project_fluxes(const Grid2D& grid, const FaceFluxes2D& u) {
   return out;
 }
 
-FlowProjection project_flow(const Grid2D& grid, const std::vector<double>& ux,
-                            const std::vector<double>& uz) {
+FlowProjection project_flow(const Grid2D& grid, const std::vector<double>& ux, const std::vector<double>& uz) {
   return project_fluxes(grid, face_fluxes(grid, ux, uz));
 }
 
@@ -187,8 +176,7 @@ std::vector<double> streamfunction_from_fluxes(const Grid2D& grid, const FaceFlu
   std::vector<double> psi(static_cast<std::size_t>(cx * (g.nz + 1)), 0.0);
   for (int k = 1; k < g.nz; ++k) {
     for (int i = 0; i + 1 < g.nx; ++i)
-      psi[static_cast<std::size_t>(k * cx + i + 1)] =
-          psi[static_cast<std::size_t>(k * cx + i)] - u.z[g.fz(i, k - 1)];
+      psi[static_cast<std::size_t>(k * cx + i + 1)] = psi[static_cast<std::size_t>(k * cx + i)] - u.z[g.fz(i, k - 1)];
   }
   return psi;
 }

@@ -23,8 +23,7 @@ struct FaceFluxes2D {
 };
 
 /// The model's face fluxes of cell velocities (ux, uz indexed k·nx + i), as Model2D forms them.
-FaceFluxes2D face_fluxes(const Grid2D& grid, const std::vector<double>& ux,
-                         const std::vector<double>& uz);
+FaceFluxes2D face_fluxes(const Grid2D& grid, const std::vector<double>& ux, const std::vector<double>& uz);
 
 /// Net outflow Σ_f ±U_f of each cell (index k·nx + i): the discrete divergence times the volume.
 std::vector<double> discrete_divergence(const Grid2D& grid, const FaceFluxes2D& u);
@@ -46,8 +45,7 @@ struct FlowProjection {
 FlowProjection project_fluxes(const Grid2D& grid, const FaceFluxes2D& u);
 
 /// Projects cell velocities: face_fluxes, then project_fluxes.
-FlowProjection project_flow(const Grid2D& grid, const std::vector<double>& ux,
-                            const std::vector<double>& uz);
+FlowProjection project_flow(const Grid2D& grid, const std::vector<double>& ux, const std::vector<double>& uz);
 
 /// Corner streamfunction ψ (index k·(nx+1) + i, ψ = 0 on the walls) whose differences are the
 /// given fluxes, in the convention of Fields2D::streamfunction: the z-fluxes summed along x from

@@ -1,11 +1,11 @@
 #include "demix/core/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <atomic>
 #include <cerrno>
-#include <fcntl.h>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include "demix/core/error.hpp"
 

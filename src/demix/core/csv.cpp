@@ -47,11 +47,9 @@ CsvTable CsvTable::read(const std::string& path) {
     std::vector<std::string> fields = split(s);
     if (!have_header) {
       for (const std::string& name : fields) {
-        if (name.empty())
-          throw InputError(fmt::format("{}:{}: empty column name in header", path, line_no));
+        if (name.empty()) throw InputError(fmt::format("{}:{}: empty column name in header", path, line_no));
         if (t.columns_.count(name) != 0)
-          throw InputError(
-              fmt::format("{}:{}: column '{}' appears twice in header", path, line_no, name));
+          throw InputError(fmt::format("{}:{}: column '{}' appears twice in header", path, line_no, name));
         t.names_.push_back(name);
         t.columns_[name] = {};
       }
@@ -59,16 +57,15 @@ CsvTable CsvTable::read(const std::string& path) {
       continue;
     }
     if (fields.size() != t.names_.size())
-      throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", path, line_no,
-                                   fields.size(), t.names_.size()));
+      throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", path, line_no, fields.size(),
+                                   t.names_.size()));
     for (std::size_t c = 0; c < fields.size(); ++c) {
       const std::string& f = fields[c];
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(f.c_str(), &end);
       if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE)
-        throw InputError(
-            fmt::format("{}:{}: column '{}': '{}' is not a number", path, line_no, t.names_[c], f));
+        throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, line_no, t.names_[c], f));
       t.columns_[t.names_[c]].push_back(v);
     }
     t.lines_.push_back(line_no);
@@ -85,8 +82,7 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
   if (it == columns_.end()) {
     std::string present;
     for (const std::string& n : names_) present += (present.empty() ? "" : ", ") + n;
-    throw InputError(
-        fmt::format("CSV file '{}' has no column '{}' (columns: {})", path_, name, present));
+    throw InputError(fmt::format("CSV file '{}' has no column '{}' (columns: {})", path_, name, present));
   }
   return it->second;
 }

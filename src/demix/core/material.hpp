@@ -18,9 +18,9 @@ struct Material {
 /// A species: one material, one mean diameter, and a uniform spread of the radius.
 struct Species {
   std::string name;
-  int material = 0;              ///< index into the material list
-  double diameter = 0.0;         ///< mean diameter, m
-  double polydispersity = 0.0;   ///< radii uniform in R (1 +- polydispersity), e.g. 0.1 for +-10 %
+  int material = 0;             ///< index into the material list
+  double diameter = 0.0;        ///< mean diameter, m
+  double polydispersity = 0.0;  ///< radii uniform in R (1 +- polydispersity), e.g. 0.1 for +-10 %
 
   double mean_radius() const { return 0.5 * diameter; }
 };

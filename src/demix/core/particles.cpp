@@ -4,8 +4,8 @@
 
 namespace demix {
 
-std::size_t Particles::add(std::int64_t global_id, int species_index, double r, double m,
-                           const Vec3& x, const Vec3& v, const Vec3& w, int motion_group) {
+std::size_t Particles::add(std::int64_t global_id, int species_index, double r, double m, const Vec3& x, const Vec3& v,
+                           const Vec3& w, int motion_group) {
   assert(size() == n_owned && "add owned particles before ghosts exist");
   const bool free = motion_group == kFreeParticle;
   id.push_back(global_id);

@@ -128,7 +128,8 @@ void ContactHistory::export_to(const NeighborList& list, const Particles& P, std
   for (std::size_t k = 0; k < spring_.size(); ++k) springs[k] = spring(k);
   keys.clear();
   for (std::size_t i = 0; i < P.n_owned; ++i) {
-    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) keys.push_back(pair_key(P.id[i], P.id[list.other[k]]));
+    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k)
+      keys.push_back(pair_key(P.id[i], P.id[list.other[k]]));
   }
 }
 

@@ -79,7 +79,8 @@ std::vector<ContactRecord> Simulation::contacts() const {
           force = c.force;
           if (rk4) spring = c.spring;
         }
-        out.push_back({P.id[i], P.id[j], i, j, delta, nrm, force, P.pos[i] + (P.radius[i] - 0.5 * delta) * nrm, d, spring});
+        out.push_back(
+            {P.id[i], P.id[j], i, j, delta, nrm, force, P.pos[i] + (P.radius[i] - 0.5 * delta) * nrm, d, spring});
       }
       for (std::size_t w = 0; w < walls.size(); ++w) {
         const WallContact g = walls.contact(w, P.pos[i], P.radius[i]);

@@ -3,8 +3,8 @@
 // contacts, gravity and (velocity Verlet) the second half kick. One barrier inside (after the
 // ghost refresh) and point-to-point waits for the spills (thread_ranges.hpp): thread wake-ups and
 // waits, not arithmetic, limit two threads.
-#include <algorithm>
 #include <omp.h>
+#include <algorithm>
 
 #include "demix/core/buffers.hpp"
 #include "demix/engine/pair_batch.hpp"
@@ -218,7 +218,8 @@ void Simulation::force_region(Springs ps, Springs ws, bool refresh_ghosts, doubl
       const std::uint32_t* ghost_order = ranges_.ghost_order();
       for (int r = t; r < T; r += team) {
         const auto ru = static_cast<std::size_t>(r);
-        for (std::uint32_t k = ranges_.ghost_begin(ru); k < ranges_.ghost_begin(ru + 1); ++k) refresh_ghost(ghost_order[k]);
+        for (std::uint32_t k = ranges_.ghost_begin(ru); k < ranges_.ghost_begin(ru + 1); ++k)
+          refresh_ghost(ghost_order[k]);
       }
       if (team > 1) {
         timer.close(StepProfile::pairs, barrier);
@@ -229,8 +230,13 @@ void Simulation::force_region(Springs ps, Springs ws, bool refresh_ghosts, doubl
     for (int r = t; r < T; r += team) {
       timer.begin(StepProfile::pairs);
       const auto ru = static_cast<std::size_t>(r);
-      const RangeOutput out{P.force.data(), P.torque.data(), n, T == 1 ? 0 : ranges_.begin(ru), T == 1 ? n : ranges_.end(ru),
-                            T == 1 ? nullptr : &ranges_.spills(ru), applied};
+      const RangeOutput out{P.force.data(),
+                            P.torque.data(),
+                            n,
+                            T == 1 ? 0 : ranges_.begin(ru),
+                            T == 1 ? n : ranges_.end(ru),
+                            T == 1 ? nullptr : &ranges_.spills(ru),
+                            applied};
       if (out.spill) out.spill->clear();
       std::fill(out.F + out.b, out.F + out.e, Vec3{});
       std::fill(out.M + out.b, out.M + out.e, Vec3{});
@@ -286,7 +292,8 @@ void Simulation::force_region(Springs ps, Springs ws, bool refresh_ghosts, doubl
     // The wait at the region's closing barrier: from each thread's end to the join.
     const double join = omp_get_wtime();
     for (int t = 0; t < ranges_.team_seen(); ++t) {
-      prof_.wait[static_cast<std::size_t>(t)][StepProfile::walls_kick] += join - phase_end_[static_cast<std::size_t>(t)];
+      prof_.wait[static_cast<std::size_t>(t)][StepProfile::walls_kick] +=
+          join - phase_end_[static_cast<std::size_t>(t)];
     }
   }
   note_team();

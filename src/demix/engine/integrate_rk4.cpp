@@ -3,8 +3,8 @@
 // Coulomb reset and the reset on separation to the step's starting springs (StageSprings,
 // spring_policy.hpp). A stage whose positions leave the neighbour lists' validity starts the step
 // again from its saved start, with lists built there.
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "demix/core/buffers.hpp"
 #include "demix/core/error.hpp"

@@ -6,8 +6,8 @@
 //      at the new positions, and the second half kick, each particle as soon as its force is
 //      complete.
 // The springs are advanced inside the pair loop (VerletSprings, spring_policy.hpp).
-#include <cmath>
 #include <omp.h>
+#include <cmath>
 
 #include "demix/engine/simulation.hpp"
 #include "demix/engine/spring_policy.hpp"

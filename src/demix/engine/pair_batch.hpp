@@ -31,18 +31,18 @@ struct PairBatch {
   static constexpr int kSize = 64;
   int count = 0;
   std::uint32_t i[kSize], j[kSize], k[kSize];  // particles and list entry
-  std::uint32_t held[kSize];                    // 1: the stored spring holds, 0: start from zero
+  std::uint32_t held[kSize];                   // 1: the stored spring holds, 0: start from zero
   // inputs
-  alignas(64) double dx[kSize], dy[kSize], dz[kSize];    // x_j − x_i
+  alignas(64) double dx[kSize], dy[kSize], dz[kSize];  // x_j − x_i
   alignas(64) double ri[kSize], rj[kSize];
   alignas(64) double vix[kSize], viy[kSize], viz[kSize];
   alignas(64) double vjx[kSize], vjy[kSize], vjz[kSize];
   alignas(64) double wix[kSize], wiy[kSize], wiz[kSize];
   alignas(64) double wjx[kSize], wjy[kSize], wjz[kSize];
-  alignas(64) double sx[kSize], sy[kSize], sz[kSize];    // spring before rotation
+  alignas(64) double sx[kSize], sy[kSize], sz[kSize];  // spring before rotation
   alignas(64) double kn[kSize], kt[kSize], eta_n[kSize], eta_t[kSize], mu[kSize];
   // outputs
-  alignas(64) double fx[kSize], fy[kSize], fz[kSize];    // total force on i
+  alignas(64) double fx[kSize], fy[kSize], fz[kSize];     // total force on i
   alignas(64) double tix[kSize], tiy[kSize], tiz[kSize];  // torque on i: (R_i n) × F_t
   alignas(64) double tjx[kSize], tjy[kSize], tjz[kSize];  // torque on j: (R_j n) × F_t
   alignas(64) double nsx[kSize], nsy[kSize], nsz[kSize];  // spring after the Coulomb reset

@@ -3,8 +3,8 @@
 // in space, the ghosts and both lists are built again, and the contact history is handed over.
 // Every pass is split over the engine's threads and gives the same result for every thread count
 // (no reductions in floating point): lists and springs do not depend on threads.
-#include <algorithm>
 #include <omp.h>
+#include <algorithm>
 
 #include "demix/core/buffers.hpp"
 #include "demix/engine/simulation.hpp"

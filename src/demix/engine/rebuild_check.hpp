@@ -61,7 +61,7 @@ template <class Far2>
 bool lists_expired(const DisplacementBounds& b, double skin, bool translated_images, Far2&& far2) {
   if (!(b.hi.x >= b.lo.x)) return false;  // no particle
   const double s2 = skin * skin;
-  if (b.max2 > s2) return true;         // a wall may be in reach
+  if (b.max2 > s2) return true;          // a wall may be in reach
   if (4.0 * b.max2 <= s2) return false;  // 2 max |Δx| ≤ s
   if (!translated_images) return true;
   if (norm2(b.hi - b.lo) <= s2) return false;  // the box's diagonal bounds 2 max |Δx − W| from above
@@ -69,6 +69,7 @@ bool lists_expired(const DisplacementBounds& b, double skin, bool translated_ima
 }
 
 // OpenMP reduction of the bounds over threads: reduction(merge_bounds : b).
-#pragma omp declare reduction(merge_bounds : DisplacementBounds : omp_out.merge(omp_in)) initializer(omp_priv = DisplacementBounds{})
+#pragma omp declare reduction(merge_bounds:DisplacementBounds \
+                              : omp_out.merge(omp_in)) initializer(omp_priv = DisplacementBounds{})
 
 }  // namespace demix

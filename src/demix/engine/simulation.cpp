@@ -2,12 +2,12 @@
 
 // Set-up, validation, checkpoint export and resume, and the messages of a step that stops. The
 // step itself: integrate_verlet.cpp, integrate_rk4.cpp, force_region.cpp, rebuild.cpp.
+#include <fmt/format.h>
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <iostream>
 #include <limits>
-#include <omp.h>
 
 #include "demix/contact/laws.hpp"
 #include "demix/contact/time_step.hpp"
@@ -49,17 +49,15 @@ void Simulation::prepare() {
   if (p.n_owned >= (std::size_t{1} << 31)) throw InputError("more than 2^31 particles");
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     if (p.species[i] < 0 || p.species[i] >= model.n_species()) {
-      throw InputError(fmt::format("particle {} has species {}, which does not exist", p.id[i],
-                                   p.species[i]));
+      throw InputError(fmt::format("particle {} has species {}, which does not exist", p.id[i], p.species[i]));
     }
     if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0)) {
-      throw InputError(fmt::format("particle {} has radius {} m and mass {} kg; both must be > 0",
-                                   p.id[i], p.radius[i], p.mass[i]));
+      throw InputError(
+          fmt::format("particle {} has radius {} m and mass {} kg; both must be > 0", p.id[i], p.radius[i], p.mass[i]));
     }
-    if (p.motion[i] != kFreeParticle &&
-        (p.motion[i] < 0 || p.motion[i] >= static_cast<int>(motions.size()))) {
-      throw InputError(fmt::format("particle {} refers to motion group {}, which does not exist",
-                                   p.id[i], p.motion[i]));
+    if (p.motion[i] != kFreeParticle && (p.motion[i] < 0 || p.motion[i] >= static_cast<int>(motions.size()))) {
+      throw InputError(
+          fmt::format("particle {} refers to motion group {}, which does not exist", p.id[i], p.motion[i]));
     }
     if (p.id[i] < 0 || p.id[i] >= (std::int64_t{1} << 31)) {
       throw InputError(fmt::format("particle id {} is out of range [0, 2^31)", p.id[i]));
@@ -67,7 +65,8 @@ void Simulation::prepare() {
   }
   if (const std::string bad = non_finite_report(false); !bad.empty()) throw InputError(bad);
   if (!(max_overlap_fraction >= 0.0)) {
-    throw InputError(fmt::format("max_overlap_fraction {} is invalid; allowed: >= 0 (0: no limit)", max_overlap_fraction));
+    throw InputError(
+        fmt::format("max_overlap_fraction {} is invalid; allowed: >= 0 (0: no limit)", max_overlap_fraction));
   }
   // Pair parameters by (species, prescribed?) of both particles, for the force loop: a pair of
   // two prescribed particles is never listed (its slot holds the free-fixed entry).
@@ -77,8 +76,8 @@ void Simulation::prepare() {
     for (std::size_t b = 0; b < 2 * ns; ++b) {
       const int sa = static_cast<int>(a % ns), sb = static_cast<int>(b % ns);
       const bool fixed_a = a >= ns, fixed_b = b >= ns;
-      pair_table_[a * 2 * ns + b] = fixed_a && !fixed_b ? model.table_params(sb, sa, true)
-                                                        : model.table_params(sa, sb, fixed_b);
+      pair_table_[a * 2 * ns + b] =
+          fixed_a && !fixed_b ? model.table_params(sb, sa, true) : model.table_params(sa, sb, fixed_b);
     }
   }
   wall_slot_.clear();
@@ -99,8 +98,10 @@ void Simulation::prepare() {
     for (std::size_t i = 0; i < p.n_owned; ++i) {
       const double r = std::hypot(p.pos[i].x, p.pos[i].y);
       if (r < domain.sector_inner_radius) {
-        throw InputError(fmt::format("particle {} is at r = {:g} m from the sector's axis, inside its inner radius "
-                                     "{:g} m (Domain::sector_inner_radius)", p.id[i], r, domain.sector_inner_radius));
+        throw InputError(
+            fmt::format("particle {} is at r = {:g} m from the sector's axis, inside its inner radius "
+                        "{:g} m (Domain::sector_inner_radius)",
+                        p.id[i], r, domain.sector_inner_radius));
       }
     }
   }
@@ -146,7 +147,8 @@ void Simulation::resume(const EngineState& s) {
   prepare();
   for (const std::vector<Vec3>* springs : {&s.springs, &s.wall_springs}) {
     for (const Vec3& v : *springs) {
-      if (!describe_if_non_finite("spring", v).empty()) throw InputError("the saved state holds a non-finite tangential spring");
+      if (!describe_if_non_finite("spring", v).empty())
+        throw InputError("the saved state holds a non-finite tangential spring");
     }
   }
   if (const std::string bad = non_finite_report(false); !bad.empty()) throw InputError(bad);
@@ -172,7 +174,8 @@ void Simulation::resume(const EngineState& s) {
   std::size_t loaded = 0, kept = 0;
   for (const Vec3& v : s.wall_springs) loaded += v == Vec3{} ? 0 : 1;
   for (const Vec3& v : wall_list_.spring_vector()) kept += v == Vec3{} ? 0 : 1;
-  if (kept != loaded) throw InputError("the saved wall springs do not match the rebuilt wall list (state from another system?)");
+  if (kept != loaded)
+    throw InputError("the saved wall springs do not match the rebuilt wall list (state from another system?)");
   std::copy(now.begin(), now.end(), P.pos.begin());
   refresh_ghosts(P, ghosts_);
   x_at_build_ = s.x_at_build;
@@ -221,7 +224,8 @@ std::string Simulation::non_finite_report(bool with_springs) const {
     for (std::size_t i = 0; i < P.n_owned; ++i) {
       for (std::uint32_t k = list_.first[i]; k < list_.first[i + 1]; ++k) {
         const std::string d = describe_if_non_finite("tangential spring", history_.spring(k));
-        if (!d.empty()) return fmt::format("the pair of particles {} and {} has a non-finite {}", P.id[i], P.id[list_.other[k]], d);
+        if (!d.empty())
+          return fmt::format("the pair of particles {} and {} has a non-finite {}", P.id[i], P.id[list_.other[k]], d);
       }
       for (std::uint32_t e = wall_list_.begin(i); e < wall_list_.end(i); ++e) {
         const std::string d = describe_if_non_finite("wall spring", wall_list_.spring(e));

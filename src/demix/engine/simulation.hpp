@@ -31,10 +31,10 @@ enum class Integrator { velocity_verlet, rk4 };
 struct EngineState {
   double time = 0.0;
   std::int64_t step = 0, rebuilds = 0;
-  std::vector<Vec3> x_at_build;               ///< owned positions when the list was built
-  std::vector<std::uint64_t> spring_keys;     ///< (id_i << 32 | id_j) of each list entry
-  std::vector<Vec3> springs;                  ///< tangential spring of each list entry
-  std::vector<Vec3> wall_springs;             ///< n_owned × walls
+  std::vector<Vec3> x_at_build;            ///< owned positions when the list was built
+  std::vector<std::uint64_t> spring_keys;  ///< (id_i << 32 | id_j) of each list entry
+  std::vector<Vec3> springs;               ///< tangential spring of each list entry
+  std::vector<Vec3> wall_springs;          ///< n_owned × walls
   std::vector<Vec3> plane_points, plane_normals, cylinder_points, cylinder_axes;
 };
 
@@ -43,13 +43,12 @@ struct ContactRecord {
   std::int64_t id_i, id_j;  ///< j = -1 - wall index for wall contacts
   std::size_t i, j;         ///< local indices (j may be a ghost; for walls j = i)
   double overlap;
-  Vec3 normal;              ///< from i to j
-  Vec3 force;               ///< on i from j
-  Vec3 point;               ///< contact point (midway through the overlap)
-  Vec3 branch;              ///< x_j − x_i (for walls: from the centre to the contact point)
-  Vec3 spring;              ///< tangential spring δ_t
+  Vec3 normal;  ///< from i to j
+  Vec3 force;   ///< on i from j
+  Vec3 point;   ///< contact point (midway through the overlap)
+  Vec3 branch;  ///< x_j − x_i (for walls: from the centre to the contact point)
+  Vec3 spring;  ///< tangential spring δ_t
 };
-
 
 class Simulation {
  public:
@@ -60,14 +59,14 @@ class Simulation {
   std::vector<Motion> motions;
   Domain domain;
   Vec3 gravity;
-  double dt = 1e-5;                ///< s
+  double dt = 1e-5;  ///< s
   Integrator integrator = Integrator::velocity_verlet;
-  double skin = 0.0;               ///< m; 0 = 0.1 × the largest diameter
-  int threads = 0;                 ///< 0 = OpenMP's default
-  int sort_every = 1;              ///< reorder particles in space every this many rebuilds (0: never)
-  double expected_impact_speed = 0.5;  ///< m/s, for the time-step check
-  double warn_steps_per_contact = 20;  ///< fewer steps per shortest contact: warning
-  double min_steps_per_contact = 8;    ///< fewer: refused (InputError), unless 0
+  double skin = 0.0;                             ///< m; 0 = 0.1 × the largest diameter
+  int threads = 0;                               ///< 0 = OpenMP's default
+  int sort_every = 1;                            ///< reorder particles in space every this many rebuilds (0: never)
+  double expected_impact_speed = 0.5;            ///< m/s, for the time-step check
+  double warn_steps_per_contact = 20;            ///< fewer steps per shortest contact: warning
+  double min_steps_per_contact = 8;              ///< fewer: refused (InputError), unless 0
   std::function<void(const std::string&)> warn;  ///< receives warnings (default: stderr)
   bool profile = false;  ///< time the phases of each velocity-Verlet step per thread (step_profile())
   /// A force evaluation with an overlap above this fraction of the smaller radius of its pair
@@ -106,15 +105,15 @@ class Simulation {
   void reset_profile() { prof_.reset(threads_); }
 
   // ---- diagnostics (owned particles) ----
-  double kinetic_energy() const;      ///< translational, free particles, J
-  double rotational_energy() const;   ///< J
+  double kinetic_energy() const;        ///< translational, free particles, J
+  double rotational_energy() const;     ///< J
   double gravitational_energy() const;  ///< −Σ m g·x over free particles, J
-  double elastic_energy() const;      ///< stored in normal and tangential springs, J
+  double elastic_energy() const;        ///< stored in normal and tangential springs, J
   Vec3 momentum() const;
   /// Particle–particle + particle–wall contacts, each physical contact once (a pair through a
   /// periodic image is listed by both owners).
   std::size_t contact_count() const;
-  double max_overlap() const;         ///< largest overlap over all contacts, m
+  double max_overlap() const;  ///< largest overlap over all contacts, m
   /// Every contact from the view of each owned particle that lists it: a pair through a periodic
   /// image appears twice, once from each owner. The forces are those the last step applied when
   /// record_contact_forces was set for it (velocity Verlet), else the contact law evaluated on the

@@ -65,7 +65,9 @@ struct StageSprings {
   Vec3* rate;
   double h;
   bool first;
-  Vec3 load(std::size_t k, const Vec3& n, const Vec3& /*vt*/) const { return rotate_spring_into_plane(unrotated(k), n); }
+  Vec3 load(std::size_t k, const Vec3& n, const Vec3& /*vt*/) const {
+    return rotate_spring_into_plane(unrotated(k), n);
+  }
   Vec3 unrotated(std::size_t k) const { return first ? base[k] : base[k] + h * slope[k]; }
   void store(std::size_t k, const Vec3& s, const Vec3& vt) const {
     rate[k] = vt;

@@ -9,10 +9,10 @@
 // region is its wake-up. The rebuild runs on the master with parallel loops inside; its parts are
 // timed on the master (wall seconds). Reading the clock costs about 20 ns, a few times per step
 // per thread: the profile does not change the timings it reports, and never the results.
+#include <omp.h>
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <omp.h>
 #include <vector>
 
 namespace demix {
@@ -22,9 +22,8 @@ struct StepProfile {
   static constexpr std::array<const char*, n_phases> phase_names{"drift", "ghost_refresh", "pairs", "spills",
                                                                  "walls_gravity_kick"};
   enum RebuildPart : int { wrap, keep_springs, sort, make_ghosts, neighbor_list, wall_list, hand_over, n_parts };
-  static constexpr std::array<const char*, n_parts> part_names{"wrap",          "keep_springs", "sort",
-                                                               "make_ghosts",   "neighbor_list", "wall_list",
-                                                               "hand_over"};
+  static constexpr std::array<const char*, n_parts> part_names{
+      "wrap", "keep_springs", "sort", "make_ghosts", "neighbor_list", "wall_list", "hand_over"};
   int threads = 0;
   std::int64_t steps = 0, rebuilds = 0;
   std::vector<std::array<double, n_phases>> work, wait;  ///< [thread][phase], s

@@ -1,8 +1,8 @@
 #include "demix/engine/thread_ranges.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
-#include <fmt/format.h>
 #include <thread>
 
 #include "demix/core/buffers.hpp"
@@ -65,8 +65,9 @@ void ThreadRanges::split(const NeighborList& list, const std::vector<GhostLink>&
     range_begin_[t] = lo;
   }
   auto range_of = [&](std::size_t i) {
-    return static_cast<std::size_t>(std::upper_bound(range_begin_.begin() + 1, range_begin_.begin() + static_cast<long>(T), i) -
-                                    (range_begin_.begin() + 1));
+    return static_cast<std::size_t>(
+        std::upper_bound(range_begin_.begin() + 1, range_begin_.begin() + static_cast<long>(T), i) -
+        (range_begin_.begin() + 1));
   };
   // The particles of each range that lower ranges list as partners (they receive spills).
   const std::uint32_t* other = list.other.data();
@@ -86,7 +87,8 @@ void ThreadRanges::split(const NeighborList& list, const std::vector<GhostLink>&
   for (std::size_t g = 0; g < ng; ++g) ++ghost_begin_[range_of(ghosts[g].owner) + 1];
   for (std::size_t t = 0; t < T; ++t) ghost_begin_[t + 1] += ghost_begin_[t];
   ghost_fill_.assign(ghost_begin_.begin(), ghost_begin_.end() - 1);
-  for (std::size_t g = 0; g < ng; ++g) ghost_order_[ghost_fill_[range_of(ghosts[g].owner)]++] = static_cast<std::uint32_t>(g);
+  for (std::size_t g = 0; g < ng; ++g)
+    ghost_order_[ghost_fill_[range_of(ghosts[g].owner)]++] = static_cast<std::uint32_t>(g);
   measure_lookahead(list, n);
 }
 
@@ -131,15 +133,16 @@ void ThreadRanges::wait_for_lower(std::size_t r, std::int64_t epoch) {
 std::optional<std::string> ThreadRanges::short_team_warning() {
   if (team_seen_ >= threads_ || short_team_noted_) return std::nullopt;
   short_team_noted_ = true;
-  return fmt::format("warning: the OpenMP team has {} thread(s), fewer than the {} this run was set up for "
-                     "(OMP_THREAD_LIMIT, OMP_DYNAMIC, or a step called inside a parallel region); each thread "
-                     "takes several particle ranges: the results are unchanged, the steps are slower",
-                     team_seen_, threads_);
+  return fmt::format(
+      "warning: the OpenMP team has {} thread(s), fewer than the {} this run was set up for "
+      "(OMP_THREAD_LIMIT, OMP_DYNAMIC, or a step called inside a parallel region); each thread "
+      "takes several particle ranges: the results are unchanged, the steps are slower",
+      team_seen_, threads_);
 }
 
 std::size_t ThreadRanges::memory_bytes() const {
-  std::size_t b = held(range_begin_) + held(spill_end_) + held(pairs_done_) + held(ghost_order_) +
-                  held(ghost_begin_) + held(ghost_fill_);
+  std::size_t b = held(range_begin_) + held(spill_end_) + held(pairs_done_) + held(ghost_order_) + held(ghost_begin_) +
+                  held(ghost_fill_);
   for (const auto& s : thread_spill_) b += held(s);
   return b;
 }

@@ -59,8 +59,12 @@ class ThreadRanges {
   /// Waits until every range below r has published `epoch` (spins briefly, then yields).
   void wait_for_lower(std::size_t r, std::int64_t epoch);
 
-  /// The team size a parallel region found (called by its thread 0).
-  void observe_team(int team) { team_seen_ = team; }
+  /// The team size a parallel region found (called by its thread 0). Written only when it
+  /// changes: the other threads read this object's members throughout the region, and a store
+  /// every region would move its cache line away from them.
+  void observe_team(int team) {
+    if (team != team_seen_) team_seen_ = team;
+  }
   int team_seen() const { return team_seen_; }
   /// Once per run, the warning about a team shorter than the ranges; otherwise nothing.
   std::optional<std::string> short_team_warning();

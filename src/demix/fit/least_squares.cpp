@@ -50,19 +50,32 @@ struct Functor {
 std::string status_text(int status) {
   using namespace Eigen::LevenbergMarquardtSpace;
   switch (status) {
-    case NotStarted: return "not started";
-    case Running: return "running";
-    case ImproperInputParameters: return "improper input parameters";
-    case RelativeReductionTooSmall: return "relative reduction too small";
-    case RelativeErrorTooSmall: return "relative error too small";
-    case RelativeErrorAndReductionTooSmall: return "relative error and reduction too small";
-    case CosinusTooSmall: return "gradient orthogonal to the residuals";
-    case TooManyFunctionEvaluation: return "evaluation limit reached";
-    case FtolTooSmall: return "no further reduction possible (ftol)";
-    case XtolTooSmall: return "no further change possible (xtol)";
-    case GtolTooSmall: return "gradient orthogonal to machine precision (gtol)";
-    case UserAsked: return "the model could not be evaluated";
-    default: return fmt::format("status {}", status);
+    case NotStarted:
+      return "not started";
+    case Running:
+      return "running";
+    case ImproperInputParameters:
+      return "improper input parameters";
+    case RelativeReductionTooSmall:
+      return "relative reduction too small";
+    case RelativeErrorTooSmall:
+      return "relative error too small";
+    case RelativeErrorAndReductionTooSmall:
+      return "relative error and reduction too small";
+    case CosinusTooSmall:
+      return "gradient orthogonal to the residuals";
+    case TooManyFunctionEvaluation:
+      return "evaluation limit reached";
+    case FtolTooSmall:
+      return "no further reduction possible (ftol)";
+    case XtolTooSmall:
+      return "no further change possible (xtol)";
+    case GtolTooSmall:
+      return "gradient orthogonal to machine precision (gtol)";
+    case UserAsked:
+      return "the model could not be evaluated";
+    default:
+      return fmt::format("status {}", status);
   }
 }
 
@@ -127,8 +140,8 @@ Covariance covariance(const Eigen::MatrixXd& jac, double rss, int dof, const std
     std::string which;
     for (Eigen::Index a = 0; a < v.size(); ++a)
       if (std::abs(v[a]) > 0.3) which += (which.empty() ? "" : ", ") + name(a);
-    c.problem = fmt::format("singular Jacobian (condition number {:.3g}): {} not separately determined",
-                            c.condition, which);
+    c.problem =
+        fmt::format("singular Jacobian (condition number {:.3g}): {} not separately determined", c.condition, which);
     return c;
   }
   const Eigen::MatrixXd& vm = svd.matrixV();

@@ -36,17 +36,17 @@ struct Problem {
 };
 
 struct Tolerances {
-  double xtol = 1e-12;       ///< relative change of x
-  double ftol = 1e-14;       ///< relative reduction of the sum of squares
+  double xtol = 1e-12;  ///< relative change of x
+  double ftol = 1e-14;  ///< relative reduction of the sum of squares
   int max_evaluations = 4000;
 };
 
 struct Solution {
-  Eigen::VectorXd x;       ///< the end point (the start if the solver could not begin)
-  int status = 0;          ///< Eigen::LevenbergMarquardtSpace::Status
-  bool converged = false;  ///< stopped on a tolerance (statuses 1–4, 6–8), not on the limit or a failure
-  std::string status_text; ///< the status in words
-  int evaluations = 0;     ///< residual evaluations (Jacobian ones not counted)
+  Eigen::VectorXd x;        ///< the end point (the start if the solver could not begin)
+  int status = 0;           ///< Eigen::LevenbergMarquardtSpace::Status
+  bool converged = false;   ///< stopped on a tolerance (statuses 1–4, 6–8), not on the limit or a failure
+  std::string status_text;  ///< the status in words
+  int evaluations = 0;      ///< residual evaluations (Jacobian ones not counted)
 };
 
 /// Levenberg–Marquardt from `start`. Throws std::invalid_argument if the problem has fewer
@@ -59,9 +59,9 @@ std::string status_text(int status);
 struct Covariance {
   std::vector<std::vector<double>> matrix;  ///< s² (JᵀJ)⁻¹; NaN when undefined
   std::vector<double> errors;               ///< sqrt of its diagonal; NaN when undefined
-  bool defined = false;    ///< JᵀJ invertible (scaled condition ≤ 1e15), n > p, all finite
+  bool defined = false;                     ///< JᵀJ invertible (scaled condition ≤ 1e15), n > p, all finite
   double condition = std::numeric_limits<double>::infinity();  ///< of S JᵀJ S (∞ if singular)
-  std::string problem;     ///< why undefined, naming the parameters ("" if defined)
+  std::string problem;                                         ///< why undefined, naming the parameters ("" if defined)
 };
 
 /// The covariance s² (JᵀJ)⁻¹ with s² = rss/dof, for parameters `names` (the columns of jac).

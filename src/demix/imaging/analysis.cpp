@@ -35,9 +35,9 @@ double median_of(std::vector<double> v) {
 cv::Mat read_checked(const FrameRef& f, int w, int h, const FrameRef& first) {
   cv::Mat img = read_grey(f.path);
   if (img.cols != w || img.rows != h) {
-    throw InputError("frame '" + f.path.string() + "' is " + std::to_string(img.cols) + "x" +
-                     std::to_string(img.rows) + " px but the first frame '" + first.path.string() + "' is " +
-                     std::to_string(w) + "x" + std::to_string(h) + " px; all frames must have the same size");
+    throw InputError("frame '" + f.path.string() + "' is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                     " px but the first frame '" + first.path.string() + "' is " + std::to_string(w) + "x" +
+                     std::to_string(h) + " px; all frames must have the same size");
   }
   return img;
 }
@@ -76,7 +76,7 @@ cv::Mat masked_background(const cv::Mat& img, const cv::Mat& mask, double sigma_
 constexpr int kSectors = 16;  // angular sectors for the bad-frame test
 
 struct Bins {
-  std::vector<int> index;  // per pixel: bin or -1
+  std::vector<int> index;   // per pixel: bin or -1
   std::vector<int> sector;  // per pixel: angular sector (annulus pixels only)
   std::vector<int> sector_count;
   std::vector<double> radius_mm;
@@ -85,12 +85,10 @@ struct Bins {
 
 }  // namespace
 
-int AnalysisResult::frames_used() const {
-  return static_cast<int>(std::count(used.begin(), used.end(), true));
-}
+int AnalysisResult::frames_used() const { return static_cast<int>(std::count(used.begin(), used.end(), true)); }
 
-double purged_width(const std::vector<double>& radius, const std::vector<double>& profile, double cutoff,
-                    int sign, double& center, bool& clipped) {
+double purged_width(const std::vector<double>& radius, const std::vector<double>& profile, double cutoff, int sign,
+                    double& center, bool& clipped) {
   center = kNaN;
   clipped = false;
   const std::size_t n = profile.size();
@@ -126,7 +124,8 @@ double purged_width(const std::vector<double>& radius, const std::vector<double>
 
 AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const AnalysisOptions& opt) {
   if (frames.empty()) throw InputError("the frame sequence is empty");
-  if (!(opt.r_outer_mm > 0)) throw InputError("--r-outer (container radius R_o, mm) must be > 0, got " + num(opt.r_outer_mm));
+  if (!(opt.r_outer_mm > 0))
+    throw InputError("--r-outer (container radius R_o, mm) must be > 0, got " + num(opt.r_outer_mm));
   if (!(opt.r_in_mm >= 0) || !(opt.r_out_mm > opt.r_in_mm)) {
     throw InputError("the annulus must satisfy 0 <= --r-in < --r-out (mm), got r_in = " + num(opt.r_in_mm) +
                      ", r_out = " + num(opt.r_out_mm));
@@ -139,7 +138,8 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
   if (!(opt.cutoff_fraction > 0 && opt.cutoff_fraction < 1)) {
     throw InputError("the cutoff fraction must lie in (0, 1), got " + num(opt.cutoff_fraction));
   }
-  if (!(opt.background_sigma_mm > 0)) throw InputError("the background blur must be > 0 mm, got " + num(opt.background_sigma_mm));
+  if (!(opt.background_sigma_mm > 0))
+    throw InputError("the background blur must be > 0 mm, got " + num(opt.background_sigma_mm));
 
   AnalysisResult res;
   res.frames = frames;
@@ -241,7 +241,8 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
       }
     }
     for (int b = 0; b < nb; ++b) p[static_cast<std::size_t>(b)] /= bins.count[static_cast<std::size_t>(b)];
-    for (int k = 0; k < kSectors; ++k) sm[static_cast<std::size_t>(k)] /= std::max(1, bins.sector_count[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < kSectors; ++k)
+      sm[static_cast<std::size_t>(k)] /= std::max(1, bins.sector_count[static_cast<std::size_t>(k)]);
   }
 
   // Bad frames (glare, exposure jumps, an object over the cell): compared with the median of its
@@ -296,7 +297,9 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
   const std::size_t nlate = std::max<std::size_t>(1, good.size() / 4);
   std::vector<double> late(static_cast<std::size_t>(nb), 0.0);
   for (std::size_t k = good.size() - nlate; k < good.size(); ++k) {
-    for (int b = 0; b < nb; ++b) late[static_cast<std::size_t>(b)] += res.profiles[good[k]][static_cast<std::size_t>(b)] / static_cast<double>(nlate);
+    for (int b = 0; b < nb; ++b)
+      late[static_cast<std::size_t>(b)] +=
+          res.profiles[good[k]][static_cast<std::size_t>(b)] / static_cast<double>(nlate);
   }
   std::vector<double> late_s(late.size());
   for (std::size_t b = 0; b < late.size(); ++b) {
@@ -306,11 +309,11 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
     late_s[b] = sum / static_cast<double>(hi - lo + 1);
   }
   const auto [mn, mx] = std::minmax_element(late_s.begin(), late_s.end());
-  res.purged_sign = opt.purged_sign != 0 ? (opt.purged_sign > 0 ? 1 : -1)
-                                         : (*mx - res.baseline >= res.baseline - *mn ? 1 : -1);
+  res.purged_sign =
+      opt.purged_sign != 0 ? (opt.purged_sign > 0 ? 1 : -1) : (*mx - res.baseline >= res.baseline - *mn ? 1 : -1);
   res.purged_level = res.purged_sign > 0 ? *mx : *mn;
-  res.cutoff = opt.cutoff_level ? *opt.cutoff_level
-                                : res.baseline + opt.cutoff_fraction * (res.purged_level - res.baseline);
+  res.cutoff =
+      opt.cutoff_level ? *opt.cutoff_level : res.baseline + opt.cutoff_fraction * (res.purged_level - res.baseline);
 
   // Widths and zone centres.
   res.width_mm.assign(nf, kNaN);

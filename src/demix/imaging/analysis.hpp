@@ -34,7 +34,7 @@ struct AnalysisOptions {
   /// the purged level (the 97th percentile of the deviations in the space–time map).
   std::optional<double> cutoff_level;
   double cutoff_fraction = 0.5;
-  int purged_sign = 0;              ///< +1: purged zone brighter, -1: darker, 0: detect
+  int purged_sign = 0;  ///< +1: purged zone brighter, -1: darker, 0: detect
   /// A frame is bad if its profile or one angular sector departs from its neighbours' by more
   /// than max(factor × the median departure, floor) (normalised grey levels).
   double bad_frame_factor = 6.0;
@@ -50,10 +50,10 @@ struct CalibrationResult {
 struct AnalysisResult {
   CalibrationResult calibration;
   int width_px = 0, height_px = 0;
-  std::vector<FrameRef> frames;       ///< all frames, in order
-  std::vector<bool> used;             ///< per frame: false if skipped as bad
-  std::vector<std::string> skipped;   ///< "file: reason" for each skipped frame
-  std::vector<double> radius_mm;      ///< bin centres
+  std::vector<FrameRef> frames;               ///< all frames, in order
+  std::vector<bool> used;                     ///< per frame: false if skipped as bad
+  std::vector<std::string> skipped;           ///< "file: reason" for each skipped frame
+  std::vector<double> radius_mm;              ///< bin centres
   std::vector<std::vector<double>> profiles;  ///< per frame (all frames), normalised grey level per bin
   double baseline = 0.0, purged_level = 0.0, cutoff = 0.0;
   int purged_sign = 1;
@@ -74,7 +74,7 @@ AnalysisResult analyze_sequence(const std::vector<FrameRef>& frames, const Analy
 /// (in the purged direction `sign`) that passes `cutoff`, with the crossings interpolated linearly
 /// between bin centres. Returns 0 if the extreme does not pass. `center` gets the run's midpoint,
 /// `clipped` whether the run reaches the first or last bin.
-double purged_width(const std::vector<double>& radius, const std::vector<double>& profile, double cutoff,
-                    int sign, double& center, bool& clipped);
+double purged_width(const std::vector<double>& radius, const std::vector<double>& profile, double cutoff, int sign,
+                    double& center, bool& clipped);
 
 }  // namespace demix::imaging

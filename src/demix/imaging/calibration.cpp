@@ -141,8 +141,8 @@ RimDetection detect_rim(const cv::Mat& grey, double min_radius_px, double max_ra
   if (min_radius_px <= 0) min_radius_px = 0.25 * small;
   if (max_radius_px <= 0) max_radius_px = 0.55 * large;
   if (!(max_radius_px > min_radius_px)) {
-    throw InputError("rim search range is empty: min radius " + std::to_string(min_radius_px) +
-                     " px >= max radius " + std::to_string(max_radius_px) + " px");
+    throw InputError("rim search range is empty: min radius " + std::to_string(min_radius_px) + " px >= max radius " +
+                     std::to_string(max_radius_px) + " px");
   }
   // Blur away the grain texture, stretch to 8 bit for the Hough transform.
   const double sigma = std::max(1.5, small / 200.0);
@@ -156,8 +156,8 @@ RimDetection detect_rim(const cv::Mat& grey, double min_radius_px, double max_ra
   cv::HoughCircles(u8, circles, cv::HOUGH_GRADIENT, 1.0, small, 100.0, 30.0, static_cast<int>(min_radius_px),
                    static_cast<int>(std::ceil(max_radius_px)));
   if (circles.empty()) {
-    throw InputError("no container rim found in the first frame (radius " + std::to_string(min_radius_px) +
-                     "–" + std::to_string(max_radius_px) +
+    throw InputError("no container rim found in the first frame (radius " + std::to_string(min_radius_px) + "–" +
+                     std::to_string(max_radius_px) +
                      " px); give the calibration with --center CX CY and --px-per-mm S");
   }
   RimDetection out;

@@ -13,10 +13,10 @@ struct Circle {
 
 /// The container rim found in an image.
 struct RimDetection {
-  Circle circle;           ///< refined circle
-  Circle hough;            ///< first estimate from the Hough transform
-  int edge_points = 0;     ///< rim edge points used by the final fit
-  double rms_px = 0.0;     ///< RMS distance of those points from the circle
+  Circle circle;        ///< refined circle
+  Circle hough;         ///< first estimate from the Hough transform
+  int edge_points = 0;  ///< rim edge points used by the final fit
+  double rms_px = 0.0;  ///< RMS distance of those points from the circle
 };
 
 /// Finds the container rim: the strongest circular edge (the boundary between the bed and the

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 bool is_image_file(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" || ext == ".tiff";
 }
 
@@ -69,8 +70,8 @@ std::vector<FrameRef> read_frame_list(const fs::path& list_file) {
     }
     if (!out.empty() && !(t > out.back().time)) {
       throw InputError("frame list '" + list_file.string() + "' line " + std::to_string(lineno) +
-                       ": times must increase, " + std::to_string(t) + " s follows " +
-                       std::to_string(out.back().time) + " s");
+                       ": times must increase, " + std::to_string(t) + " s follows " + std::to_string(out.back().time) +
+                       " s");
     }
     fs::path p(name);
     if (p.is_relative()) p = base / p;
@@ -99,12 +100,19 @@ cv::Mat read_grey(const fs::path& p) {
   }
   double scale = 1.0;
   switch (grey.depth()) {
-    case CV_8U: scale = 1.0 / 255.0; break;
-    case CV_16U: scale = 1.0 / 65535.0; break;
+    case CV_8U:
+      scale = 1.0 / 255.0;
+      break;
+    case CV_16U:
+      scale = 1.0 / 65535.0;
+      break;
     case CV_32F:
-    case CV_64F: scale = 1.0; break;
+    case CV_64F:
+      scale = 1.0;
+      break;
     default:
-      throw InputError("frame '" + p.string() + "' has an unsupported pixel depth; allowed: 8 or 16 bit integer, float");
+      throw InputError("frame '" + p.string() +
+                       "' has an unsupported pixel depth; allowed: 8 or 16 bit integer, float");
   }
   cv::Mat out;
   grey.convertTo(out, CV_32F, scale);
@@ -119,7 +127,8 @@ void write_image_atomic(const fs::path& p, const cv::Mat& img) {
   } catch (const cv::Exception& e) {
     throw InputError("cannot write image '" + p.string() + "': " + e.what());
   }
-  if (!ok) throw InputError("cannot write image '" + p.string() + "': encoding as " + p.extension().string() + " failed");
+  if (!ok)
+    throw InputError("cannot write image '" + p.string() + "': encoding as " + p.extension().string() + " failed");
   write_file_atomically(p, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 

@@ -18,7 +18,7 @@ struct PurgingFit {
   double rms = 0.0;        ///< RMS residual at the raw optimum (units of y)
   double condition = 0.0;  ///< condition number of the scaled JᵀJ (∞ if singular)
   int points = 0;
-  bool covariance_ok = false;  ///< false if JᵀJ was singular (errors are then NaN)
+  bool covariance_ok = false;        ///< false if JᵀJ was singular (errors are then NaN)
   bool optimizer_converged = false;  ///< the Levenberg–Marquardt iteration stopped on a tolerance
   std::string optimizer_status;      ///< its stop in words
   /// A result: beyond the generic checks (optimiser converged, covariance defined and well

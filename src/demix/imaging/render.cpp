@@ -56,7 +56,8 @@ Camera load_camera(const fs::path& p) {
 }
 
 void save_camera(const fs::path& p, const Camera& c) {
-  const nlohmann::json j = {{"center", {c.cx, c.cy}}, {"px_per_mm", c.px_per_mm}, {"width", c.width}, {"height", c.height}};
+  const nlohmann::json j = {
+      {"center", {c.cx, c.cy}}, {"px_per_mm", c.px_per_mm}, {"width", c.width}, {"height", c.height}};
   write_file_atomically(p, j.dump(2) + '\n');
 }
 
@@ -251,14 +252,16 @@ cv::Mat render_top_view(const Snapshot& snap, const RenderOptions& o, int n_spec
     std::array<int, 3> bgr{0, 0, 0};
     if (colour) {
       bgr = sp >= 0 && static_cast<std::size_t>(sp) < o.colours.size() ? o.colours[static_cast<std::size_t>(sp)]
-                                                                         : std::array<int, 3>{255, 255, 255};
+                                                                       : std::array<int, 3>{255, 255, 255};
     }
     for (int c = 0; c < copies; ++c) {
       const double a = c * o.sector_deg * std::numbers::pi / 180.0;
       const double xm = std::cos(a) * x0 - std::sin(a) * y0, ym = std::sin(a) * x0 + std::cos(a) * y0;
       const double px = cam.cx + xm * s, py = cam.cy - ym * s;  // image y points down
-      const int xa = std::max(0, static_cast<int>(std::ceil(px - r_px))), xb = std::min(w - 1, static_cast<int>(std::floor(px + r_px)));
-      const int ya = std::max(0, static_cast<int>(std::ceil(py - r_px))), yb = std::min(h - 1, static_cast<int>(std::floor(py + r_px)));
+      const int xa = std::max(0, static_cast<int>(std::ceil(px - r_px))),
+                xb = std::min(w - 1, static_cast<int>(std::floor(px + r_px)));
+      const int ya = std::max(0, static_cast<int>(std::ceil(py - r_px))),
+                yb = std::min(h - 1, static_cast<int>(std::floor(py + r_px)));
       for (int y = ya; y <= yb; ++y) {
         double* hrow = height.ptr<double>(y);
         for (int x = xa; x <= xb; ++x) {
@@ -272,10 +275,12 @@ cv::Mat render_top_view(const Snapshot& snap, const RenderOptions& o, int n_spec
           if (colour) {
             cv::Vec3b& v = out.at<cv::Vec3b>(y, x);
             for (int ch = 0; ch < 3; ++ch) {
-              v[ch] = static_cast<unsigned char>(std::clamp(std::lround(bgr[static_cast<std::size_t>(ch)] * shade), 0L, 255L));
+              v[ch] = static_cast<unsigned char>(
+                  std::clamp(std::lround(bgr[static_cast<std::size_t>(ch)] * shade), 0L, 255L));
             }
           } else {
-            out.at<unsigned char>(y, x) = static_cast<unsigned char>(std::clamp(std::lround(level * shade * 255.0), 0L, 255L));
+            out.at<unsigned char>(y, x) =
+                static_cast<unsigned char>(std::clamp(std::lround(level * shade * 255.0), 0L, 255L));
           }
         }
       }

@@ -27,9 +27,9 @@ void check_camera(const Camera& c);
 struct Snapshot {
   double time = 0.0;
   std::vector<int> species;
-  std::vector<int> motion;                        ///< -1 free, >= 0 prescribed (empty: all free)
-  std::vector<double> radius;                     ///< m
-  std::vector<std::array<double, 3>> position;    ///< m
+  std::vector<int> motion;                      ///< -1 free, >= 0 prescribed (empty: all free)
+  std::vector<double> radius;                   ///< m
+  std::vector<std::array<double, 3>> position;  ///< m
 };
 
 /// Read access to a `snapshots.h5` file (HDF5 C API). Throws InputError if the file is missing,
@@ -57,13 +57,13 @@ struct RenderOptions {
   std::vector<double> grey;
   /// When non-empty, a colour image: BGR colour (0–255) per species index.
   std::vector<std::array<int, 3>> colours;
-  bool shading = false;     ///< Lambert shading, light from +z: level × (ambient + (1 − ambient) n_z)
+  bool shading = false;  ///< Lambert shading, light from +z: level × (ambient + (1 − ambient) n_z)
   double ambient = 0.35;
-  double background = 0.0;  ///< grey level where no particle is seen
+  double background = 0.0;                  ///< grey level where no particle is seen
   double axis_x_mm = 0.0, axis_y_mm = 0.0;  ///< cell axis in simulation coordinates, mm
-  double sector_deg = 0.0;  ///< > 0: the run is a periodic sector of this angle; copies rotated
-                            ///< about the axis fill the full circle
-  bool hide_prescribed = false;  ///< leave out glued / wall particles (motion >= 0)
+  double sector_deg = 0.0;                  ///< > 0: the run is a periodic sector of this angle; copies rotated
+                                            ///< about the axis fill the full circle
+  bool hide_prescribed = false;             ///< leave out glued / wall particles (motion >= 0)
 };
 
 /// The grey level used for species s.

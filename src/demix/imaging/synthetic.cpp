@@ -36,7 +36,8 @@ cv::Mat synth_frame(const SyntheticCell& c, double t, std::mt19937& rng, double*
       if (r < c.rim_px) {
         const double r_mm = r / s;
         const int ix = static_cast<int>((x + ox) / c.grain_px), iy = static_cast<int>((y + oy) / c.grain_px);
-        const bool br = std::abs(r_mm - c.band_center_mm) < 0.5 * dr || bright[static_cast<std::size_t>(iy * gx + ix)] != 0;
+        const bool br =
+            std::abs(r_mm - c.band_center_mm) < 0.5 * dr || bright[static_cast<std::size_t>(iy * gx + ix)] != 0;
         v = br ? c.bright : c.dark;
       }
       const double light = (1.0 + c.gradient * 0.5 * (rx + 0.5 * ry) / c.rim_px) *
@@ -62,8 +63,9 @@ std::vector<double> write_sequence(const SyntheticCell& c, const fs::path& dir, 
     if (std::find(overexposed.begin(), overexposed.end(), i) != overexposed.end()) f = cv::min(f * 1.9, 1.0);
     if (std::find(occluded.begin(), occluded.end(), i) != occluded.end()) {
       const double a = 0.7;
-      cv::circle(f, cv::Point(static_cast<int>(c.cx + c.band_center_mm * c.px_per_mm() * std::cos(a)),
-                              static_cast<int>(c.cy + c.band_center_mm * c.px_per_mm() * std::sin(a))),
+      cv::circle(f,
+                 cv::Point(static_cast<int>(c.cx + c.band_center_mm * c.px_per_mm() * std::cos(a)),
+                           static_cast<int>(c.cy + c.band_center_mm * c.px_per_mm() * std::sin(a))),
                  55, cv::Scalar(0.1), cv::FILLED);
     }
     cv::Mat u8;

@@ -19,14 +19,14 @@ struct SyntheticCell {
   double r_outer_mm = 145.0;
   double band_center_mm = 115.6;
   double A0 = 0.12, t0 = 9.0, td = 6.0;
-  double dark = 0.30, bright = 0.70;   ///< species grey levels (the zone is purged of the dark one)
-  double outside = 0.05;               ///< beyond the rim
-  double fraction_bright = 0.5;        ///< in the mixed state
+  double dark = 0.30, bright = 0.70;  ///< species grey levels (the zone is purged of the dark one)
+  double outside = 0.05;              ///< beyond the rim
+  double fraction_bright = 0.5;       ///< in the mixed state
   double grain_px = 3.0;
-  double gradient = 0.35;              ///< relative brightness change across the rim diameter
-  double vignetting = 0.25;            ///< relative darkening at the rim
-  double noise = 0.03;                 ///< pixel noise, grey-level standard deviation
-  double wobble_mm = 0.3;              ///< per-frame random change of the zone width, mm
+  double gradient = 0.35;    ///< relative brightness change across the rim diameter
+  double vignetting = 0.25;  ///< relative darkening at the rim
+  double noise = 0.03;       ///< pixel noise, grey-level standard deviation
+  double wobble_mm = 0.3;    ///< per-frame random change of the zone width, mm
   double px_per_mm() const { return rim_px / r_outer_mm; }
   double true_width_mm(double t) const;
 };

@@ -1,8 +1,8 @@
 #include "demix/io/checkpoint.hpp"
 
-#include <filesystem>
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <filesystem>
 #include <system_error>
 #include <vector>
 
@@ -135,11 +135,15 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
     put(f.id(), "time", H5T_NATIVE_DOUBLE, std::vector<double>{s.time});
     put(f.id(), "counters", H5T_NATIVE_INT64, std::vector<std::int64_t>{s.step, s.rebuilds});
     put(f.id(), "id", H5T_NATIVE_INT64, std::vector<std::int64_t>(p.id.begin(), p.id.begin() + static_cast<long>(n)));
-    put(f.id(), "species", H5T_NATIVE_INT, std::vector<int>(p.species.begin(), p.species.begin() + static_cast<long>(n)));
+    put(f.id(), "species", H5T_NATIVE_INT,
+        std::vector<int>(p.species.begin(), p.species.begin() + static_cast<long>(n)));
     put(f.id(), "motion", H5T_NATIVE_INT, std::vector<int>(p.motion.begin(), p.motion.begin() + static_cast<long>(n)));
-    put(f.id(), "radius", H5T_NATIVE_DOUBLE, std::vector<double>(p.radius.begin(), p.radius.begin() + static_cast<long>(n)));
+    put(f.id(), "radius", H5T_NATIVE_DOUBLE,
+        std::vector<double>(p.radius.begin(), p.radius.begin() + static_cast<long>(n)));
     put(f.id(), "mass", H5T_NATIVE_DOUBLE, std::vector<double>(p.mass.begin(), p.mass.begin() + static_cast<long>(n)));
-    auto owned = [n](const std::vector<Vec3>& v) { return std::vector<Vec3>(v.begin(), v.begin() + static_cast<long>(n)); };
+    auto owned = [n](const std::vector<Vec3>& v) {
+      return std::vector<Vec3>(v.begin(), v.begin() + static_cast<long>(n));
+    };
     put_vec3(f.id(), "position", owned(p.pos));
     put_vec3(f.id(), "velocity", owned(p.vel));
     put_vec3(f.id(), "omega", owned(p.omega));
@@ -170,7 +174,8 @@ CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   if (f.id() < 0) throw InputError(fmt::format("checkpoint '{}' is not a readable HDF5 file (truncated?)", path));
   const auto version = get<int>(f.id(), path, "version", H5T_NATIVE_INT);
   if (version.size() != 1 || version[0] != kVersion) {
-    throw InputError(fmt::format("checkpoint '{}' has an unknown version; this demix reads version {}", path, kVersion));
+    throw InputError(
+        fmt::format("checkpoint '{}' has an unknown version; this demix reads version {}", path, kVersion));
   }
   const auto id = get<std::int64_t>(f.id(), path, "id", H5T_NATIVE_INT64);
   const auto species = get<int>(f.id(), path, "species", H5T_NATIVE_INT);
@@ -183,8 +188,8 @@ CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   const auto force = get_vec3(f.id(), path, "force");
   const auto torque = get_vec3(f.id(), path, "torque");
   const std::size_t n = id.size();
-  for (std::size_t k : {species.size(), motion.size(), radius.size(), mass.size(), pos.size(), vel.size(),
-                        omega.size(), force.size(), torque.size()}) {
+  for (std::size_t k : {species.size(), motion.size(), radius.size(), mass.size(), pos.size(), vel.size(), omega.size(),
+                        force.size(), torque.size()}) {
     if (k != n) throw InputError(fmt::format("checkpoint '{}': particle arrays of different lengths", path));
   }
   Particles& p = sim.particles;
@@ -208,7 +213,8 @@ CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   s.plane_normals = get_vec3(f.id(), path, "plane_normals");
   s.cylinder_points = get_vec3(f.id(), path, "cylinder_points");
   s.cylinder_axes = get_vec3(f.id(), path, "cylinder_axes");
-  if (s.springs.size() != s.spring_keys.size()) throw InputError(fmt::format("checkpoint '{}': springs and keys differ in length", path));
+  if (s.springs.size() != s.spring_keys.size())
+    throw InputError(fmt::format("checkpoint '{}': springs and keys differ in length", path));
   CheckpointMeta meta = get_meta(f.id(), path);
   sim.resume(s);
   return meta;

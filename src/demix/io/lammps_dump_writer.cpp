@@ -1,11 +1,11 @@
 #include "demix/io/lammps_dump_writer.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fmt/format.h>
 
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/error.hpp"

@@ -1,8 +1,8 @@
 #include "demix/io/phases.hpp"
 
+#include <fmt/format.h>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -45,10 +45,9 @@ void write_phases(const std::string& dir, const RunPhases& p) {
   if (p.settled) {
     settled["kinetic_energy_per_particle"] = number_or_null<ojson>(p.settle_kinetic_energy);
   }
-  const ojson doc = {{"format", "demix-phases"}, {"version", 1},
-                    {"scenario", p.scenario},   {"phase", p.phase},
-                    {"fill", mark_json(p.fill)}, {"settled", settled},
-                    {"shear_start", mark_json(p.shear)}};
+  const ojson doc = {
+      {"format", "demix-phases"},  {"version", 1},       {"scenario", p.scenario},           {"phase", p.phase},
+      {"fill", mark_json(p.fill)}, {"settled", settled}, {"shear_start", mark_json(p.shear)}};
   write_file_atomically(fs::path(dir) / kFile, doc.dump(2) + '\n');
 }
 

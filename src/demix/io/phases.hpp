@@ -11,8 +11,8 @@
 namespace demix {
 
 struct PhaseMark {
-  double time = 0.0;       ///< simulated time, s
-  std::int64_t step = 0;   ///< step counter
+  double time = 0.0;      ///< simulated time, s
+  std::int64_t step = 0;  ///< step counter
 };
 
 struct RunPhases {

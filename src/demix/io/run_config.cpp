@@ -1,7 +1,7 @@
 #include "demix/io/run_config.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -139,7 +139,8 @@ RunConfig load_run_config(const std::string& path) {
   c.file = path;
 
   TomlTable run = root.table("run");
-  c.scenario = run.string("scenario", c.scenario, {"chute", "parallel_split_bottom", "circular_split_bottom", "experiment_cell"});
+  c.scenario = run.string("scenario", c.scenario,
+                          {"chute", "parallel_split_bottom", "circular_split_bottom", "experiment_cell"});
   c.duration = run.required_number("duration", 0.0, 1e6, "s");
   c.dt = run.number("dt", c.dt, 1e-12, 1e-2, "s");
   // The TOML reader refuses other names with the file and line; parse_name maps the name.
@@ -176,8 +177,8 @@ RunConfig load_run_config(const std::string& path) {
   if (c.preset.starts_with("thesis") && !c.mixture.diameters.empty()) {
     for (double d : c.mixture.diameters) {
       if (std::fabs(d - 2e-3) > 1e-12 && std::fabs(d - 3e-3) > 1e-12) {
-        mix.fail("diameters", fmt::format("{} m is not a species of the published table '{}'; allowed: 0.002, 0.003",
-                                          d, c.preset));
+        mix.fail("diameters",
+                 fmt::format("{} m is not a species of the published table '{}'; allowed: 0.002, 0.003", d, c.preset));
       }
     }
   }
@@ -284,10 +285,12 @@ RunConfig load_run_config(const std::string& path) {
     }
     const double free_height = fill->height - glued_top;
     if (fill->initial_condition == InitialCondition::overburden && !(fill->overburden < free_height)) {
-      t.fail("overburden", fmt::format("{} m is not below the fill above the glued layer; allowed: < {} m", fill->overburden, free_height));
+      t.fail("overburden", fmt::format("{} m is not below the fill above the glued layer; allowed: < {} m",
+                                       fill->overburden, free_height));
     }
     if (fill->initial_condition == InitialCondition::layered && !(fill->mixed_layer < free_height)) {
-      t.fail("mixed_layer", fmt::format("{} m is not below the fill above the glued layer; allowed: < {} m", fill->mixed_layer, free_height));
+      t.fail("mixed_layer", fmt::format("{} m is not below the fill above the glued layer; allowed: < {} m",
+                                        fill->mixed_layer, free_height));
     }
     if (fill->particle_count > 0 && fill->initial_condition != InitialCondition::mixed) {
       t.fail("initial_condition", "particle_count is given; allowed with it: mixed");
@@ -348,8 +351,8 @@ std::string resolved_toml(const RunConfig& c) {
                               {"expected_impact_speed", c.expected_impact_speed},
                               {"warn_steps_per_contact", c.warn_steps},
                               {"min_steps_per_contact", c.min_steps}});
-  t.insert("contact", toml::table{{"preset", c.preset}, {"clamp_normal", c.clamp_normal},
-                                  {"per_contact_radii", c.per_contact}});
+  t.insert("contact",
+           toml::table{{"preset", c.preset}, {"clamp_normal", c.clamp_normal}, {"per_contact_radii", c.per_contact}});
   toml::table mix{{"mass_fractions", mf}, {"polydispersity", c.mixture.polydispersity}};
   if (!diam.empty()) mix.insert("diameters", diam);
   t.insert("mixture", mix);
@@ -375,8 +378,11 @@ std::string resolved_toml(const RunConfig& c) {
     t.insert("parallel_split_bottom", p);
   } else if (c.scenario == "circular_split_bottom") {
     const CircularSplitBottomSpec& s = c.circular;
-    toml::table p{{"inner_radius", s.r_inner}, {"outer_radius", s.r_outer}, {"split_radius", s.r_split},
-                  {"omega", s.omega}, {"sector_angle", s.sector_angle}};
+    toml::table p{{"inner_radius", s.r_inner},
+                  {"outer_radius", s.r_outer},
+                  {"split_radius", s.r_split},
+                  {"omega", s.omega},
+                  {"sector_angle", s.sector_angle}};
     write_fill(p, s.fill, s.glued);
     t.insert("circular_split_bottom", p);
   } else if (c.scenario == "experiment_cell") {

@@ -20,16 +20,16 @@ inline constexpr std::array<NamedValue<Integrator>, 2> kIntegratorNames{
     {{"verlet", Integrator::velocity_verlet}, {"rk4", Integrator::rk4}}};
 
 struct MixtureConfig {
-  std::vector<double> diameters;       ///< m; empty: the preset's species (2 mm, 3 mm)
+  std::vector<double> diameters;  ///< m; empty: the preset's species (2 mm, 3 mm)
   std::vector<double> mass_fractions{0.5, 0.5};
-  double polydispersity = 0.1;         ///< radii uniform in R (1 ± p)
+  double polydispersity = 0.1;  ///< radii uniform in R (1 ± p)
 };
 
 struct OutputConfig {
-  double thermo_interval = 0.01;    ///< s of simulated time between thermo.csv rows
-  double snapshot_interval = 0.1;   ///< s between snapshot frames (0: only the final state)
-  bool contacts = false;            ///< also write every contact with each frame
-  bool lammps_dump = false;         ///< also write the frames as LAMMPS text dumps (dump/part-*.lammpstrj)
+  double thermo_interval = 0.01;   ///< s of simulated time between thermo.csv rows
+  double snapshot_interval = 0.1;  ///< s between snapshot frames (0: only the final state)
+  bool contacts = false;           ///< also write every contact with each frame
+  bool lammps_dump = false;        ///< also write the frames as LAMMPS text dumps (dump/part-*.lammpstrj)
   /// Checkpoints (and publication of the outputs) every this much simulated time, s (0: none on
   /// that clock); they are also written every checkpoint_wall_interval of wall time, on SIGTERM or
   /// SIGINT, and at the end of the run.
@@ -39,14 +39,14 @@ struct OutputConfig {
 };
 
 struct RunConfig {
-  std::string file;                 ///< where it was read from
+  std::string file;  ///< where it was read from
   std::string scenario = "chute";
-  double duration = 1.0;            ///< simulated time, s
-  double dt = 1e-5;                 ///< s
+  double duration = 1.0;  ///< simulated time, s
+  double dt = 1e-5;       ///< s
   Integrator integrator = Integrator::velocity_verlet;
   int threads = 0;
   std::uint64_t seed = 1;
-  double skin = 0.0;                ///< m (0: automatic)
+  double skin = 0.0;  ///< m (0: automatic)
   /// m/s, for the time-step check: [run] expected_impact_speed, or when the run file does not
   /// set it the fastest impact the scenario drives (scenario_impact_speed)
   double expected_impact_speed = 0.5;
@@ -56,10 +56,10 @@ struct RunConfig {
   bool clamp_normal = false, per_contact = false;
   MixtureConfig mixture;
   ChuteSpec chute;
-  ParallelSplitBottomSpec parallel;     ///< scenario parallel_split_bottom
-  CircularSplitBottomSpec circular;     ///< scenario circular_split_bottom
-  ExperimentCellSpec experiment;        ///< scenario experiment_cell
-  SettleSpec settle;                    ///< [filling]: when the poured fill counts as settled
+  ParallelSplitBottomSpec parallel;  ///< scenario parallel_split_bottom
+  CircularSplitBottomSpec circular;  ///< scenario circular_split_bottom
+  ExperimentCellSpec experiment;     ///< scenario experiment_cell
+  SettleSpec settle;                 ///< [filling]: when the poured fill counts as settled
 
   /// Whether the scenario is filled and settled before the run (the split-bottom cells).
   bool has_filling() const { return scenario != "chute"; }

@@ -1,10 +1,10 @@
 #include "demix/io/snapshot_writer.hpp"
 
+#include <fmt/format.h>
+#include <hdf5.h>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
-#include <hdf5.h>
 #include <iterator>
 #include <string_view>
 
@@ -90,8 +90,12 @@ SnapshotWriter::SnapshotWriter(const std::string& dir, const std::vector<std::st
 }
 
 SnapshotWriter::SnapshotWriter(SnapshotWriter&& o) noexcept
-    : dir_(std::move(o.dir_)), species_(std::move(o.species_)), file_(o.file_),
-      segment_tmp_(std::move(o.segment_tmp_)), segments_(o.segments_), frames_(std::move(o.frames_)) {
+    : dir_(std::move(o.dir_)),
+      species_(std::move(o.species_)),
+      file_(o.file_),
+      segment_tmp_(std::move(o.segment_tmp_)),
+      segments_(o.segments_),
+      frames_(std::move(o.frames_)) {
   o.file_ = -1;
 }
 
@@ -243,28 +247,34 @@ void SnapshotWriter::publish() {
   fmt::memory_buffer xdmf;
   {
     auto x = std::back_inserter(xdmf);
-    fmt::format_to(x, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-            "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    fmt::format_to(x,
+                   "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                   "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (std::size_t k = 0; k < frames_.size(); ++k) {
       const std::size_t n = frames_[k].particles;
       const std::string path = fmt::format("{}:/frames/{}", segment_name(frames_[k].segment), frame_name(k));
-      fmt::format_to(x, "   <Grid Name=\"frame{0}\" GridType=\"Uniform\">\n    <Time Value=\"{1:.17g}\"/>\n"
-              "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{2}\"/>\n"
-              "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"{2} 3\" NumberType=\"Float\" "
-              "Precision=\"8\" Format=\"HDF\">{3}/position</DataItem></Geometry>\n",
-              k, frames_[k].time, n, path);
+      fmt::format_to(x,
+                     "   <Grid Name=\"frame{0}\" GridType=\"Uniform\">\n    <Time Value=\"{1:.17g}\"/>\n"
+                     "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{2}\"/>\n"
+                     "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"{2} 3\" NumberType=\"Float\" "
+                     "Precision=\"8\" Format=\"HDF\">{3}/position</DataItem></Geometry>\n",
+                     k, frames_[k].time, n, path);
       for (const char* v : {"velocity", "omega"}) {
-        fmt::format_to(x, "    <Attribute Name=\"{0}\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\"{1} 3\" "
-                "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}/{0}</DataItem></Attribute>\n",
-                v, n, path);
+        fmt::format_to(
+            x,
+            "    <Attribute Name=\"{0}\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\"{1} 3\" "
+            "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}/{0}</DataItem></Attribute>\n",
+            v, n, path);
       }
-      fmt::format_to(x, "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
-              "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{1}/radius</DataItem></Attribute>\n"
-              "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
-              "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{1}/species</DataItem></Attribute>\n"
-              "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
-              "NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{1}/id</DataItem></Attribute>\n   </Grid>\n",
-              n, path);
+      fmt::format_to(
+          x,
+          "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
+          "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{1}/radius</DataItem></Attribute>\n"
+          "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
+          "NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{1}/species</DataItem></Attribute>\n"
+          "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"{0}\" "
+          "NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{1}/id</DataItem></Attribute>\n   </Grid>\n",
+          n, path);
     }
     fmt::format_to(x, "  </Grid>\n </Domain>\n</Xdmf>\n");
   }

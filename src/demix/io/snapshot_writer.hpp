@@ -2,12 +2,12 @@
 // Writes snapshots.h5 (layout: docs/file-formats.md) and its XDMF sidecar for ParaView.
 //
 // Crash safety: frames go into segment files snapshots/part-NNNNN.h5, each written under a
-// temporary name (part-NNNNN.h5.<pid>-<n>.tmp, core/atomic_file.hpp) and renamed into place when it is published (at every
-// checkpoint and at the end of the run). snapshots.h5 itself is a small index whose /frames/NNNNNN
-// are HDF5 external links into the published segments; it is rewritten (temporary name + rename)
-// at every publication. So a run killed at any moment leaves only complete, readable files under
-// their final names; what it had not yet published is in *.tmp files, which `demix resume` removes.
-// HDF5 (and h5py) follow the links transparently: readers open snapshots.h5 as one file.
+// temporary name (part-NNNNN.h5.<pid>-<n>.tmp, core/atomic_file.hpp) and renamed into place when it is published (at
+// every checkpoint and at the end of the run). snapshots.h5 itself is a small index whose /frames/NNNNNN are HDF5
+// external links into the published segments; it is rewritten (temporary name + rename) at every publication. So a run
+// killed at any moment leaves only complete, readable files under their final names; what it had not yet published is
+// in *.tmp files, which `demix resume` removes. HDF5 (and h5py) follow the links transparently: readers open
+// snapshots.h5 as one file.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -58,7 +58,7 @@ class SnapshotWriter {
 
   std::string dir_;
   std::vector<std::string> species_;
-  long long file_ = -1;  // hid_t of the open segment
+  long long file_ = -1;      // hid_t of the open segment
   std::string segment_tmp_;  // its temporary name (core/atomic_file.hpp)
   int segments_ = 0;
   std::vector<FrameInfo> frames_;

@@ -1,7 +1,7 @@
 #include "demix/io/thermo_log.hpp"
 
-#include <filesystem>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 

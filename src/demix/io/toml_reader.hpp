@@ -1,8 +1,8 @@
 #pragma once
 // Strict reading of TOML tables: every key must be known, of the right type and in range;
 // errors read "FILE:LINE: what is wrong; allowed: …" and are thrown as InputError.
-#include <string>
 #include <toml++/toml.h>
+#include <string>
 #include <vector>
 
 namespace demix {

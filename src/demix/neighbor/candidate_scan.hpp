@@ -64,10 +64,12 @@ std::size_t keep_candidates(const CandidateRows& c, std::uint32_t s_begin, std::
       const __m512d dz = _mm512_sub_pd(_mm512_maskz_loadu_pd(lanes, c.z + s), xz);
       const __m512d qr = _mm512_maskz_loadu_pd(lanes, c.r + s);
       const __m256i j = _mm256_maskz_loadu_epi32(lanes, c.index + s);
-      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+      const __m512d d2 =
+          _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
       const __m512d reach = _mm512_add_pd(ri, _mm512_abs_pd(qr));
       const __mmask8 near = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
-      const __mmask8 later = _mm256_cmp_epu32_mask(j, vn, _MM_CMPINT_NLT) | _mm256_cmp_epu32_mask(j, vi, _MM_CMPINT_NLE);
+      const __mmask8 later =
+          _mm256_cmp_epu32_mask(j, vn, _MM_CMPINT_NLT) | _mm256_cmp_epu32_mask(j, vi, _MM_CMPINT_NLE);
       const __mmask8 moving = free_i | _mm512_cmp_pd_mask(qr, _mm512_setzero_pd(), _CMP_NLT_UQ);
       const __mmask8 keep = near & later & moving;
       _mm256_mask_compressstoreu_epi32(dst + used, keep, j);

@@ -3,10 +3,10 @@
 #include "demix/core/buffers.hpp"
 #include "demix/neighbor/candidate_scan.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <omp.h>
 
 namespace demix {
 
@@ -27,7 +27,9 @@ std::array<int, 3> grid_axes(const double extent[3], const std::array<bool, 3>& 
   }
   int slowest = 2;
   for (int k = 1; k >= 0; --k) {
-    if (!periodic[static_cast<std::size_t>(k)] && (periodic[static_cast<std::size_t>(slowest)] || extent[k] > extent[slowest])) slowest = k;
+    if (!periodic[static_cast<std::size_t>(k)] &&
+        (periodic[static_cast<std::size_t>(slowest)] || extent[k] > extent[slowest]))
+      slowest = k;
   }
   return with_last(slowest);
 }
@@ -284,11 +286,12 @@ void build_neighbor_list(const Particles& p, double skin, NeighborList& out, int
   // are the same in the same order. `seg` only grows, `used` is its filled part.
   auto scan = [&](std::size_t i, std::vector<std::uint32_t>& seg, std::size_t used) {
     const Vec3 x = pos[i];
-    const detail::ScanParticle self{x, rad[i] + skin, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n_owned),
-                                    mot[i] == kFreeParticle};
+    const detail::ScanParticle self{x, rad[i] + skin, static_cast<std::uint32_t>(i),
+                                    static_cast<std::uint32_t>(n_owned), mot[i] == kFreeParticle};
     auto keep = [&](std::uint32_t s_begin, std::uint32_t s_end) {
       if (s_end <= s_begin) return;
-      if (used + (s_end - s_begin) > seg.size()) seg.resize(std::max(seg.size() + seg.size() / 4, used + (s_end - s_begin) + 1024));
+      if (used + (s_end - s_begin) > seg.size())
+        seg.resize(std::max(seg.size() + seg.size() / 4, used + (s_end - s_begin) + 1024));
       used = detail::keep_candidates<detail::kSimdCandidates>(rows, s_begin, s_end, self, seg.data(), used);
     };
     const int c0 = coord(x, a0), c1 = coord(x, a1), c2 = coord(x, a2);

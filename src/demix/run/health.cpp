@@ -1,8 +1,8 @@
 #include "demix/run/health.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <string>
 
 #include "demix/core/error.hpp"
@@ -49,10 +49,10 @@ void check_health(const Simulation& sim, const Thermo& th, double max_fraction) 
     const Vec3& x = p.pos[i];
     const Vec3& v = p.vel[i];
     if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z)) {
-      throw SimulationError(fmt::format(
-          "particle {} has a non-finite position or velocity at t = {:.6g} s; likely cause: a time "
-          "step too large for the contact stiffness, or a wall placed inside the particles",
-          p.id[i], sim.time()));
+      throw SimulationError(
+          fmt::format("particle {} has a non-finite position or velocity at t = {:.6g} s; likely cause: a time "
+                      "step too large for the contact stiffness, or a wall placed inside the particles",
+                      p.id[i], sim.time()));
     }
     if (d.has_sector()) {
       const double r = std::hypot(x.x, x.y);
@@ -67,10 +67,10 @@ void check_health(const Simulation& sim, const Thermo& th, double max_fraction) 
     }
   }
   if (th.max_overlap_rel > max_fraction) {
-    throw SimulationError(fmt::format(
-        "an overlap reached {:.3g} of a radius at t = {:.6g} s (limit {:.3g}); likely cause: a time step "
-        "too large or particles created overlapping",
-        th.max_overlap_rel, sim.time(), max_fraction));
+    throw SimulationError(
+        fmt::format("an overlap reached {:.3g} of a radius at t = {:.6g} s (limit {:.3g}); likely cause: a time step "
+                    "too large or particles created overlapping",
+                    th.max_overlap_rel, sim.time(), max_fraction));
   }
 }
 

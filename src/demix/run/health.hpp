@@ -9,8 +9,8 @@
 namespace demix {
 
 struct Thermo {
-  double kinetic, rotational;        ///< J, of the flowing particles
-  Vec3 mean_velocity;                ///< mass-weighted, of the flowing particles, m/s
+  double kinetic, rotational;  ///< J, of the flowing particles
+  Vec3 mean_velocity;          ///< mass-weighted, of the flowing particles, m/s
   std::size_t contacts;
   double max_overlap, max_overlap_rel;  ///< m, and over the smaller radius of the pair
 };

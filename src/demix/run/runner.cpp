@@ -1,15 +1,15 @@
 #include "demix/run/runner.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 #include <limits>
 #include <optional>
-#include <unistd.h>
 
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
@@ -49,8 +49,7 @@ std::string check_run_time_step(const RunConfig& c, const Simulation& sim) {
   const std::string why = fmt::format(" (impact speed {:.3g} m/s: {}{})", c.expected_impact_speed, c.impact_speed_basis,
                                       from_file ? "" : "; [run] expected_impact_speed sets it");
   try {
-    const std::string w =
-        check_time_step(sim.model, c.dt, c.expected_impact_speed, c.warn_steps, c.min_steps, roles);
+    const std::string w = check_time_step(sim.model, c.dt, c.expected_impact_speed, c.warn_steps, c.min_steps, roles);
     return w.empty() ? w : w + why;
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}{}", c.file, e.what(), why));
@@ -87,7 +86,8 @@ class StopSignals {
   StopSignals& operator=(const StopSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 // ---- measurements and health ----
@@ -155,8 +155,8 @@ class RunSession {
   void start_resumed(double duration) {
     const fs::path cfg = dir_ / "config.toml";
     if (!fs::exists(cfg)) {
-      throw InputError(fmt::format("'{}' is not a run directory (no config.toml); give the --out of a demix run",
-                                   dir_.string()));
+      throw InputError(
+          fmt::format("'{}' is not a run directory (no config.toml); give the --out of a demix run", dir_.string()));
     }
     c_ = load_run_config(cfg.string());
     if (duration > 0.0) c_.duration = duration;
@@ -208,7 +208,8 @@ class RunSession {
     phase_ = static_cast<Phase>(count("phase"));
     phase_start_ = count("phase_start_step");
     last_row_step_ = count("last_row_step");
-    snaps_.emplace(SnapshotWriter::resume(dir_.string(), species_names(sim_), static_cast<int>(count("snapshot_segments")),
+    snaps_.emplace(SnapshotWriter::resume(dir_.string(), species_names(sim_),
+                                          static_cast<int>(count("snapshot_segments")),
                                           static_cast<int>(count("snapshot_frames"))));
     if (c_.output.lammps_dump) {
       dump_.emplace(LammpsDumpWriter::resume(dir_.string(), sim_.domain, static_cast<int>(count("dump_segments"))));
@@ -254,8 +255,10 @@ class RunSession {
           const int sig = g_signal;
           checkpoint();
           if (!o_.quiet) {
-            std::fprintf(stderr, "\ndemix: stopped by %s at t = %.6g s; checkpoint written; continue with: demix "
-                         "resume %s\n", sig == SIGINT ? "SIGINT" : "SIGTERM", sim_.time(), dir_.c_str());
+            std::fprintf(stderr,
+                         "\ndemix: stopped by %s at t = %.6g s; checkpoint written; continue with: demix "
+                         "resume %s\n",
+                         sig == SIGINT ? "SIGINT" : "SIGTERM", sim_.time(), dir_.c_str());
           }
           return 128 + sig;
         }
@@ -304,7 +307,7 @@ class RunSession {
       if (!quiet) std::fprintf(stderr, "demix: %s\n", msg.c_str());
     };
     sim_.max_overlap_fraction = o_.max_overlap_fraction;  // checked by the engine at every step
-    sim_.record_contact_forces = c_.output.contacts;        // the first frame's (set-up)
+    sim_.record_contact_forces = c_.output.contacts;      // the first frame's (set-up)
   }
 
   void derive_intervals() {
@@ -342,10 +345,10 @@ class RunSession {
     const double secs = seconds_since(last_row_);
     const std::int64_t steps = sim_.step_count() - last_row_step_;
     const double rate = secs > 0 && steps > 0 ? static_cast<double>(flowing_) * static_cast<double>(steps) / secs : 0.0;
-    thermo_->add(fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},{},{:.6g}", sim_.time(),
-                             sim_.step_count(), th.kinetic, th.rotational, th.mean_velocity.x, th.mean_velocity.y,
-                             th.mean_velocity.z, th.contacts, th.max_overlap, th.max_overlap_rel, sim_.rebuild_count(),
-                             rate));
+    thermo_->add(fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},{},{:.6g}",
+                             sim_.time(), sim_.step_count(), th.kinetic, th.rotational, th.mean_velocity.x,
+                             th.mean_velocity.y, th.mean_velocity.z, th.contacts, th.max_overlap, th.max_overlap_rel,
+                             sim_.rebuild_count(), rate));
     last_row_ = Clock::now();
     last_row_step_ = sim_.step_count();
     return th;
@@ -378,9 +381,10 @@ class RunSession {
     phase_start_ = sim_.step_count();
     record_phases();
     if (!o_.quiet) {
-      std::fprintf(stderr, "%sdemix run: fill settled at t = %.4g s (%lld steps, kinetic energy %.3g J per particle); "
-                   "boundary motion starts\n", tty_ ? "\n" : "", r.time, static_cast<long long>(r.steps),
-                   r.kinetic_energy_per_particle);
+      std::fprintf(stderr,
+                   "%sdemix run: fill settled at t = %.4g s (%lld steps, kinetic energy %.3g J per particle); "
+                   "boundary motion starts\n",
+                   tty_ ? "\n" : "", r.time, static_cast<long long>(r.steps), r.kinetic_energy_per_particle);
     }
     start_ = last_print_ = Clock::now();  // progress and ETA of the sheared run
     start_step_ = sim_.step_count();
@@ -397,8 +401,8 @@ class RunSession {
       const double frac = static_cast<double>(s) / static_cast<double>(std::max<std::int64_t>(1, total_));
       const double rate = elapsed > 0 ? static_cast<double>(done_here) / elapsed : 0.0;  // steps/s
       const double eta = rate > 0 ? static_cast<double>(total_ - s) / rate : 0.0;
-      std::fprintf(stderr, "%st = %.4f s  %5.1f %%  ETA %.0f s  %.3g particle-steps/s%s", tty_ ? "\r" : "",
-                   sim_.time(), 100 * frac, eta, rate * static_cast<double>(flowing_), tty_ ? "   " : "\n");
+      std::fprintf(stderr, "%st = %.4f s  %5.1f %%  ETA %.0f s  %.3g particle-steps/s%s", tty_ ? "\r" : "", sim_.time(),
+                   100 * frac, eta, rate * static_cast<double>(flowing_), tty_ ? "   " : "\n");
       last_print_ = Clock::now();
     }
   }

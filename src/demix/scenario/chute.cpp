@@ -1,7 +1,7 @@
 #include "demix/scenario/chute.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -28,15 +28,13 @@ constexpr PublishedCase kDilute{0.21, 2976}, kDense{0.60, 8089};
 
 /// Particles per m³ of solid of the dissertation's mixture: 2 and 3 mm glass, 50/50 by mass (one
 /// density, so 50/50 by volume), radii ±10 %.
-double thesis_particles_per_solid_volume() {
-  return 0.5 / mean_volume(1e-3, 0.1) + 0.5 / mean_volume(1.5e-3, 0.1);
-}
+double thesis_particles_per_solid_volume() { return 0.5 / mean_volume(1e-3, 0.1) + 0.5 / mean_volume(1.5e-3, 0.1); }
 
 /// Mass fractions (one per flowing species, in [0, 1], adding up to 1) and ⟨f⟩ in (0, 0.62].
 void check_mixture_and_fraction(const ChuteSpec& spec, int n_flow_species) {
   if (static_cast<int>(spec.mass_fractions.size()) != n_flow_species) {
-    throw InputError(fmt::format("chute: {} mass fractions given for {} species", spec.mass_fractions.size(),
-                                 n_flow_species));
+    throw InputError(
+        fmt::format("chute: {} mass fractions given for {} species", spec.mass_fractions.size(), n_flow_species));
   }
   double sum = 0.0;
   for (double m : spec.mass_fractions) {
@@ -45,8 +43,10 @@ void check_mixture_and_fraction(const ChuteSpec& spec, int n_flow_species) {
   }
   if (std::fabs(sum - 1.0) > 1e-9) throw InputError(fmt::format("chute: mass fractions add up to {}, not 1", sum));
   if (!(spec.solids_fraction > 0.0 && spec.solids_fraction <= 0.62) && spec.particle_count <= 0) {
-    throw InputError(fmt::format("chute: solids fraction {} is invalid; allowed: 0 < f <= 0.62 "
-                                 "(random placement cannot pack denser)", spec.solids_fraction));
+    throw InputError(
+        fmt::format("chute: solids fraction {} is invalid; allowed: 0 < f <= 0.62 "
+                    "(random placement cannot pack denser)",
+                    spec.solids_fraction));
   }
 }
 
@@ -107,9 +107,11 @@ double chute_solid_volume(const ChuteSpec& spec) {
   const FractionVolumes v = fraction_volumes(spec);
   if (!(v.slab > 0.0)) {
     const double inset = dissertation_fraction_rule().inset;
-    throw InputError(fmt::format("chute: width {} m leaves no room for the dissertation's slab (W - 2 x {:.4g} m) "
-                                 "that the solids fraction refers to; allowed: width > {:.4g} m, or "
-                                 "fraction_convention = \"free_slab\"", spec.width_y, inset, 2.0 * inset));
+    throw InputError(
+        fmt::format("chute: width {} m leaves no room for the dissertation's slab (W - 2 x {:.4g} m) "
+                    "that the solids fraction refers to; allowed: width > {:.4g} m, or "
+                    "fraction_convention = \"free_slab\"",
+                    spec.width_y, inset, 2.0 * inset));
   }
   return spec.solids_fraction * v.slab + v.held;
 }
@@ -128,8 +130,8 @@ std::vector<long> chute_flowing_counts(const ChuteSpec& spec, const ContactModel
     mean_vol[s] = mean_volume(model.species[s].mean_radius(), model.species[s].polydispersity);
     per_solid_volume += share[s] / mean_vol[s];
   }
-  const double solid = spec.particle_count > 0 ? static_cast<double>(spec.particle_count) / per_solid_volume
-                                                : chute_solid_volume(spec);
+  const double solid =
+      spec.particle_count > 0 ? static_cast<double>(spec.particle_count) / per_solid_volume : chute_solid_volume(spec);
   std::vector<long> counts(share.size());
   for (std::size_t s = 0; s < share.size(); ++s) counts[s] = std::lround(solid * share[s] / mean_vol[s]);
   return counts;

@@ -25,18 +25,18 @@ enum class ChuteFraction {
 const char* chute_fraction_name(ChuteFraction f);  ///< "dissertation", "free_slab"
 
 struct ChuteSpec {
-  double depth_x = 0.040;    ///< D, periodic, m
-  double width_y = 0.050;    ///< W, wall to wall, m
-  double length_z = 0.050;   ///< L, periodic (flow direction), m
+  double depth_x = 0.040;         ///< D, periodic, m
+  double width_y = 0.050;         ///< W, wall to wall, m
+  double length_z = 0.050;        ///< L, periodic (flow direction), m
   double solids_fraction = 0.60;  ///< ⟨f⟩ of the flowing particles, in the convention `fraction`
   ChuteFraction fraction = ChuteFraction::dissertation;
-  long particle_count = 0;   ///< > 0: this many flowing particles instead of ⟨f⟩
+  long particle_count = 0;                       ///< > 0: this many flowing particles instead of ⟨f⟩
   std::vector<double> mass_fractions{0.5, 0.5};  ///< per species of the model (flowing species)
-  double rough_diameter = 2e-3;     ///< m
-  double rough_offset_min = 1e-3;   ///< wall-to-centre distance range of rough spheres, m
+  double rough_diameter = 2e-3;                  ///< m
+  double rough_offset_min = 1e-3;                ///< wall-to-centre distance range of rough spheres, m
   double rough_offset_max = 2e-3;
   double rough_areal_density = 0.3e6;  ///< rough spheres per m² of wall (600 on 40 × 50 mm)
-  double initial_speed = 0.01;  ///< scale of the random initial velocities, m/s
+  double initial_speed = 0.01;         ///< scale of the random initial velocities, m/s
   std::uint64_t seed = 1;
   double gravity = 9.81;
   bool place_particles = true;  ///< false: geometry, walls and species only (state loaded elsewhere)

@@ -1,8 +1,8 @@
 #include "demix/scenario/filling.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <vector>
 
@@ -17,11 +17,15 @@ double kinetic_energy_per_particle(const Simulation& sim) {
 }
 
 Settler::Settler(const SettleSpec& spec, double start_time, std::int64_t start_step, double dt)
-    : spec_(spec), t0_(start_time), s0_(start_step), every_(std::max<std::int64_t>(1, std::llround(spec.check_interval / dt))) {
+    : spec_(spec),
+      t0_(start_time),
+      s0_(start_step),
+      every_(std::max<std::int64_t>(1, std::llround(spec.check_interval / dt))) {
   if (!(spec.kinetic_energy > 0.0) || !(spec.check_interval > 0.0) || !(spec.max_time >= spec.min_time)) {
-    throw InputError(fmt::format("settling: criterion {} J, check interval {} s, times {}..{} s are invalid; allowed: "
-                                 "criterion > 0, interval > 0, max_time >= min_time",
-                                 spec.kinetic_energy, spec.check_interval, spec.min_time, spec.max_time));
+    throw InputError(
+        fmt::format("settling: criterion {} J, check interval {} s, times {}..{} s are invalid; allowed: "
+                    "criterion > 0, interval > 0, max_time >= min_time",
+                    spec.kinetic_energy, spec.check_interval, spec.min_time, spec.max_time));
   }
 }
 

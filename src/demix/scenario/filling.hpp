@@ -11,15 +11,16 @@
 namespace demix {
 
 struct SettleSpec {
-  double kinetic_energy = 1e-10;  ///< settled when the translational kinetic energy per flowing particle is below this, J
-  double min_time = 0.05;         ///< never settled before this much settling time (the pour must fall first), s
-  double max_time = 10.0;         ///< not settled by then: SimulationError, s
+  double kinetic_energy =
+      1e-10;               ///< settled when the translational kinetic energy per flowing particle is below this, J
+  double min_time = 0.05;  ///< never settled before this much settling time (the pour must fall first), s
+  double max_time = 10.0;  ///< not settled by then: SimulationError, s
   double check_interval = 0.005;  ///< the criterion is tested every this much simulated time, s
 };
 
 struct SettleResult {
-  double time = 0.0;                   ///< simulated time at which the fill was settled (motions start), s
-  std::int64_t steps = 0;              ///< steps taken while settling
+  double time = 0.0;                         ///< simulated time at which the fill was settled (motions start), s
+  std::int64_t steps = 0;                    ///< steps taken while settling
   double kinetic_energy_per_particle = 0.0;  ///< at the settle time, J
 };
 

@@ -1,8 +1,8 @@
 #include "demix/scenario/packing.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <vector>
 
 #include "demix/core/error.hpp"
@@ -10,8 +10,8 @@
 
 namespace demix {
 
-RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const Vec3& hi,
-                           double tolerance, int max_iterations) {
+RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const Vec3& hi, double tolerance,
+                           int max_iterations) {
   const Confinement box = [&](Vec3& x, double radius) {
     for (int k = 0; k < 3; ++k) {
       if (d.periodic[k]) continue;
@@ -21,8 +21,8 @@ RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const 
   return relax_overlaps(p, d, box, tolerance, max_iterations);
 }
 
-RelaxResult relax_overlaps(Particles& p, const Domain& d, const Confinement& confine,
-                           double tolerance, int max_iterations) {
+RelaxResult relax_overlaps(Particles& p, const Domain& d, const Confinement& confine, double tolerance,
+                           int max_iterations) {
   const std::size_t n = p.n_owned;
   const double cutoff = 2.0 * max_radius(p);
   std::vector<GhostLink> links;
@@ -83,11 +83,11 @@ RelaxResult relax_overlaps(Particles& p, const Domain& d, const Confinement& con
   p.drop_ghosts();
   for (std::size_t i = 0; i < n; ++i) p.pos[i] = d.wrap(p.pos[i]).point(p.pos[i]);
   if (r.max_relative_overlap > tolerance) {
-    throw InputError(fmt::format(
-        "could not place the particles without overlap: after {} relaxation sweeps the largest "
-        "overlap is still {:.3g} of a diameter (tolerance {:.3g}); the solids fraction is too high "
-        "for random placement (allowed: below about 0.62 for these mixtures)",
-        r.iterations, r.max_relative_overlap, tolerance));
+    throw InputError(
+        fmt::format("could not place the particles without overlap: after {} relaxation sweeps the largest "
+                    "overlap is still {:.3g} of a diameter (tolerance {:.3g}); the solids fraction is too high "
+                    "for random placement (allowed: below about 0.62 for these mixtures)",
+                    r.iterations, r.max_relative_overlap, tolerance));
   }
   return r;
 }

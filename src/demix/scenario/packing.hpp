@@ -20,14 +20,14 @@ struct RelaxResult {
 /// Relaxes the free owned particles of `p`; prescribed ones are fixed obstacles. Centres stay in
 /// [lo + r, hi − r] along the non-periodic axes of `d`. Ghosts must not exist.
 /// Throws InputError when the tolerance is not reached within max_iterations (too dense).
-RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const Vec3& hi,
-                           double tolerance, int max_iterations);
+RelaxResult relax_overlaps(Particles& p, const Domain& d, const Vec3& lo, const Vec3& hi, double tolerance,
+                           int max_iterations);
 
 /// Moves a free particle's centre (of radius r) back into its allowed region, in place.
 using Confinement = std::function<void(Vec3& x, double r)>;
 
 /// The same with any confinement (e.g. an annulus), applied after every sweep instead of the box.
-RelaxResult relax_overlaps(Particles& p, const Domain& d, const Confinement& confine,
-                           double tolerance, int max_iterations);
+RelaxResult relax_overlaps(Particles& p, const Domain& d, const Confinement& confine, double tolerance,
+                           int max_iterations);
 
 }  // namespace demix

@@ -1,10 +1,10 @@
 #include "demix/scenario/reference_chute.hpp"
 
-#include <cstdio>
-#include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -31,8 +31,7 @@ ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_
   return r;
 }
 
-void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps,
-                           double skin) {
+void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps, double skin) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
   const Particles& p = sim.particles;
@@ -41,23 +40,24 @@ void write_lammps_workload(const Simulation& sim, int rough_species, const std::
   {
     auto out = fmt::output_file((fs::path(dir) / "chute.data").string());
     out.print("demix reference chute: {} particles\n\n{} atoms\n3 atom types\n\n", p.n_owned, p.n_owned);
-    out.print("{:.17g} {:.17g} xlo xhi\n{:.17g} {:.17g} ylo yhi\n{:.17g} {:.17g} zlo zhi\n\n", d.lo.x, d.hi.x,
-              d.lo.y, d.hi.y, d.lo.z, d.hi.z);
+    out.print("{:.17g} {:.17g} xlo xhi\n{:.17g} {:.17g} ylo yhi\n{:.17g} {:.17g} zlo zhi\n\n", d.lo.x, d.hi.x, d.lo.y,
+              d.hi.y, d.lo.z, d.hi.z);
     out.print("Atoms # sphere\n\n");
     for (std::size_t i = 0; i < p.n_owned; ++i) {
       const int type = p.species[i] == rough_species ? 3 : p.species[i] + 1;
       const double vol = 4.0 / 3.0 * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
-      out.print("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, type, 2 * p.radius[i],
-                p.mass[i] / vol, p.pos[i].x, p.pos[i].y, p.pos[i].z);
+      out.print("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, type, 2 * p.radius[i], p.mass[i] / vol,
+                p.pos[i].x, p.pos[i].y, p.pos[i].z);
     }
     out.print("\nVelocities\n\n");
     for (std::size_t i = 0; i < p.n_owned; ++i) {
-      out.print("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, p.vel[i].x, p.vel[i].y,
-                p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z);
+      out.print("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, p.vel[i].x, p.vel[i].y, p.vel[i].z,
+                p.omega[i].x, p.omega[i].y, p.omega[i].z);
     }
   }
   const double E = glass_m.youngs_modulus, nu = glass_m.poisson_ratio, e = glass_m.restitution, mu = glass_m.friction;
-  const std::string model = fmt::format("hertz/material {:.6g} {:.6g} {:.6g} tangential mindlin NULL 1.0 {:.6g} damping tsuji", E, e, nu, mu);
+  const std::string model =
+      fmt::format("hertz/material {:.6g} {:.6g} {:.6g} tangential mindlin NULL 1.0 {:.6g} damping tsuji", E, e, nu, mu);
   auto in = fmt::output_file((fs::path(dir) / "in.chute").string());
   in.print(
       "# Reference chute workload (shared/bench/WORKLOAD.md), written by demix.\n"
@@ -115,8 +115,8 @@ void save_particle_state(const Particles& p, double time, const std::string& pat
     f.write(reinterpret_cast<const char*>(&time), sizeof time);
     for (std::size_t i = 0; i < p.n_owned; ++i) {
       const std::int64_t rec_i[3] = {p.id[i], p.species[i], p.motion[i]};
-      const double rec_d[11] = {p.radius[i], p.mass[i], p.pos[i].x, p.pos[i].y, p.pos[i].z, p.vel[i].x,
-                                p.vel[i].y, p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z};
+      const double rec_d[11] = {p.radius[i], p.mass[i],  p.pos[i].x,   p.pos[i].y,   p.pos[i].z,  p.vel[i].x,
+                                p.vel[i].y,  p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z};
       f.write(reinterpret_cast<const char*>(rec_i), sizeof rec_i);
       f.write(reinterpret_cast<const char*>(rec_d), sizeof rec_d);
     }
@@ -142,8 +142,8 @@ double load_particle_state(Particles& p, const std::string& path) {
     f.read(reinterpret_cast<char*>(rec_i), sizeof rec_i);
     f.read(reinterpret_cast<char*>(d), sizeof d);
     if (!f) throw InputError(fmt::format("state file '{}' is truncated at particle {} of {}", path, k, n));
-    p.add(rec_i[0], static_cast<int>(rec_i[1]), d[0], d[1], {d[2], d[3], d[4]}, {d[5], d[6], d[7]},
-          {d[8], d[9], d[10]}, static_cast<int>(rec_i[2]));
+    p.add(rec_i[0], static_cast<int>(rec_i[1]), d[0], d[1], {d[2], d[3], d[4]}, {d[5], d[6], d[7]}, {d[8], d[9], d[10]},
+          static_cast<int>(rec_i[2]));
   }
   return time;
 }

@@ -21,8 +21,7 @@ ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_
 /// Writes the current state as a LAMMPS data file plus an input script that runs `steps` steps
 /// of the same model (pair_style granular: hertz/material, damping tsuji, tangential mindlin;
 /// fix wall/gran for the flat walls; rough spheres frozen). Files: DIR/chute.data, DIR/in.chute.
-void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps,
-                           double skin);
+void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps, double skin);
 
 /// Tiles the owned particles `copies` times along x with period `length_x` (a replicated chute):
 /// copy c is shifted by c × length_x and its ids by c × (largest id + 1).

@@ -1,8 +1,8 @@
 #include "demix/scenario/split_bottom.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <functional>
 #include <limits>
 #include <random>
@@ -32,7 +32,8 @@ double particles_per_solid(const ContactModel& m, int n_flow, const std::vector<
   double total = 0.0, per_solid = 0.0;
   for (int s = 0; s < n_flow; ++s) {
     const Species& sp = m.species[static_cast<std::size_t>(s)];
-    const double share = mass_fractions[static_cast<std::size_t>(s)] / m.materials.at(static_cast<std::size_t>(sp.material)).density;
+    const double share =
+        mass_fractions[static_cast<std::size_t>(s)] / m.materials.at(static_cast<std::size_t>(sp.material)).density;
     total += share;
     per_solid += share / mean_volume(sp.mean_radius(), sp.polydispersity);
   }
@@ -47,7 +48,8 @@ std::vector<long> counts_for(const ContactModel& m, int n_flow, const std::vecto
   double total_share = 0.0;
   for (int s = 0; s < n_flow; ++s) {
     const Species& sp = m.species[static_cast<std::size_t>(s)];
-    total_share += mass_fractions[static_cast<std::size_t>(s)] / m.materials.at(static_cast<std::size_t>(sp.material)).density;
+    total_share +=
+        mass_fractions[static_cast<std::size_t>(s)] / m.materials.at(static_cast<std::size_t>(sp.material)).density;
   }
   std::vector<long> counts(static_cast<std::size_t>(n_flow), 0);
   long assigned = 0;
@@ -57,7 +59,8 @@ std::vector<long> counts_for(const ContactModel& m, int n_flow, const std::vecto
                          m.materials.at(static_cast<std::size_t>(sp.material)).density / total_share;
     const double number = share / mean_volume(sp.mean_radius(), sp.polydispersity);  // per m³ of solid
     if (total > 0) {
-      counts[static_cast<std::size_t>(s)] = s + 1 < n_flow ? std::lround(static_cast<double>(total) * number / per_solid) : total - assigned;
+      counts[static_cast<std::size_t>(s)] =
+          s + 1 < n_flow ? std::lround(static_cast<double>(total) * number / per_solid) : total - assigned;
     } else {
       counts[static_cast<std::size_t>(s)] = std::lround(solid * number);
     }
@@ -98,8 +101,8 @@ double largest_flowing_radius(const ContactModel& m, int n_flow) {
 
 void check_glued(const GluedLayerSpec& g, const char* who) {
   if (!(g.diameter_min > 0.0) || g.diameter_max < g.diameter_min) {
-    throw InputError(fmt::format("{}: glued bead diameters [{}, {}] m are invalid; allowed: 0 < min <= max",
-                                 who, g.diameter_min, g.diameter_max));
+    throw InputError(fmt::format("{}: glued bead diameters [{}, {}] m are invalid; allowed: 0 < min <= max", who,
+                                 g.diameter_min, g.diameter_max));
   }
   if (!(g.area_fraction >= 0.0 && g.area_fraction <= 0.8)) {
     throw InputError(fmt::format("{}: glued area fraction {} is invalid; allowed: 0 ... 0.8", who, g.area_fraction));
@@ -118,24 +121,29 @@ void check_fill(const FillSpec& f, const ContactModel& m, int n_flow, double glu
   if (std::fabs(sum - 1.0) > 1e-9) throw InputError(fmt::format("{}: mass fractions add up to {}, not 1", who, sum));
   const double d_max = 2.0 * largest_flowing_radius(m, n_flow);
   if (!(f.height >= glued_top + d_max)) {
-    throw InputError(fmt::format("{}: fill height {} m leaves no room above the glued layer (top at {} m); "
-                                 "allowed: at least {} m", who, f.height, glued_top, glued_top + d_max));
+    throw InputError(
+        fmt::format("{}: fill height {} m leaves no room above the glued layer (top at {} m); "
+                    "allowed: at least {} m",
+                    who, f.height, glued_top, glued_top + d_max));
   }
   if (!(f.solids_fraction > 0.0 && f.solids_fraction <= 0.64)) {
-    throw InputError(fmt::format("{}: settled solids fraction {} is invalid; allowed: 0 < f <= 0.64", who, f.solids_fraction));
+    throw InputError(
+        fmt::format("{}: settled solids fraction {} is invalid; allowed: 0 < f <= 0.64", who, f.solids_fraction));
   }
   if (!(f.pour_solids_fraction > 0.0 && f.pour_solids_fraction <= std::min(0.6, f.solids_fraction))) {
-    throw InputError(fmt::format("{}: pour solids fraction {} is invalid; allowed: 0 < f <= min(0.6, settled {})",
-                                 who, f.pour_solids_fraction, f.solids_fraction));
+    throw InputError(fmt::format("{}: pour solids fraction {} is invalid; allowed: 0 < f <= min(0.6, settled {})", who,
+                                 f.pour_solids_fraction, f.solids_fraction));
   }
   const double free_height = f.height - glued_top;
   if (f.initial_condition == InitialCondition::overburden && !(f.overburden > 0.0 && f.overburden < free_height)) {
-    throw InputError(fmt::format("{}: overburden {} m is invalid; allowed: 0 < overburden < {} m (the fill above the glued layer)",
-                                 who, f.overburden, free_height));
+    throw InputError(
+        fmt::format("{}: overburden {} m is invalid; allowed: 0 < overburden < {} m (the fill above the glued layer)",
+                    who, f.overburden, free_height));
   }
   if (f.initial_condition == InitialCondition::layered && !(f.mixed_layer > 0.0 && f.mixed_layer < free_height)) {
-    throw InputError(fmt::format("{}: mixed layer {} m is invalid; allowed: 0 < mixed_layer < {} m (the fill above the glued layer)",
-                                 who, f.mixed_layer, free_height));
+    throw InputError(
+        fmt::format("{}: mixed layer {} m is invalid; allowed: 0 < mixed_layer < {} m (the fill above the glued layer)",
+                    who, f.mixed_layer, free_height));
   }
   if (f.particle_count > 0 && f.initial_condition != InitialCondition::mixed) {
     throw InputError(fmt::format("{}: particle_count is only allowed with the mixed initial condition (I)", who));
@@ -145,7 +153,8 @@ void check_fill(const FillSpec& f, const ContactModel& m, int n_flow, double glu
 /// Adds the species "glued" (and the wall material) to the model and rebuilds it.
 int add_glued_species(ContactModel& m, const GluedLayerSpec& g, int wall_material) {
   const double d = 0.5 * (g.diameter_min + g.diameter_max);
-  m.species.push_back({"glued", wall_material, d, (g.diameter_max - g.diameter_min) / (g.diameter_max + g.diameter_min)});
+  m.species.push_back(
+      {"glued", wall_material, d, (g.diameter_max - g.diameter_min) / (g.diameter_max + g.diameter_min)});
   m.add_wall_material(wall_material);
   m.build();
   return m.n_species() - 1;
@@ -172,8 +181,10 @@ double split_clearance(const GluedLayerSpec& g, double r, double grain_radius) {
 void place_glued(Simulation& sim, const GluedLayerSpec& g, const BaseShape& shape, int species, int wall_material,
                  double grain_radius, std::mt19937_64& rng, SplitBottomInfo& info) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const double beaded = g.split_groove ? shape.area - shape.strip_area(split_clearance(g, 0.25 * (g.diameter_min + g.diameter_max), grain_radius))
-                                       : shape.area;
+  const double beaded =
+      g.split_groove
+          ? shape.area - shape.strip_area(split_clearance(g, 0.25 * (g.diameter_min + g.diameter_max), grain_radius))
+          : shape.area;
   const long n = std::lround(g.area_fraction * beaded / mean_disk_area(g.diameter_min, g.diameter_max));
   if (n == 0) return;
   Particles layer;
@@ -183,9 +194,11 @@ void place_glued(Simulation& sim, const GluedLayerSpec& g, const BaseShape& shap
     Vec3 x = shape.sample(rng, r, r);
     for (int tries = 1; std::fabs(shape.split_offset(x)) < clearance; ++tries) {  // uniform outside the strip
       if (tries == 100000) {
-        throw InputError(fmt::format("{}: no room for glued beads of radius {} m outside the groove along the split "
-                                     "(their centres at least {} m from it); allowed: a wider cell, smaller beads, "
-                                     "or glued_split_groove = false", shape.who, r, clearance));
+        throw InputError(
+            fmt::format("{}: no room for glued beads of radius {} m outside the groove along the split "
+                        "(their centres at least {} m from it); allowed: a wider cell, smaller beads, "
+                        "or glued_split_groove = false",
+                        shape.who, r, clearance));
       }
       x = shape.sample(rng, r, r);
     }
@@ -208,9 +221,10 @@ void place_glued(Simulation& sim, const GluedLayerSpec& g, const BaseShape& shap
   info.glued = p.n_owned;
   for (std::size_t m = info.glued_per_motion.size() - 2; m < info.glued_per_motion.size(); ++m) {  // the two halves
     if (info.glued_per_motion[m] == 0) {
-      throw InputError(fmt::format("{}: the half '{}' got no glued beads: it has no room for them outside the groove "
-                                   "along the split; allowed: a wider half, smaller beads, or glued_split_groove = false",
-                                   shape.who, sim.motions[m].name));
+      throw InputError(
+          fmt::format("{}: the half '{}' got no glued beads: it has no room for them outside the groove "
+                      "along the split; allowed: a wider half, smaller beads, or glued_split_groove = false",
+                      shape.who, sim.motions[m].name));
     }
   }
 }
@@ -264,8 +278,9 @@ void place_fill(Simulation& sim, const FillSpec& f, const BaseShape& shape, int 
   double placed_volume = 0.0;
   for (const Layer& layer : layers) {
     const std::vector<long> counts =
-        f.particle_count > 0 ? counts_for(m, n_flow, layer.mass_fractions, 0.0, f.particle_count)
-                             : counts_for(m, n_flow, layer.mass_fractions, f.solids_fraction * shape.area * (layer.z1 - layer.z0), 0);
+        f.particle_count > 0
+            ? counts_for(m, n_flow, layer.mass_fractions, 0.0, f.particle_count)
+            : counts_for(m, n_flow, layer.mass_fractions, f.solids_fraction * shape.area * (layer.z1 - layer.z0), 0);
     const double zp0 = g + (layer.z0 - g) * stretch, zp1 = g + (layer.z1 - g) * stretch;
     for (int s = 0; s < n_flow; ++s) {
       const Species& sp = species_of(m, s);
@@ -304,7 +319,8 @@ SplitBottomInfo fill_cell(Simulation& sim, const GluedLayerSpec& glued, const Fi
   sim.gravity = {0, 0, -fill.gravity};
   if (!place) return info;
   std::mt19937_64 rng(fill.seed);
-  place_glued(sim, glued, shape, info.glued_species, wall_material, largest_flowing_radius(sim.model, n_flow), rng, info);
+  place_glued(sim, glued, shape, info.glued_species, wall_material, largest_flowing_radius(sim.model, n_flow), rng,
+              info);
   place_fill(sim, fill, shape, n_flow, rng, info);
   return info;
 }
@@ -335,7 +351,8 @@ SplitBottomInfo build_parallel_split_bottom(const ParallelSplitBottomSpec& spec,
   sim.motions.back().name = "half y>0";
   const int minus = static_cast<int>(sim.motions.size()) - 2, plus = minus + 1;
   const Vec3 ey{0, 1, 0};
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, wall_material, minus, "base y<0", PlaneRegion::band(ey, -kInf, 0.0)});
+  sim.walls.planes.push_back(
+      {{0, 0, 0}, {0, 0, 1}, wall_material, minus, "base y<0", PlaneRegion::band(ey, -kInf, 0.0)});
   sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, wall_material, plus, "base y>0", PlaneRegion::band(ey, 0.0, kInf)});
   sim.walls.planes.push_back({{0, -half, 0}, {0, 1, 0}, wall_material, minus, "wall y-", PlaneRegion::everywhere()});
   sim.walls.planes.push_back({{0, half, 0}, {0, -1, 0}, wall_material, plus, "wall y+", PlaneRegion::everywhere()});
@@ -379,10 +396,11 @@ SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec,
     const double need = 2.0 * 2.2 * r_max;
     const double chord = 2.0 * spec.r_inner * std::sin(0.5 * spec.sector_angle);
     if (!(spec.sector_angle <= std::numbers::pi) || !(spec.r_inner > 0.0) || !(chord >= need)) {
-      throw InputError(fmt::format("{}: sector angle {} rad at R_i = {} m is invalid; allowed: angle <= pi, R_i > 0 "
-                                   "and a chord 2 R_i sin(angle/2) of at least {} m (two interaction ranges), i.e. angle >= {:.4g} rad",
-                                   who, spec.sector_angle, spec.r_inner, need,
-                                   spec.r_inner > 0.5 * need ? 2.0 * std::asin(0.5 * need / spec.r_inner) : kInf));
+      throw InputError(fmt::format(
+          "{}: sector angle {} rad at R_i = {} m is invalid; allowed: angle <= pi, R_i > 0 "
+          "and a chord 2 R_i sin(angle/2) of at least {} m (two interaction ranges), i.e. angle >= {:.4g} rad",
+          who, spec.sector_angle, spec.r_inner, need,
+          spec.r_inner > 0.5 * need ? 2.0 * std::asin(0.5 * need / spec.r_inner) : kInf));
     }
   }
   add_glued_species(model, spec.glued, wall_material);
@@ -398,8 +416,10 @@ SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec,
   sim.motions.push_back(Motion::at_rest());
   sim.motions.back().name = "outer base";
   const int inner = static_cast<int>(sim.motions.size()) - 2, outer = inner + 1;
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, wall_material, inner, "base r<R_s", PlaneRegion::annulus(0.0, spec.r_split)});
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, wall_material, -1, "base r>=R_s", PlaneRegion::annulus(spec.r_split, kInf)});
+  sim.walls.planes.push_back(
+      {{0, 0, 0}, {0, 0, 1}, wall_material, inner, "base r<R_s", PlaneRegion::annulus(0.0, spec.r_split)});
+  sim.walls.planes.push_back(
+      {{0, 0, 0}, {0, 0, 1}, wall_material, -1, "base r>=R_s", PlaneRegion::annulus(spec.r_split, kInf)});
   if (spec.r_inner > 0.0) {
     sim.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, spec.r_inner, false, wall_material, inner, "inner wall"});
   }
@@ -438,7 +458,9 @@ SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec,
       x.y *= to / rho;
     }
   };
-  shape.glued_group = [&spec, inner, outer](const Vec3& x) { return std::hypot(x.x, x.y) < spec.r_split ? inner : outer; };
+  shape.glued_group = [&spec, inner, outer](const Vec3& x) {
+    return std::hypot(x.x, x.y) < spec.r_split ? inner : outer;
+  };
   return fill_cell(sim, spec.glued, spec.fill, shape, n_flow, wall_material, spec.place_particles);
 }
 

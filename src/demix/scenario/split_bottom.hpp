@@ -32,17 +32,17 @@ namespace demix {
 enum class InitialCondition { mixed, overburden, layered };
 
 struct FillSpec {
-  double height = 0.030;              ///< H, fill height above the base, m
-  double solids_fraction = 0.60;      ///< settled ⟨f⟩ used to count the particles
-  long particle_count = 0;            ///< > 0: this many flowing particles (condition I only)
-  double pour_solids_fraction = 0.45; ///< loose solids fraction at which they are placed
+  double height = 0.030;               ///< H, fill height above the base, m
+  double solids_fraction = 0.60;       ///< settled ⟨f⟩ used to count the particles
+  long particle_count = 0;             ///< > 0: this many flowing particles (condition I only)
+  double pour_solids_fraction = 0.45;  ///< loose solids fraction at which they are placed
   InitialCondition initial_condition = InitialCondition::mixed;
-  double overburden = 0.005;          ///< II: thickness Δh of the floating species on top, m
-  double mixed_layer = 0.005;         ///< III: thickness of the mixed layer on top, m
-  double initial_speed = 0.0;         ///< standard deviation of the initial velocity components, m/s
+  double overburden = 0.005;                     ///< II: thickness Δh of the floating species on top, m
+  double mixed_layer = 0.005;                    ///< III: thickness of the mixed layer on top, m
+  double initial_speed = 0.0;                    ///< standard deviation of the initial velocity components, m/s
   std::vector<double> mass_fractions{0.5, 0.5};  ///< of the mixture, per flowing species
   std::uint64_t seed = 1;
-  double gravity = 9.81;              ///< along −z, m/s²
+  double gravity = 9.81;  ///< along −z, m/s²
 };
 
 struct GluedLayerSpec {
@@ -67,10 +67,10 @@ struct ParallelSplitBottomSpec {
 };
 
 struct CircularSplitBottomSpec {
-  double r_inner = 0.095;  ///< R_i, inner cylinder (rotating); 0: none (full disk)
-  double r_outer = 0.145;  ///< R_o, outer cylinder (fixed), m
-  double r_split = 0.121;  ///< R_s, m
-  double omega = 0.15;     ///< Ω of the inner base, its glued beads and the inner wall, rad/s
+  double r_inner = 0.095;                       ///< R_i, inner cylinder (rotating); 0: none (full disk)
+  double r_outer = 0.145;                       ///< R_o, outer cylinder (fixed), m
+  double r_split = 0.121;                       ///< R_s, m
+  double omega = 0.15;                          ///< Ω of the inner base, its glued beads and the inner wall, rad/s
   double sector_angle = std::numbers::pi / 10;  ///< Θ, periodic in θ ∈ [0, Θ); 0: the full circle
   GluedLayerSpec glued;
   FillSpec fill;
@@ -85,8 +85,8 @@ inline FillSpec experiment_fill() {
 }
 
 struct ExperimentCellSpec {
-  double r_outer = 0.145;  ///< m
-  double r_split = 0.121;  ///< m
+  double r_outer = 0.145;                        ///< m
+  double r_split = 0.121;                        ///< m
   double omega = 2.0 * std::numbers::pi * 0.01;  ///< 0.01 rev/s, rad/s
   GluedLayerSpec glued;
   FillSpec fill = experiment_fill();
@@ -98,9 +98,9 @@ struct SplitBottomInfo {
   std::vector<std::size_t> glued_per_motion;  ///< glued beads of each motion group
   std::vector<std::size_t> per_species;       ///< flowing particles of each flowing species
   int glued_species = -1;
-  double base_area = 0.0;      ///< m² (the sector's for the circular cell)
-  double glued_top = 0.0;      ///< z of the top of the glued layer (largest glued diameter), m
-  double pour_top = 0.0;       ///< top of the volume the particles were placed in, m
+  double base_area = 0.0;             ///< m² (the sector's for the circular cell)
+  double glued_top = 0.0;             ///< z of the top of the glued layer (largest glued diameter), m
+  double pour_top = 0.0;              ///< top of the volume the particles were placed in, m
   double pour_solids_fraction = 0.0;  ///< realised solids fraction in the pour volume
   int relax_iterations = 0;
 };
