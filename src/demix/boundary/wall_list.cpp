@@ -2,13 +2,6 @@
 
 namespace demix {
 
-namespace {
-template <class T>
-std::size_t held(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
 bool wall_in_reach(const Walls& walls, std::size_t w, const Vec3& x, double r, double skin) {
   // A moving wall may close in on a particle by more than the skin between builds: always listed.
   if (walls.motion(w) >= 0) return true;

@@ -13,13 +13,6 @@
 
 namespace demix {
 
-namespace {
-template <class T>
-std::size_t held(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
 std::size_t Simulation::Rk4Work::memory_bytes() const {
   std::size_t b = held(x0) + held(v0) + held(w0) + held(sum_x) + held(sum_v) + held(sum_w);
   for (const StageArrays* s : {&pairs, &walls}) b += held(s->slope) + held(s->rate) + held(s->sum);

@@ -11,6 +11,7 @@
 
 #include "demix/contact/laws.hpp"
 #include "demix/contact/time_step.hpp"
+#include "demix/core/buffers.hpp"
 #include "demix/core/error.hpp"
 #include "demix/engine/spring_policy.hpp"
 
@@ -307,13 +308,6 @@ void Simulation::step() {
     step_rk4();
   }
 }
-
-namespace {
-template <class T>
-std::size_t held(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
 
 std::size_t Simulation::memory_bytes() const {
   const Particles& P = particles;

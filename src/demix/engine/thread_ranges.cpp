@@ -21,11 +21,6 @@ inline void cpu_relax() {
 #endif
 }
 
-template <class T>
-std::size_t held(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-
 }  // namespace
 
 void ThreadRanges::reset(int threads, std::size_t n) {
