@@ -46,12 +46,10 @@ analysis::Box box_from_run_dir(const std::string& snapshots, std::vector<double>
   const fs::path cfg = fs::path(snapshots).parent_path() / "config.toml";
   if (!fs::exists(cfg)) return b;
   RunConfig c = load_run_config(cfg.string());
-  if (annulus && annulus->empty() && c.scenario == "circular_split_bottom") {
-    *annulus = {c.circular.r_inner, c.circular.r_outer};
-  }
+  const auto* circular = std::get_if<CircularSplitBottomSpec>(&c.scenario);
+  if (annulus && annulus->empty() && circular) *annulus = {circular->r_inner, circular->r_outer};
   // The geometry only: no particles placed (the split-bottom fills would be slow).
-  c.chute.place_particles = c.parallel.place_particles = c.circular.place_particles = c.experiment.place_particles =
-      false;
+  c.without_particles();
   Simulation sim;
   build_system(c, sim);
   b.known = true;

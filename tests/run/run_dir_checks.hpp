@@ -123,8 +123,7 @@ inline void expect_readable_run_dir(const fs::path& dir) {
     for (const auto& e : fs::directory_iterator(dir / "checkpoints")) {
       if (e.path().extension() == ".tmp") continue;
       RunConfig dry = c;
-      dry.chute.place_particles = dry.parallel.place_particles = dry.circular.place_particles =
-          dry.experiment.place_particles = false;
+      dry.without_particles();
       Simulation sim;
       build_system(dry, sim);
       sim.particles = Particles{};

@@ -26,8 +26,8 @@ namespace {
 RunConfig small_chute() {
   RunConfig c = load_run_config(std::string(DEMIX_EXAMPLES_DIR) + "/quick/chute.toml");
   c.threads = 1;
-  c.chute.length_z = 0.012;
-  c.chute.width_y = 0.03;
+  c.spec<ChuteSpec>().length_z = 0.012;
+  c.spec<ChuteSpec>().width_y = 0.03;
   c.duration = 0.003;
   c.output.thermo_interval = 5e-4;
   c.output.snapshot_interval = 1e-3;
@@ -128,7 +128,7 @@ TEST_F(CheckpointGuard, ADamagedCheckpointIsSetAsideAndTheLastGoodOneResumes) {
   {
     Simulation sim;
     RunConfig dry = small_chute();
-    dry.chute.place_particles = false;
+    dry.without_particles();
     build_system(dry, sim);
     sim.particles = Particles{};
     sim.warn = [](const std::string&) {};
@@ -151,7 +151,7 @@ TEST_F(CheckpointGuard, ADamagedCheckpointIsSetAsideAndTheLastGoodOneResumes) {
     Simulation sim;
     RunConfig dry = small_chute();
     dry.duration = 0.006;
-    dry.chute.place_particles = false;
+    dry.without_particles();
     build_system(dry, sim);
     sim.particles = Particles{};
     sim.warn = [](const std::string&) {};

@@ -34,8 +34,7 @@ std::vector<fs::path> example_files() {
 
 /// The system of `c` without its particles (the thesis cells hold up to 2e5).
 void build_dry(RunConfig c, Simulation& sim) {
-  c.chute.place_particles = c.parallel.place_particles = c.circular.place_particles = c.experiment.place_particles =
-      false;
+  c.without_particles();
   build_system(c, sim);
 }
 
@@ -57,7 +56,7 @@ TEST(Examples, EveryRunFileParses) {
     RunConfig c;
     EXPECT_NO_THROW(c = load_run_config(p.string())) << p;
     EXPECT_GT(c.duration, 0.0) << p;
-    scenarios.insert(c.scenario);
+    scenarios.insert(std::string(c.scenario_name()));
   }
   // Quick: chute and both split-bottom cells; thesis: 7 chutes, parallel, 2 circular, experiment.
   EXPECT_GE(files, 3u + 11u);

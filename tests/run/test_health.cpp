@@ -18,7 +18,7 @@ namespace {
 
 void build(const std::string& example, Simulation& sim) {
   RunConfig c = load_run_config(std::string(DEMIX_EXAMPLES_DIR) + "/quick/" + example + ".toml");
-  c.circular.fill.height = c.parallel.fill.height = 0.006;
+  c.fill()->height = 0.006;
   c.threads = 1;
   build_system(c, sim);
   sim.warn = [](const std::string&) {};

@@ -34,18 +34,19 @@ RunConfig small_case(const std::string& scenario, int threads) {
   c.settle.kinetic_energy = 1.0;  // settled at the first test after min_time
   c.duration = 0.004;
   if (scenario == "chute") {
-    c.chute.length_z = 0.012;
+    c.spec<ChuteSpec>().length_z = 0.012;
   } else if (scenario == "parallel_split_bottom") {
-    c.parallel.fill.height = 0.008;
-    c.parallel.width_y = 0.03;
+    c.spec<ParallelSplitBottomSpec>().fill.height = 0.008;
+    c.spec<ParallelSplitBottomSpec>().width_y = 0.03;
   } else if (scenario == "circular_split_bottom") {
-    c.circular.fill.height = 0.008;
+    c.spec<CircularSplitBottomSpec>().fill.height = 0.008;
   } else {
-    c.scenario = "experiment_cell";
-    c.experiment.r_outer = 0.03;
-    c.experiment.r_split = 0.02;
-    c.experiment.fill = c.circular.fill;
-    c.experiment.fill.height = 0.006;
+    ExperimentCellSpec cell;
+    cell.r_outer = 0.03;
+    cell.r_split = 0.02;
+    cell.fill = c.spec<CircularSplitBottomSpec>().fill;
+    cell.fill.height = 0.006;
+    c.scenario = cell;
   }
   return c;
 }

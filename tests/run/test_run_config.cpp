@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "../support/cli.hpp"
 #include "demix/core/error.hpp"
@@ -179,39 +181,64 @@ std::vector<BadCase> bad_cases() {
 
 TEST(RunConfig, GoodFileParses) {
   const RunConfig c = load_run_config(write_config("good.toml", kGood).string());
-  EXPECT_EQ(c.scenario, "chute");
+  EXPECT_EQ(c.scenario_name(), "chute");
   EXPECT_DOUBLE_EQ(c.duration, 0.01);
-  EXPECT_DOUBLE_EQ(c.chute.solids_fraction, 0.3);
-  EXPECT_EQ(c.chute.fraction, ChuteFraction::dissertation);  // the default
+  EXPECT_DOUBLE_EQ(c.spec<ChuteSpec>().solids_fraction, 0.3);
+  EXPECT_EQ(c.spec<ChuteSpec>().fraction, ChuteFraction::dissertation);  // the default
   EXPECT_NE(resolved_toml(c).find("fraction_convention = 'dissertation'"), std::string::npos) << resolved_toml(c);
   const RunConfig slab = load_run_config(
       write_config("free_slab.toml", replace(kGood, "solids_fraction = 0.3",
                                              "solids_fraction = 0.3\nfraction_convention = \"free_slab\""))
           .string());
-  EXPECT_EQ(slab.chute.fraction, ChuteFraction::free_slab);
+  EXPECT_EQ(slab.spec<ChuteSpec>().fraction, ChuteFraction::free_slab);
   EXPECT_NE(resolved_toml(c).find("rough_areal_density"), std::string::npos);  // defaults filled in
 }
 
 TEST(RunConfig, SplitBottomFilesParseWithDefaults) {
   const RunConfig p = load_run_config(write_config("good_parallel.toml", kGoodParallel).string());
-  EXPECT_EQ(p.scenario, "parallel_split_bottom");
-  EXPECT_DOUBLE_EQ(p.parallel.fill.height, 0.012);
-  EXPECT_DOUBLE_EQ(p.parallel.speed, 0.01);
-  EXPECT_DOUBLE_EQ(p.parallel.glued.diameter_min, 0.0015);
+  EXPECT_EQ(p.scenario_name(), "parallel_split_bottom");
+  EXPECT_DOUBLE_EQ(p.spec<ParallelSplitBottomSpec>().fill.height, 0.012);
+  EXPECT_DOUBLE_EQ(p.spec<ParallelSplitBottomSpec>().speed, 0.01);
+  EXPECT_DOUBLE_EQ(p.spec<ParallelSplitBottomSpec>().glued.diameter_min, 0.0015);
   EXPECT_TRUE(p.has_filling());
   const std::string resolved = resolved_toml(p);
   EXPECT_NE(resolved.find("[filling]"), std::string::npos);
   EXPECT_NE(resolved.find("glued_area_fraction"), std::string::npos);
   const RunConfig c = load_run_config(write_config("good_circular.toml", kGoodCircular).string());
-  EXPECT_DOUBLE_EQ(c.circular.sector_angle, 0.1);
-  EXPECT_DOUBLE_EQ(c.circular.r_outer, 0.145);
+  EXPECT_DOUBLE_EQ(c.spec<CircularSplitBottomSpec>().sector_angle, 0.1);
+  EXPECT_DOUBLE_EQ(c.spec<CircularSplitBottomSpec>().r_outer, 0.145);
   EXPECT_DOUBLE_EQ(c.settle.kinetic_energy, 1e-10);
   // The resolved file reads back to the same configuration.
   const fs::path again = write_config("resolved_circular.toml", resolved_toml(c));
   const RunConfig c2 = load_run_config(again.string());
-  EXPECT_DOUBLE_EQ(c2.circular.sector_angle, 0.1);
-  EXPECT_DOUBLE_EQ(c2.circular.fill.pour_solids_fraction, c.circular.fill.pour_solids_fraction);
+  EXPECT_DOUBLE_EQ(c2.spec<CircularSplitBottomSpec>().sector_angle, 0.1);
+  EXPECT_DOUBLE_EQ(c2.spec<CircularSplitBottomSpec>().fill.pour_solids_fraction,
+                   c.spec<CircularSplitBottomSpec>().fill.pour_solids_fraction);
   EXPECT_EQ(resolved_toml(c2), resolved_toml(c));
+}
+
+// The scenario is one of the specs of ScenarioSpec, named by its kName: every name gives a spec
+// of its own kind with that name, every scenario's resolved file reads back to the same
+// configuration (scenario, table and fill), and only the split-bottom cells have a fill.
+TEST(RunConfig, EveryScenarioNameMapsToItsSpecAndResolvesBack) {
+  const std::vector<std::string> names = scenario_names();
+  ASSERT_EQ(names,
+            (std::vector<std::string>{"chute", "parallel_split_bottom", "circular_split_bottom", "experiment_cell"}));
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const ScenarioSpec spec = default_scenario(names[k]);
+    EXPECT_EQ(spec.index(), k) << names[k];
+    EXPECT_EQ(scenario_name(spec), names[k]);
+    RunConfig c;
+    c.file = "resolved_" + names[k] + ".toml";
+    c.scenario = spec;
+    EXPECT_EQ(c.has_filling(), names[k] != "chute") << names[k];
+    const std::string text = resolved_toml(c);
+    EXPECT_NE(text.find("[" + names[k] + "]"), std::string::npos) << text;
+    const RunConfig back = load_run_config(write_config(c.file, text).string());
+    EXPECT_EQ(back.scenario_name(), names[k]);
+    EXPECT_EQ(resolved_toml(back), text) << names[k];
+  }
+  EXPECT_THROW(default_scenario("hopper"), std::invalid_argument);
 }
 
 TEST(RunConfig, BadFilesNameFileLineAndWhatIsAllowed) {

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
+#include <variant>
 
 #include "demix/contact/presets.hpp"
 #include "demix/core/error.hpp"
@@ -13,18 +16,6 @@
 namespace demix {
 
 namespace {
-
-const char* initial_condition_name(InitialCondition c) {
-  switch (c) {
-    case InitialCondition::mixed:
-      return "mixed";
-    case InitialCondition::overburden:
-      return "overburden";
-    case InitialCondition::layered:
-      return "layered";
-  }
-  return "mixed";
-}
 
 /// Keys of the fill shared by the three split-bottom tables.
 void read_fill(TomlTable& t, FillSpec& f) {
@@ -53,6 +44,103 @@ void write_fill(toml::table& t, const FillSpec& f, const GluedLayerSpec& g) {
   t.insert("glued_split_groove", g.split_groove);
 }
 
+/// The keys of each scenario's table ([chute], [parallel_split_bottom], …; docs/input.md).
+void read_scenario(TomlTable& ch, ChuteSpec& s) {
+  s.depth_x = ch.number("depth", s.depth_x, 1e-4, 100.0, "m");
+  s.width_y = ch.number("width", s.width_y, 1e-4, 100.0, "m");
+  s.length_z = ch.number("length", s.length_z, 1e-4, 100.0, "m");
+  s.solids_fraction = ch.number("solids_fraction", s.solids_fraction, 0.0, 0.62, "-");
+  s.fraction = parse_name(kChuteFractionNames, "[chute] fraction_convention",
+                          ch.string("fraction_convention", std::string(name_of(kChuteFractionNames, s.fraction)),
+                                    names_of(kChuteFractionNames)));
+  s.particle_count = ch.integer("particle_count", 0, 0, 100000000);
+  s.rough_diameter = ch.number("rough_diameter", s.rough_diameter, 1e-6, 1.0, "m");
+  s.rough_offset_min = ch.number("rough_offset_min", s.rough_offset_min, 0.0, 1.0, "m");
+  s.rough_offset_max = ch.number("rough_offset_max", s.rough_offset_max, 0.0, 1.0, "m");
+  s.rough_areal_density = ch.number("rough_areal_density", s.rough_areal_density, 0.0, 1e9, "1/m^2");
+  s.initial_speed = ch.number("initial_speed", s.initial_speed, 0.0, 10.0, "m/s");
+  s.gravity = ch.number("gravity", s.gravity, 0.0, 1e3, "m/s^2");
+  if (s.rough_offset_min > s.rough_offset_max) {
+    ch.fail("rough_offset_min", "must not exceed rough_offset_max");
+  }
+  if (s.particle_count == 0 && !(s.solids_fraction > 0.0)) {
+    ch.fail("solids_fraction", "must be > 0 unless particle_count is given; allowed: 0 < f <= 0.62");
+  }
+  if (s.particle_count == 0 && s.fraction == ChuteFraction::dissertation &&
+      !(s.width_y > 2.0 * dissertation_fraction_rule().inset)) {
+    ch.fail("width", fmt::format("{} m leaves no room for the slab that the dissertation's solids fraction "
+                                 "refers to; allowed: width > {:.4g} m, or fraction_convention = \"free_slab\"",
+                                 s.width_y, 2.0 * dissertation_fraction_rule().inset));
+  }
+}
+
+void read_scenario(TomlTable& t, ParallelSplitBottomSpec& s) {
+  s.length_x = t.number("length", s.length_x, 1e-4, 100.0, "m");
+  s.width_y = t.number("width", s.width_y, 1e-4, 100.0, "m");
+  s.speed = t.number("speed", s.speed, 0.0, 100.0, "m/s");
+  read_fill(t, s.fill);
+  read_glued(t, s.glued);
+}
+
+void read_scenario(TomlTable& t, CircularSplitBottomSpec& s) {
+  s.r_inner = t.number("inner_radius", s.r_inner, 1e-4, 100.0, "m");
+  s.r_outer = t.number("outer_radius", s.r_outer, 1e-4, 100.0, "m");
+  s.r_split = t.number("split_radius", s.r_split, 1e-4, 100.0, "m");
+  s.omega = t.number("omega", s.omega, -1e3, 1e3, "rad/s");
+  s.sector_angle = t.number("sector_angle", s.sector_angle, 1e-6, std::numbers::pi, "rad");
+  read_fill(t, s.fill);
+  read_glued(t, s.glued);
+  if (!(s.r_inner < s.r_split)) t.fail("split_radius", "must exceed inner_radius");
+  if (!(s.r_split < s.r_outer)) t.fail("split_radius", "must be below outer_radius");
+}
+
+void read_scenario(TomlTable& t, ExperimentCellSpec& s) {
+  s.r_outer = t.number("outer_radius", s.r_outer, 1e-4, 100.0, "m");
+  s.r_split = t.number("split_radius", s.r_split, 1e-4, 100.0, "m");
+  s.omega = t.number("omega", s.omega, -1e3, 1e3, "rad/s");
+  read_fill(t, s.fill);
+  read_glued(t, s.glued);
+  if (!(s.r_split < s.r_outer)) t.fail("split_radius", "must be below outer_radius");
+}
+
+/// Each scenario's table in the resolved run file: every key of read_scenario.
+toml::table scenario_table(const ChuteSpec& s) {
+  return toml::table{{"depth", s.depth_x},
+                     {"width", s.width_y},
+                     {"length", s.length_z},
+                     {"solids_fraction", s.solids_fraction},
+                     {"fraction_convention", std::string(name_of(kChuteFractionNames, s.fraction))},
+                     {"particle_count", static_cast<std::int64_t>(s.particle_count)},
+                     {"rough_diameter", s.rough_diameter},
+                     {"rough_offset_min", s.rough_offset_min},
+                     {"rough_offset_max", s.rough_offset_max},
+                     {"rough_areal_density", s.rough_areal_density},
+                     {"initial_speed", s.initial_speed},
+                     {"gravity", s.gravity}};
+}
+
+toml::table scenario_table(const ParallelSplitBottomSpec& s) {
+  toml::table p{{"length", s.length_x}, {"width", s.width_y}, {"speed", s.speed}};
+  write_fill(p, s.fill, s.glued);
+  return p;
+}
+
+toml::table scenario_table(const CircularSplitBottomSpec& s) {
+  toml::table p{{"inner_radius", s.r_inner},
+                {"outer_radius", s.r_outer},
+                {"split_radius", s.r_split},
+                {"omega", s.omega},
+                {"sector_angle", s.sector_angle}};
+  write_fill(p, s.fill, s.glued);
+  return p;
+}
+
+toml::table scenario_table(const ExperimentCellSpec& s) {
+  toml::table p{{"outer_radius", s.r_outer}, {"split_radius", s.r_split}, {"omega", s.omega}};
+  write_fill(p, s.fill, s.glued);
+  return p;
+}
+
 /// The pour of a split-bottom fill: its top, at the loose f_pour, falls onto the bed settled at
 /// f, by Δh = (H − h_glued)(f / f_pour − 1), and lands at sqrt(2 g Δh) on grains at rest (the
 /// column compacts from the base up, every grain falling freely until it lands); random initial
@@ -68,32 +156,84 @@ ImpactSpeed pour_impact(const FillSpec& f, double glued_top) {
 
 ImpactSpeed larger(ImpactSpeed a, ImpactSpeed b) { return a.speed >= b.speed ? a : b; }
 
-}  // namespace
-
-ImpactSpeed scenario_impact_speed(const RunConfig& c) {
-  if (c.scenario == "chute") {
-    // Its steady fall speed depends on the regime, which is not known before the run: the chute
-    // of §2.4 falls at about 5 m/s for <f> = 0.21-0.41 (fastest impacts 5.4-7.3 m/s) and at
-    // 0.47 m/s for <f> = 0.60 (docs/validation.md). The fastest measured, unless the file says.
-    return {7.5, "the fastest impacts measured in the chutes of §2.4 (<f> = 0.21-0.41 fall at about 5 m/s)"};
-  }
-  if (c.scenario == "parallel_split_bottom") {
-    const ParallelSplitBottomSpec& s = c.parallel;
-    return larger(pour_impact(s.fill, s.glued.diameter_max),
-                  {2.0 * std::fabs(s.speed), "the relative speed of the halves, 2 V_s"});
-  }
-  const bool circular = c.scenario == "circular_split_bottom";
-  const double omega = circular ? c.circular.omega : c.experiment.omega;
-  const double r_split = circular ? c.circular.r_split : c.experiment.r_split;
-  const GluedLayerSpec& g = circular ? c.circular.glued : c.experiment.glued;
-  return larger(pour_impact(c.fill(), g.diameter_max),
-                {std::fabs(omega) * r_split, "the boundaries' relative speed at the split, |Omega| R_s"});
+ImpactSpeed impact_speed(const ChuteSpec&) {
+  // Its steady fall speed depends on the regime, which is not known before the run: the chute
+  // of §2.4 falls at about 5 m/s for <f> = 0.21-0.41 (fastest impacts 5.4-7.3 m/s) and at
+  // 0.47 m/s for <f> = 0.60 (docs/validation.md). The fastest measured, unless the file says.
+  return {7.5, "the fastest impacts measured in the chutes of §2.4 (<f> = 0.21-0.41 fall at about 5 m/s)"};
 }
 
-const FillSpec& RunConfig::fill() const {
-  if (scenario == "parallel_split_bottom") return parallel.fill;
-  if (scenario == "circular_split_bottom") return circular.fill;
-  return experiment.fill;
+ImpactSpeed impact_speed(const ParallelSplitBottomSpec& s) {
+  return larger(pour_impact(s.fill, s.glued.diameter_max),
+                {2.0 * std::fabs(s.speed), "the relative speed of the halves, 2 V_s"});
+}
+
+/// The circular and experiment cells: the pour, or the boundaries' relative speed at the split.
+template <class RotatingCell>
+ImpactSpeed impact_speed(const RotatingCell& s) {
+  return larger(pour_impact(s.fill, s.glued.diameter_max),
+                {std::fabs(s.omega) * s.r_split, "the boundaries' relative speed at the split, |Omega| R_s"});
+}
+
+void build_scenario(const ChuteSpec& s, Simulation& sim, int wall_material) { build_chute(s, sim, wall_material); }
+void build_scenario(const ParallelSplitBottomSpec& s, Simulation& sim, int wall_material) {
+  build_parallel_split_bottom(s, sim, wall_material);
+}
+void build_scenario(const CircularSplitBottomSpec& s, Simulation& sim, int wall_material) {
+  build_circular_split_bottom(s, sim, wall_material);
+}
+void build_scenario(const ExperimentCellSpec& s, Simulation& sim, int wall_material) {
+  build_experiment_cell(s, sim, wall_material);
+}
+
+template <std::size_t... I>
+ScenarioSpec scenario_by_name(std::string_view name, std::index_sequence<I...>) {
+  ScenarioSpec out;
+  const bool found =
+      ((std::variant_alternative_t<I, ScenarioSpec>::kName == name ? (out.emplace<I>(), true) : false) || ...);
+  if (!found) throw std::invalid_argument(fmt::format("no scenario is called '{}'", name));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> scenario_names() {
+  std::vector<std::string> names;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (names.emplace_back(std::variant_alternative_t<I, ScenarioSpec>::kName), ...);
+  }
+  (std::make_index_sequence<std::variant_size_v<ScenarioSpec>>());
+  return names;
+}
+
+ScenarioSpec default_scenario(std::string_view name) {
+  return scenario_by_name(name, std::make_index_sequence<std::variant_size_v<ScenarioSpec>>());
+}
+
+std::string_view scenario_name(const ScenarioSpec& s) {
+  return std::visit([](const auto& spec) { return std::string_view(spec.kName); }, s);
+}
+
+ImpactSpeed scenario_impact_speed(const RunConfig& c) {
+  return std::visit([](const auto& s) { return impact_speed(s); }, c.scenario);
+}
+
+FillSpec* RunConfig::fill() {
+  return std::visit(
+      [](auto& s) -> FillSpec* {
+        if constexpr (requires { s.fill; }) {
+          return &s.fill;
+        } else {
+          return nullptr;
+        }
+      },
+      scenario);
+}
+
+const FillSpec* RunConfig::fill() const { return const_cast<RunConfig&>(*this).fill(); }
+
+void RunConfig::without_particles() {
+  std::visit([](auto& s) { s.place_particles = false; }, scenario);
 }
 
 void build_system(const RunConfig& c, Simulation& sim) {
@@ -126,10 +266,7 @@ void build_system(const RunConfig& c, Simulation& sim) {
   sim.expected_impact_speed = c.expected_impact_speed;
   sim.warn_steps_per_contact = c.warn_steps;
   sim.min_steps_per_contact = c.min_steps;
-  if (c.scenario == "chute") build_chute(c.chute, sim, preset.wall_material);
-  if (c.scenario == "parallel_split_bottom") build_parallel_split_bottom(c.parallel, sim, preset.wall_material);
-  if (c.scenario == "circular_split_bottom") build_circular_split_bottom(c.circular, sim, preset.wall_material);
-  if (c.scenario == "experiment_cell") build_experiment_cell(c.experiment, sim, preset.wall_material);
+  std::visit([&](const auto& spec) { build_scenario(spec, sim, preset.wall_material); }, c.scenario);
 }
 
 RunConfig load_run_config(const std::string& path) {
@@ -139,8 +276,7 @@ RunConfig load_run_config(const std::string& path) {
   c.file = path;
 
   TomlTable run = root.table("run");
-  c.scenario = run.string("scenario", c.scenario,
-                          {"chute", "parallel_split_bottom", "circular_split_bottom", "experiment_cell"});
+  c.scenario = default_scenario(run.string("scenario", std::string(c.scenario_name()), scenario_names()));
   c.duration = run.required_number("duration", 0.0, 1e6, "s");
   c.dt = run.number("dt", c.dt, 1e-12, 1e-2, "s");
   // The TOML reader refuses other names with the file and line; parse_name maps the name.
@@ -184,91 +320,29 @@ RunConfig load_run_config(const std::string& path) {
   }
   mix.reject_unknown();
 
-  if (c.scenario == "chute") {
-    TomlTable ch = root.table("chute");
-    ChuteSpec& s = c.chute;
-    s.depth_x = ch.number("depth", s.depth_x, 1e-4, 100.0, "m");
-    s.width_y = ch.number("width", s.width_y, 1e-4, 100.0, "m");
-    s.length_z = ch.number("length", s.length_z, 1e-4, 100.0, "m");
-    s.solids_fraction = ch.number("solids_fraction", s.solids_fraction, 0.0, 0.62, "-");
-    const std::string convention =
-        ch.string("fraction_convention", chute_fraction_name(s.fraction), {"dissertation", "free_slab"});
-    s.fraction = convention == "free_slab" ? ChuteFraction::free_slab : ChuteFraction::dissertation;
-    s.particle_count = ch.integer("particle_count", 0, 0, 100000000);
-    s.rough_diameter = ch.number("rough_diameter", s.rough_diameter, 1e-6, 1.0, "m");
-    s.rough_offset_min = ch.number("rough_offset_min", s.rough_offset_min, 0.0, 1.0, "m");
-    s.rough_offset_max = ch.number("rough_offset_max", s.rough_offset_max, 0.0, 1.0, "m");
-    s.rough_areal_density = ch.number("rough_areal_density", s.rough_areal_density, 0.0, 1e9, "1/m^2");
-    s.initial_speed = ch.number("initial_speed", s.initial_speed, 0.0, 10.0, "m/s");
-    s.gravity = ch.number("gravity", s.gravity, 0.0, 1e3, "m/s^2");
-    if (s.rough_offset_min > s.rough_offset_max) {
-      ch.fail("rough_offset_min", "must not exceed rough_offset_max");
-    }
-    if (s.particle_count == 0 && !(s.solids_fraction > 0.0)) {
-      ch.fail("solids_fraction", "must be > 0 unless particle_count is given; allowed: 0 < f <= 0.62");
-    }
-    if (s.particle_count == 0 && s.fraction == ChuteFraction::dissertation &&
-        !(s.width_y > 2.0 * dissertation_fraction_rule().inset)) {
-      ch.fail("width", fmt::format("{} m leaves no room for the slab that the dissertation's solids fraction "
-                                   "refers to; allowed: width > {:.4g} m, or fraction_convention = \"free_slab\"",
-                                   s.width_y, 2.0 * dissertation_fraction_rule().inset));
-    }
-    ch.reject_unknown();
-    s.mass_fractions = c.mixture.mass_fractions;
-    s.seed = c.seed;
+  // The scenario's own table, named as the scenario.
+  TomlTable table = root.table(std::string(c.scenario_name()));
+  const std::string table_at = table.where(nullptr);  // for the builder's own checks
+  std::visit([&](auto& spec) { read_scenario(table, spec); }, c.scenario);
+  table.reject_unknown();
+  if (ChuteSpec* chute = std::get_if<ChuteSpec>(&c.scenario)) {
+    chute->mass_fractions = c.mixture.mass_fractions;
+    chute->seed = c.seed;
   }
-
-  FillSpec* fill = nullptr;
-  double glued_top = 0.0;
-  std::string table_at;  // file:line of the scenario table, for the builder's own checks
-  if (c.scenario == "parallel_split_bottom") {
-    TomlTable t = root.table("parallel_split_bottom");
-    table_at = t.where(nullptr);
-    ParallelSplitBottomSpec& s = c.parallel;
-    s.length_x = t.number("length", s.length_x, 1e-4, 100.0, "m");
-    s.width_y = t.number("width", s.width_y, 1e-4, 100.0, "m");
-    s.speed = t.number("speed", s.speed, 0.0, 100.0, "m/s");
-    read_fill(t, s.fill);
-    read_glued(t, s.glued);
-    t.reject_unknown();
-    fill = &s.fill;
-    glued_top = s.glued.diameter_max;
-  } else if (c.scenario == "circular_split_bottom") {
-    TomlTable t = root.table("circular_split_bottom");
-    table_at = t.where(nullptr);
-    CircularSplitBottomSpec& s = c.circular;
-    s.r_inner = t.number("inner_radius", s.r_inner, 1e-4, 100.0, "m");
-    s.r_outer = t.number("outer_radius", s.r_outer, 1e-4, 100.0, "m");
-    s.r_split = t.number("split_radius", s.r_split, 1e-4, 100.0, "m");
-    s.omega = t.number("omega", s.omega, -1e3, 1e3, "rad/s");
-    s.sector_angle = t.number("sector_angle", s.sector_angle, 1e-6, std::numbers::pi, "rad");
-    read_fill(t, s.fill);
-    read_glued(t, s.glued);
-    if (!(s.r_inner < s.r_split)) t.fail("split_radius", "must exceed inner_radius");
-    if (!(s.r_split < s.r_outer)) t.fail("split_radius", "must be below outer_radius");
-    t.reject_unknown();
-    fill = &s.fill;
-    glued_top = s.glued.diameter_max;
-  } else if (c.scenario == "experiment_cell") {
-    TomlTable t = root.table("experiment_cell");
-    table_at = t.where(nullptr);
-    ExperimentCellSpec& s = c.experiment;
-    s.r_outer = t.number("outer_radius", s.r_outer, 1e-4, 100.0, "m");
-    s.r_split = t.number("split_radius", s.r_split, 1e-4, 100.0, "m");
-    s.omega = t.number("omega", s.omega, -1e3, 1e3, "rad/s");
-    read_fill(t, s.fill);
-    read_glued(t, s.glued);
-    if (!(s.r_split < s.r_outer)) t.fail("split_radius", "must be below outer_radius");
-    t.reject_unknown();
-    fill = &s.fill;
-    glued_top = s.glued.diameter_max;
-  }
+  FillSpec* fill = c.fill();
+  const double glued_top = std::visit(
+      [](const auto& spec) {
+        if constexpr (requires { spec.glued; }) {
+          return spec.glued.diameter_max;
+        } else {
+          return 0.0;
+        }
+      },
+      c.scenario);
   if (fill) {
     TomlTable t = root.table("filling");
-    const std::string ic = t.string("initial_condition", "mixed", {"mixed", "overburden", "layered"});
-    fill->initial_condition = ic == "overburden" ? InitialCondition::overburden
-                              : ic == "layered"  ? InitialCondition::layered
-                                                 : InitialCondition::mixed;
+    fill->initial_condition = parse_name(kInitialConditionNames, "[filling] initial_condition",
+                                         t.string("initial_condition", "mixed", names_of(kInitialConditionNames)));
     fill->overburden = t.number("overburden", fill->overburden, 1e-6, 100.0, "m");
     fill->mixed_layer = t.number("mixed_layer", fill->mixed_layer, 1e-6, 100.0, "m");
     fill->pour_solids_fraction = t.number("pour_solids_fraction", fill->pour_solids_fraction, 0.05, 0.6, "-");
@@ -312,7 +386,7 @@ RunConfig load_run_config(const std::string& path) {
     // What only the geometry with the species can tell (room for the fill, the sector's arc…):
     // build the cell without particles, before anything is run.
     RunConfig dry = c;
-    dry.parallel.place_particles = dry.circular.place_particles = dry.experiment.place_particles = false;
+    dry.without_particles();
     try {
       Simulation sim;
       build_system(dry, sim);
@@ -341,7 +415,7 @@ std::string resolved_toml(const RunConfig& c) {
   toml::array diam, mf;
   for (double d : c.mixture.diameters) diam.push_back(d);
   for (double f : c.mixture.mass_fractions) mf.push_back(f);
-  t.insert("run", toml::table{{"scenario", c.scenario},
+  t.insert("run", toml::table{{"scenario", std::string(c.scenario_name())},
                               {"duration", c.duration},
                               {"dt", c.dt},
                               {"integrator", std::string(name_of(kIntegratorNames, c.integrator))},
@@ -356,52 +430,20 @@ std::string resolved_toml(const RunConfig& c) {
   toml::table mix{{"mass_fractions", mf}, {"polydispersity", c.mixture.polydispersity}};
   if (!diam.empty()) mix.insert("diameters", diam);
   t.insert("mixture", mix);
-  if (c.scenario == "chute") {
-    const ChuteSpec& s = c.chute;
-    t.insert("chute", toml::table{{"depth", s.depth_x},
-                                  {"width", s.width_y},
-                                  {"length", s.length_z},
-                                  {"solids_fraction", s.solids_fraction},
-                                  {"fraction_convention", chute_fraction_name(s.fraction)},
-                                  {"particle_count", static_cast<std::int64_t>(s.particle_count)},
-                                  {"rough_diameter", s.rough_diameter},
-                                  {"rough_offset_min", s.rough_offset_min},
-                                  {"rough_offset_max", s.rough_offset_max},
-                                  {"rough_areal_density", s.rough_areal_density},
-                                  {"initial_speed", s.initial_speed},
-                                  {"gravity", s.gravity}});
-  }
-  if (c.scenario == "parallel_split_bottom") {
-    const ParallelSplitBottomSpec& s = c.parallel;
-    toml::table p{{"length", s.length_x}, {"width", s.width_y}, {"speed", s.speed}};
-    write_fill(p, s.fill, s.glued);
-    t.insert("parallel_split_bottom", p);
-  } else if (c.scenario == "circular_split_bottom") {
-    const CircularSplitBottomSpec& s = c.circular;
-    toml::table p{{"inner_radius", s.r_inner},
-                  {"outer_radius", s.r_outer},
-                  {"split_radius", s.r_split},
-                  {"omega", s.omega},
-                  {"sector_angle", s.sector_angle}};
-    write_fill(p, s.fill, s.glued);
-    t.insert("circular_split_bottom", p);
-  } else if (c.scenario == "experiment_cell") {
-    const ExperimentCellSpec& s = c.experiment;
-    toml::table p{{"outer_radius", s.r_outer}, {"split_radius", s.r_split}, {"omega", s.omega}};
-    write_fill(p, s.fill, s.glued);
-    t.insert("experiment_cell", p);
-  }
-  if (c.has_filling()) {
-    const FillSpec& f = c.fill();
-    t.insert("filling", toml::table{{"initial_condition", initial_condition_name(f.initial_condition)},
-                                    {"overburden", f.overburden},
-                                    {"mixed_layer", f.mixed_layer},
-                                    {"pour_solids_fraction", f.pour_solids_fraction},
-                                    {"initial_speed", f.initial_speed},
-                                    {"kinetic_energy", c.settle.kinetic_energy},
-                                    {"min_time", c.settle.min_time},
-                                    {"max_time", c.settle.max_time},
-                                    {"check_interval", c.settle.check_interval}});
+  t.insert(std::string(c.scenario_name()),
+           std::visit([](const auto& spec) { return scenario_table(spec); }, c.scenario));
+  if (const FillSpec* fill = c.fill()) {
+    const FillSpec& f = *fill;
+    t.insert("filling",
+             toml::table{{"initial_condition", std::string(name_of(kInitialConditionNames, f.initial_condition))},
+                         {"overburden", f.overburden},
+                         {"mixed_layer", f.mixed_layer},
+                         {"pour_solids_fraction", f.pour_solids_fraction},
+                         {"initial_speed", f.initial_speed},
+                         {"kinetic_energy", c.settle.kinetic_energy},
+                         {"min_time", c.settle.min_time},
+                         {"max_time", c.settle.max_time},
+                         {"check_interval", c.settle.check_interval}});
   }
   t.insert("output", toml::table{{"thermo_interval", c.output.thermo_interval},
                                  {"snapshot_interval", c.output.snapshot_interval},

@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include "demix/core/enum_names.hpp"
@@ -38,9 +40,20 @@ struct OutputConfig {
   int keep_checkpoints = 2;                 ///< newest checkpoints kept in DIR/checkpoints
 };
 
+/// The scenario of a run and its geometry: one of the specs, each named by its kName ([run]
+/// scenario = kName; its keys in the table [kName]).
+using ScenarioSpec = std::variant<ChuteSpec, ParallelSplitBottomSpec, CircularSplitBottomSpec, ExperimentCellSpec>;
+
+/// The scenario names in the order of ScenarioSpec's alternatives (for the run file's check).
+std::vector<std::string> scenario_names();
+/// The spec of the scenario called `name` with its defaults (std::invalid_argument if none is).
+ScenarioSpec default_scenario(std::string_view name);
+/// The kName of the spec held.
+std::string_view scenario_name(const ScenarioSpec& s);
+
 struct RunConfig {
   std::string file;  ///< where it was read from
-  std::string scenario = "chute";
+  ScenarioSpec scenario = ChuteSpec{};
   double duration = 1.0;  ///< simulated time, s
   double dt = 1e-5;       ///< s
   Integrator integrator = Integrator::velocity_verlet;
@@ -55,16 +68,26 @@ struct RunConfig {
   std::string preset = "glass-soft";
   bool clamp_normal = false, per_contact = false;
   MixtureConfig mixture;
-  ChuteSpec chute;
-  ParallelSplitBottomSpec parallel;  ///< scenario parallel_split_bottom
-  CircularSplitBottomSpec circular;  ///< scenario circular_split_bottom
-  ExperimentCellSpec experiment;     ///< scenario experiment_cell
-  SettleSpec settle;                 ///< [filling]: when the poured fill counts as settled
+  SettleSpec settle;  ///< [filling]: when the poured fill counts as settled
 
-  /// Whether the scenario is filled and settled before the run (the split-bottom cells).
-  bool has_filling() const { return scenario != "chute"; }
-  /// The fill of the scenario (split-bottom cells only).
-  const FillSpec& fill() const;
+  std::string_view scenario_name() const { return demix::scenario_name(scenario); }
+  /// The spec of the scenario, which must be a Spec (std::bad_variant_access otherwise).
+  template <class Spec>
+  const Spec& spec() const {
+    return std::get<Spec>(scenario);
+  }
+  template <class Spec>
+  Spec& spec() {
+    return std::get<Spec>(scenario);
+  }
+  /// The fill of a scenario that is filled and settled before the run (the split-bottom cells);
+  /// nullptr for the chute.
+  const FillSpec* fill() const;
+  FillSpec* fill();
+  bool has_filling() const { return fill() != nullptr; }
+  /// Builds the scenario's geometry, walls, motions and species only, not its particles (for
+  /// runs whose particles come from a checkpoint or snapshot, and the check of the geometry).
+  void without_particles();
   OutputConfig output;
 };
 

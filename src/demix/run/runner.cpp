@@ -166,8 +166,7 @@ class RunSession {
     for (const fs::path& path : candidates) {
       Simulation sim;
       RunConfig dry = c_;
-      dry.chute.place_particles = dry.parallel.place_particles = dry.circular.place_particles =
-          dry.experiment.place_particles = false;
+      dry.without_particles();
       build_system(dry, sim);
       sim.particles = Particles{};
       sim.warn = [](const std::string&) {};  // said when the run started
@@ -324,7 +323,8 @@ class RunSession {
   void announce(const char* verb) {
     if (o_.quiet) return;
     std::fprintf(stderr, "demix %s: %s scenario, %zu particles (%zu flowing), %ld steps of %g s, %d thread(s)\n", verb,
-                 c_.scenario.c_str(), sim_.particles.n_owned, flowing_, total_, c_.dt, sim_.thread_count());
+                 std::string(c_.scenario_name()).c_str(), sim_.particles.n_owned, flowing_, total_, c_.dt,
+                 sim_.thread_count());
   }
 
   std::int64_t sheared_steps() const { return sim_.step_count() - phase_start_; }
@@ -411,7 +411,7 @@ class RunSession {
   /// time, and the shear start (the settle time; a chute's flow starts at t = 0).
   void record_phases() const {
     RunPhases p;
-    p.scenario = c_.scenario;
+    p.scenario = c_.scenario_name();
     p.phase = phase_ == Phase::settling ? "settling" : "shearing";
     if (c_.has_filling()) p.fill = PhaseMark{0.0, 0};
     if (phase_ == Phase::shearing) {

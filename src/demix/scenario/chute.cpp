@@ -65,16 +65,6 @@ std::vector<double> volume_shares(const ChuteSpec& spec, const ContactModel& mod
 
 }  // namespace
 
-const char* chute_fraction_name(ChuteFraction f) {
-  switch (f) {
-    case ChuteFraction::dissertation:
-      return "dissertation";
-    case ChuteFraction::free_slab:
-      return "free_slab";
-  }
-  return "?";
-}
-
 ChuteFractionRule dissertation_fraction_rule() {
   // Each published count is the solid volume V_s = N / n of the mixture (n particles per m³ of
   // solid); the line V_s = ⟨f⟩ V_f + C through both gives the slab V_f = D L (W − 2t) and the

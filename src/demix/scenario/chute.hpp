@@ -4,9 +4,12 @@
 // layer of fixed 2 mm spheres with centres 1–2 mm from the wall (random close packed in x–z).
 // The flowing mixture is counted from the system solids fraction ⟨f⟩ (ChuteFraction), placed
 // randomly without overlap and released with small random velocities.
+#include <array>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
+#include "demix/core/enum_names.hpp"
 #include "demix/engine/simulation.hpp"
 
 namespace demix {
@@ -22,12 +25,15 @@ enum class ChuteFraction {
   free_slab,
 };
 
-const char* chute_fraction_name(ChuteFraction f);  ///< "dissertation", "free_slab"
+/// The names of the conventions in run files ([chute] fraction_convention).
+inline constexpr std::array<NamedValue<ChuteFraction>, 2> kChuteFractionNames{
+    {{"dissertation", ChuteFraction::dissertation}, {"free_slab", ChuteFraction::free_slab}}};
 
 struct ChuteSpec {
-  double depth_x = 0.040;         ///< D, periodic, m
-  double width_y = 0.050;         ///< W, wall to wall, m
-  double length_z = 0.050;        ///< L, periodic (flow direction), m
+  static constexpr std::string_view kName = "chute";  ///< [run] scenario and the table of its keys
+  double depth_x = 0.040;                             ///< D, periodic, m
+  double width_y = 0.050;                             ///< W, wall to wall, m
+  double length_z = 0.050;                            ///< L, periodic (flow direction), m
   double solids_fraction = 0.60;  ///< ⟨f⟩ of the flowing particles, in the convention `fraction`
   ChuteFraction fraction = ChuteFraction::dissertation;
   long particle_count = 0;                       ///< > 0: this many flowing particles instead of ⟨f⟩

@@ -19,10 +19,13 @@
 // Fill height: H is measured from the base (z = 0). The flowing particles are counted so that at
 // the settled solids fraction they occupy the layer between the top of the glued beads
 // (z = largest glued diameter) and H over the whole base area.
+#include <array>
 #include <cstdint>
 #include <numbers>
+#include <string_view>
 #include <vector>
 
+#include "demix/core/enum_names.hpp"
 #include "demix/engine/simulation.hpp"
 
 namespace demix {
@@ -30,6 +33,12 @@ namespace demix {
 /// Initial conditions of §2.1: (I) mixed fill; (II) mixture with an overburden of the floating
 /// (largest) species on top; (III) a thin mixed layer on a base of the sinking (smallest) species.
 enum class InitialCondition { mixed, overburden, layered };
+
+/// The names of the initial conditions in run files ([filling] initial_condition).
+inline constexpr std::array<NamedValue<InitialCondition>, 3> kInitialConditionNames{
+    {{"mixed", InitialCondition::mixed},
+     {"overburden", InitialCondition::overburden},
+     {"layered", InitialCondition::layered}}};
 
 struct FillSpec {
   double height = 0.030;               ///< H, fill height above the base, m
@@ -58,15 +67,17 @@ struct GluedLayerSpec {
 };
 
 struct ParallelSplitBottomSpec {
-  double length_x = 0.021;  ///< L_x, periodic (streamwise), m
-  double width_y = 0.050;   ///< W, side walls at y = ±W/2, m
-  double speed = 0.01;      ///< V_s: the half y < 0 moves at −V_s x̂, the half y > 0 at +V_s x̂, m/s
+  static constexpr std::string_view kName = "parallel_split_bottom";  ///< [run] scenario and the table of its keys
+  double length_x = 0.021;                                            ///< L_x, periodic (streamwise), m
+  double width_y = 0.050;                                             ///< W, side walls at y = ±W/2, m
+  double speed = 0.01;  ///< V_s: the half y < 0 moves at −V_s x̂, the half y > 0 at +V_s x̂, m/s
   GluedLayerSpec glued{1.5e-3, 2e-3, 0.6};
   FillSpec fill;
   bool place_particles = true;  ///< false: geometry, walls, motions and species only
 };
 
 struct CircularSplitBottomSpec {
+  static constexpr std::string_view kName = "circular_split_bottom";  ///< [run] scenario and the table of its keys
   double r_inner = 0.095;                       ///< R_i, inner cylinder (rotating); 0: none (full disk)
   double r_outer = 0.145;                       ///< R_o, outer cylinder (fixed), m
   double r_split = 0.121;                       ///< R_s, m
@@ -85,9 +96,10 @@ inline FillSpec experiment_fill() {
 }
 
 struct ExperimentCellSpec {
-  double r_outer = 0.145;                        ///< m
-  double r_split = 0.121;                        ///< m
-  double omega = 2.0 * std::numbers::pi * 0.01;  ///< 0.01 rev/s, rad/s
+  static constexpr std::string_view kName = "experiment_cell";  ///< [run] scenario and the table of its keys
+  double r_outer = 0.145;                                       ///< m
+  double r_split = 0.121;                                       ///< m
+  double omega = 2.0 * std::numbers::pi * 0.01;                 ///< 0.01 rev/s, rad/s
   GluedLayerSpec glued;
   FillSpec fill = experiment_fill();
   bool place_particles = true;
