@@ -68,103 +68,6 @@ namespace {
 
 hid_t as_hid(long long v) { return static_cast<hid_t>(v); }
 
-// Closes an HDF5 handle at scope exit.
-struct Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
-  ~Handle() {
-    if (id >= 0) close(id);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-};
-
-herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
-  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
-  return 0;
-}
-
-std::string read_string_attr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return {};
-  Handle a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
-  Handle t(H5Aget_type(a.id), H5Tclose);
-  if (a.id < 0 || t.id < 0 || H5Tget_class(t.id) != H5T_STRING) return {};
-  if (H5Tis_variable_str(t.id) > 0) {
-    Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mt.id, H5T_VARIABLE);
-    H5Tset_cset(mt.id, H5Tget_cset(t.id));  // ASCII or UTF-8, as stored (h5py writes UTF-8)
-    char* s = nullptr;
-    if (H5Aread(a.id, mt.id, &s) < 0 || s == nullptr) return {};
-    std::string out(s);
-    H5free_memory(s);
-    return out;
-  }
-  const std::size_t n = H5Tget_size(t.id);
-  std::string buf(n, '\0');
-  Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mt.id, n);
-  H5Tset_cset(mt.id, H5Tget_cset(t.id));
-  if (H5Aread(a.id, mt.id, buf.data()) < 0) return {};
-  buf.resize(std::strlen(buf.c_str()));
-  return buf;
-}
-
-std::vector<std::string> read_string_dataset(hid_t file, const char* name) {
-  std::vector<std::string> out;
-  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return out;
-  Handle d(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
-  Handle t(H5Dget_type(d.id), H5Tclose);
-  Handle sp(H5Dget_space(d.id), H5Sclose);
-  if (d.id < 0 || t.id < 0 || H5Tget_class(t.id) != H5T_STRING || H5Sget_simple_extent_ndims(sp.id) != 1) return out;
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(sp.id, &n, nullptr);
-  if (H5Tis_variable_str(t.id) > 0) {
-    std::vector<char*> s(static_cast<std::size_t>(n), nullptr);
-    Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mt.id, H5T_VARIABLE);
-    H5Tset_cset(mt.id, H5Tget_cset(t.id));  // ASCII or UTF-8, as stored (h5py writes UTF-8)
-    if (H5Dread(d.id, mt.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) return out;
-    for (char* c : s) out.emplace_back(c ? c : "");
-    H5Dvlen_reclaim(mt.id, sp.id, H5P_DEFAULT, s.data());
-  } else {
-    const std::size_t len = H5Tget_size(t.id);
-    std::vector<char> buf(static_cast<std::size_t>(n) * len, '\0');
-    Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mt.id, len);
-    H5Tset_cset(mt.id, H5Tget_cset(t.id));
-    if (H5Dread(d.id, mt.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) return out;
-    for (hsize_t i = 0; i < n; ++i) {
-      const char* p = buf.data() + i * len;
-      out.emplace_back(p, strnlen(p, len));
-    }
-  }
-  return out;
-}
-
-// Reads a numeric dataset of shape (n) or (n, cols) into `out`, converted to T.
-template <class T>
-void read_numeric(hid_t group, const std::string& where, const char* name, hid_t mem_type, std::size_t cols,
-                  std::vector<T>& out, std::size_t& n) {
-  if (H5Lexists(group, name, H5P_DEFAULT) <= 0) throw InputError(where + ": dataset '" + name + "' is missing");
-  Handle d(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
-  Handle sp(H5Dget_space(d.id), H5Sclose);
-  const int nd = H5Sget_simple_extent_ndims(sp.id);
-  hsize_t dims[2] = {0, 0};
-  if (nd < 1 || nd > 2) throw InputError(where + ": dataset '" + name + "' has rank " + std::to_string(nd));
-  H5Sget_simple_extent_dims(sp.id, dims, nullptr);
-  const std::size_t c = nd == 2 ? static_cast<std::size_t>(dims[1]) : 1;
-  if (c != cols) {
-    throw InputError(where + ": dataset '" + name + "' has " + std::to_string(c) + " columns, expected " +
-                     std::to_string(cols));
-  }
-  n = static_cast<std::size_t>(dims[0]);
-  out.resize(n * cols);
-  if (n > 0 && H5Dread(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
-    throw InputError(where + ": cannot read dataset '" + name + "'");
-  }
-}
-
 }  // namespace
 
 SnapshotFile::SnapshotFile(const fs::path& p) : path_(p) {
@@ -175,17 +78,16 @@ SnapshotFile::SnapshotFile(const fs::path& p) : path_(p) {
   const hid_t f = H5Fopen(p.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw InputError("cannot open snapshot file '" + p.string() + "'");
   file_ = static_cast<long long>(f);
-  const std::string format = read_string_attr(f, "format");
+  const std::string format = hdf5::read_string_attribute(f, "format");
   if (format != "demix-snapshots") {
     H5Fclose(f);
     throw InputError("'" + p.string() + "' is not a demix snapshot file (root attribute format = '" + format +
                      "', expected 'demix-snapshots')");
   }
-  species_ = read_string_dataset(f, "species_names");
+  species_ = hdf5::read_strings(f, "species_names").values;  // optional: names only label the species
   if (H5Lexists(f, "frames", H5P_DEFAULT) > 0) {
-    Handle g(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose);
-    hsize_t idx = 0;
-    H5Literate(g.id, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_name, &frames_);
+    const hdf5::Handle g(H5Gopen2(f, "frames", H5P_DEFAULT), H5Gclose);
+    if (g.valid()) frames_ = hdf5::link_names(g.id());
   }
   std::sort(frames_.begin(), frames_.end());
   if (frames_.empty()) {
@@ -201,20 +103,22 @@ SnapshotFile::~SnapshotFile() {
 Snapshot SnapshotFile::read(std::size_t i) const {
   const hdf5::QuietErrors quiet;
   const std::string where = path_.string() + " frame " + frames_.at(i);
-  Handle g(H5Gopen2(as_hid(file_), ("frames/" + frames_[i]).c_str(), H5P_DEFAULT), H5Gclose);
-  if (g.id < 0) throw InputError(where + ": cannot open the frame group");
+  const hdf5::Handle g(H5Gopen2(as_hid(file_), ("frames/" + frames_[i]).c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) throw InputError(where + ": cannot open the frame group");
   Snapshot s;
-  if (H5Aexists(g.id, "time") <= 0) throw InputError(where + ": attribute 'time' is missing");
+  if (H5Aexists(g.id(), "time") <= 0) throw InputError(where + ": attribute 'time' is missing");
   {
-    Handle a(H5Aopen(g.id, "time", H5P_DEFAULT), H5Aclose);
-    if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &s.time) < 0) throw InputError(where + ": cannot read attribute 'time'");
+    const hdf5::Handle a(H5Aopen(g.id(), "time", H5P_DEFAULT), H5Aclose);
+    if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &s.time) < 0) throw InputError(where + ": cannot read attribute 'time'");
   }
-  std::size_t n_sp = 0, n_r = 0, n_x = 0, n_m = 0;
-  read_numeric(g.id, where, "species", H5T_NATIVE_INT, 1, s.species, n_sp);
-  read_numeric(g.id, where, "radius", H5T_NATIVE_DOUBLE, 1, s.radius, n_r);
+  const std::size_t n_sp = hdf5::read_rows(g.id(), where, "species", H5T_NATIVE_INT, 1, s.species);
+  const std::size_t n_r = hdf5::read_rows(g.id(), where, "radius", H5T_NATIVE_DOUBLE, 1, s.radius);
   std::vector<double> pos;
-  read_numeric(g.id, where, "position", H5T_NATIVE_DOUBLE, 3, pos, n_x);
-  if (H5Lexists(g.id, "motion", H5P_DEFAULT) > 0) read_numeric(g.id, where, "motion", H5T_NATIVE_INT, 1, s.motion, n_m);
+  const std::size_t n_x = hdf5::read_rows(g.id(), where, "position", H5T_NATIVE_DOUBLE, 3, pos);
+  std::size_t n_m = 0;
+  if (H5Lexists(g.id(), "motion", H5P_DEFAULT) > 0) {
+    n_m = hdf5::read_rows(g.id(), where, "motion", H5T_NATIVE_INT, 1, s.motion);
+  }
   if (n_r != n_sp || n_x != n_sp || (!s.motion.empty() && n_m != n_sp)) {
     throw InputError(where + ": datasets species, radius, position (and motion) differ in length");
   }

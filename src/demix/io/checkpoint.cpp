@@ -16,19 +16,7 @@ namespace {
 
 constexpr int kVersion = 1;
 
-class File {
- public:
-  explicit File(hid_t id) : id_(id) {}
-  ~File() {
-    if (id_ >= 0) H5Fclose(id_);
-  }
-  File(const File&) = delete;
-  File& operator=(const File&) = delete;
-  hid_t id() const { return id_; }
-
- private:
-  hid_t id_;
-};
+using hdf5::Handle;
 
 template <class T>
 void put(hid_t f, const char* name, hid_t type, const std::vector<T>& v, hsize_t cols = 1) {
@@ -52,21 +40,14 @@ void put_vec3(hid_t f, const char* name, const std::vector<Vec3>& v) {
 
 template <class T>
 std::vector<T> get(hid_t f, const std::string& file, const char* name, hid_t type) {
-  const hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
-  if (ds < 0) throw InputError(fmt::format("checkpoint '{}': dataset '{}' is missing", file, name));
-  const hid_t space = H5Dget_space(ds);
-  const hssize_t n = H5Sget_simple_extent_npoints(space);
-  std::vector<T> v(static_cast<std::size_t>(n));
-  const herr_t st = n > 0 ? H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) : 0;
-  H5Sclose(space);
-  H5Dclose(ds);
-  if (st < 0) throw InputError(fmt::format("checkpoint '{}': dataset '{}' cannot be read (damaged file?)", file, name));
+  std::vector<T> v;
+  hdf5::read_rows(f, fmt::format("checkpoint '{}'", file), name, type, 1, v);
   return v;
 }
 
 std::vector<Vec3> get_vec3(hid_t f, const std::string& file, const char* name) {
-  const std::vector<double> flat = get<double>(f, file, name, H5T_NATIVE_DOUBLE);
-  if (flat.size() % 3 != 0) throw InputError(fmt::format("checkpoint '{}': '{}' is not an N x 3 array", file, name));
+  std::vector<double> flat;
+  hdf5::read_rows(f, fmt::format("checkpoint '{}'", file), name, H5T_NATIVE_DOUBLE, 3, flat);
   std::vector<Vec3> v(flat.size() / 3);
   for (std::size_t k = 0; k < v.size(); ++k) v[k] = {flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
   return v;
@@ -126,7 +107,7 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
   sim.check_finite();
   const std::string tmp = temp_path_for(path).string();
   try {
-    File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    Handle f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (f.id() < 0) throw FileError(fmt::format("cannot create checkpoint '{}'", tmp));
     const Particles& p = sim.particles;
     const std::size_t n = p.n_owned;
@@ -159,6 +140,7 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
     put_vec3(f.id(), "cylinder_axes", s.cylinder_axes);
     put_meta(f.id(), meta);
     if (H5Fflush(f.id(), H5F_SCOPE_GLOBAL) < 0) throw SimulationError("checkpoint: flush failed");
+    if (!f.close()) throw SimulationError(fmt::format("checkpoint: closing {} failed", tmp));
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);  // a half-written checkpoint is never left behind
@@ -170,7 +152,7 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
 CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("checkpoint '{}' does not exist", path));
   const hdf5::QuietErrors quiet;  // errors become InputError, not HDF5 stack dumps
-  File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (f.id() < 0) throw InputError(fmt::format("checkpoint '{}' is not a readable HDF5 file (truncated?)", path));
   const auto version = get<int>(f.id(), path, "version", H5T_NATIVE_INT);
   if (version.size() != 1 || version[0] != kVersion) {

@@ -77,11 +77,6 @@ void write_header(hid_t f, const char* format, const std::vector<std::string>& s
 
 std::string frame_name(std::size_t k) { return fmt::format("{:06d}", k); }
 
-herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
-  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
-  return 0;
-}
-
 }  // namespace
 
 SnapshotWriter::SnapshotWriter(const std::string& dir, const std::vector<std::string>& species_names)
@@ -118,36 +113,23 @@ SnapshotWriter SnapshotWriter::resume(const std::string& dir, const std::vector<
   const hdf5::QuietErrors quiet;
   for (int k = 0; k < segments; ++k) {
     const std::string path = (fs::path(dir) / w.segment_name(k)).string();
-    const hid_t f = fs::exists(path) ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
-    if (f < 0) throw InputError(fmt::format("{}: snapshot segment missing or unreadable; cannot resume", path));
-    std::vector<std::string> names;
-    const hid_t g = H5Gopen2(f, "frames", H5P_DEFAULT);
-    hsize_t idx = 0;
-    if (g >= 0) H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_name, &names);
+    const hdf5::Handle f(fs::exists(path) ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT) : -1, H5Fclose);
+    if (!f.valid()) throw InputError(fmt::format("{}: snapshot segment missing or unreadable; cannot resume", path));
+    const hdf5::Handle g(H5Gopen2(f.id(), "frames", H5P_DEFAULT), H5Gclose);
+    const std::vector<std::string> names = g.valid() ? hdf5::link_names(g.id()) : std::vector<std::string>{};
     for (const std::string& n : names) {
-      const hid_t fg = H5Gopen2(g, n.c_str(), H5P_DEFAULT);
+      const hdf5::Handle fg(H5Gopen2(g.id(), n.c_str(), H5P_DEFAULT), H5Gclose);
       double time = 0.0;
-      const hid_t a = fg >= 0 ? H5Aopen(fg, "time", H5P_DEFAULT) : -1;
-      const bool ok_time = a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &time) >= 0;
-      if (a >= 0) H5Aclose(a);
-      const hid_t ds = fg >= 0 ? H5Dopen2(fg, "id", H5P_DEFAULT) : -1;
-      hssize_t count = -1;
-      if (ds >= 0) {
-        const hid_t space = H5Dget_space(ds);
-        count = H5Sget_simple_extent_npoints(space);
-        H5Sclose(space);
-        H5Dclose(ds);
-      }
-      if (fg >= 0) H5Gclose(fg);
+      const hdf5::Handle a(fg.valid() ? H5Aopen(fg.id(), "time", H5P_DEFAULT) : -1, H5Aclose);
+      const bool ok_time = a.valid() && H5Aread(a.id(), H5T_NATIVE_DOUBLE, &time) >= 0;
+      const hdf5::Handle ds(fg.valid() ? H5Dopen2(fg.id(), "id", H5P_DEFAULT) : -1, H5Dclose);
+      const hdf5::Handle space(ds.valid() ? H5Dget_space(ds.id()) : -1, H5Sclose);
+      const hssize_t count = space.valid() ? H5Sget_simple_extent_npoints(space.id()) : -1;
       if (!ok_time || count < 0 || n != frame_name(w.frames_.size())) {
-        if (g >= 0) H5Gclose(g);
-        H5Fclose(f);
         throw InputError(fmt::format("{}: frame '{}' is damaged or out of order; cannot resume", path, n));
       }
       w.frames_.push_back({k, time, static_cast<std::size_t>(count)});
     }
-    if (g >= 0) H5Gclose(g);
-    H5Fclose(f);
   }
   if (w.frames() != frames) {
     throw InputError(fmt::format("{}: the snapshot segments hold {} frames, the checkpoint expects {}; cannot resume",
