@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "demix/analysis/bins.hpp"
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/phases.hpp"
@@ -156,8 +157,7 @@ analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* an
   if (!in.periodic.empty()) {
     d.box.periodic = {false, false, false};
     for (const std::string& a : split_list(in.periodic)) {
-      if (a != "x" && a != "y" && a != "z") throw InputError(fmt::format("--periodic '{}': allowed: x, y, z", a));
-      d.box.periodic[static_cast<std::size_t>(a[0] - 'x')] = true;
+      d.box.periodic[static_cast<std::size_t>(parse_name(analysis::kCartesianAxisNames, "--periodic", a))] = true;
     }
   }
   return d;

@@ -49,11 +49,7 @@ int run_analyze(const AnalyzeOptions& given) {
   Dataset d = load_analysis_input(o, &o.annulus);
   ProfileOptions po;
   Bins& b = po.bins;
-  auto axis_of = [](const std::string& a, const char* opt) {
-    if (a == "x" || a == "y" || a == "z") return static_cast<Axis>(a[0] - 'x');
-    if (a == "r") return Axis::r;
-    throw InputError(fmt::format("{} '{}': allowed: x, y, z, r", opt, a));
-  };
+  auto axis_of = [](const std::string& a, const char* opt) { return parse_name(kAxisNames, opt, a); };
   // --grid A1,A2: 2-D cells, the first axis with --bins/--range, the second with --bins2/--range2.
   std::string axis = o.axis.empty() ? "y" : o.axis;
   Axis axis2 = Axis::z;
@@ -149,29 +145,13 @@ int run_analyze(const AnalyzeOptions& given) {
   po.t_to = o.to;
   po.include_fixed = o.include_fixed;
   po.density = o.density;
-  if (o.stress == "branch") {
-    po.method = StressMethod::branch;
-  } else if (o.stress == "point") {
-    po.method = StressMethod::point;
-  } else if (o.stress == "kernel") {
-    po.method = StressMethod::kernel;
-    if (!(o.kernel_width > 0.0))
-      throw InputError(fmt::format("--stress kernel needs --kernel-width W > 0 (m), got {}", o.kernel_width));
-  } else {
-    throw InputError(fmt::format("--stress '{}': allowed: branch, point, kernel", o.stress));
-  }
+  po.method = parse_name(kStressMethodNames, "--stress", o.stress);
+  if (po.method == StressMethod::kernel && !(o.kernel_width > 0.0))
+    throw InputError(fmt::format("--stress kernel needs --kernel-width W > 0 (m), got {}", o.kernel_width));
   if (o.kernel_width != 0.0 && po.method != StressMethod::kernel)
     throw InputError("--kernel-width is for --stress kernel");
   po.kernel_width = o.kernel_width;
-  if (!o.flow.empty()) {
-    if (o.flow == "theta") {
-      po.flow_axis = 3;
-    } else if (o.flow == "x" || o.flow == "y" || o.flow == "z") {
-      po.flow_axis = o.flow[0] - 'x';
-    } else {
-      throw InputError(fmt::format("--flow '{}': allowed: x, y, z, theta (azimuthal, with --axis r)", o.flow));
-    }
-  }
+  if (!o.flow.empty()) po.flow_axis = parse_name(kFlowAxisNames, "--flow", o.flow);
   po.balance = o.check_balance;
   if (o.window != 0.0) {
     // Space–time map: one row per (window, bin), a leading column t (window centre).

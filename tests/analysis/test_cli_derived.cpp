@@ -382,12 +382,12 @@ TEST_F(AnalyzeDerived, Kinetic) {
                     shell_quote(kDir / "x.csv"),
                 err),
             2);
-  EXPECT_NE(err.find("--pressure 'species': allowed: mixture, literal"), std::string::npos) << err;
+  EXPECT_NE(err.find("--pressure 'species' is unknown; allowed: mixture, literal"), std::string::npos) << err;
   EXPECT_EQ(run("kinetic " + shell_quote(kDir / "a.dump") + " --axis r --bins 10 --range 0 1 --out " +
                     shell_quote(kDir / "x.csv"),
                 err),
             2);
-  EXPECT_NE(err.find("--axis 'r': allowed: x, y, z"), std::string::npos) << err;
+  EXPECT_NE(err.find("'r' is unknown; allowed: x, y, z"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(kDir / "x.csv"));
 }
 

@@ -172,7 +172,7 @@ TEST(AnalyzeFields, KernelRheologyBalanceOptions) {
   EXPECT_EQ(run(with_contacts + "--stress gauss" + o, err), 2);
   EXPECT_NE(err.find("allowed: branch, point, kernel"), std::string::npos) << err;
   EXPECT_EQ(run(with_contacts + "--flow q" + o, err), 2);
-  EXPECT_NE(err.find("--flow 'q': allowed: x, y, z, theta"), std::string::npos) << err;
+  EXPECT_NE(err.find("--flow 'q' is unknown; allowed: x, y, z, theta"), std::string::npos) << err;
   EXPECT_EQ(run(with_contacts + "--flow y" + o, err), 2);
   EXPECT_NE(err.find("must differ from the binned axis"), std::string::npos) << err;
   EXPECT_EQ(run(dump + " --axis y --bins 4 --range 0 1 --flow x" + o, err), 2);

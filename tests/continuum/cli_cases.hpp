@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "demix/continuum/csv.hpp"
 #include "demix/continuum/fit.hpp"
 #include "demix/continuum/fit2d.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace continuum_cases {
@@ -113,8 +113,8 @@ inline int write_analyze_map(const std::string& name) {
     for (int j = 0; j < kCells; ++j) {
       const double y = grid.y[static_cast<std::size_t>(j)];
       const double sk = kA * std::exp(kB * std::abs(y));
-      csv << dc::format17(grid.times[static_cast<std::size_t>(k)]) << ',' << dc::format17(y - 0.5 * h) << ','
-          << dc::format17(y + 0.5 * h) << ',' << dc::format17(y) << ',';
+      csv << demix::format17(grid.times[static_cast<std::size_t>(k)]) << ',' << demix::format17(y - 0.5 * h) << ','
+          << demix::format17(y + 0.5 * h) << ',' << demix::format17(y) << ',';
       if (empty_cell(k, j)) {
         ++missing;
         csv << "0,0,0,nan,nan,nan,nan,nan\n";
@@ -122,9 +122,9 @@ inline int write_analyze_map(const std::string& name) {
       }
       const double phi =
           std::clamp(m.phi[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] + normal(rng), 0.0, 1.0);
-      csv << dc::format17(kF) << ',' << dc::format17(kF * (1 - phi)) << ',' << dc::format17(kF * phi) << ','
-          << dc::format17(1 - phi) << ',' << dc::format17(phi) << ',' << dc::format17(sk) << ','
-          << dc::format17(0.6 * sk) << ',' << dc::format17(0.4 * sk) << '\n';
+      csv << demix::format17(kF) << ',' << demix::format17(kF * (1 - phi)) << ',' << demix::format17(kF * phi) << ','
+          << demix::format17(1 - phi) << ',' << demix::format17(phi) << ',' << demix::format17(sk) << ','
+          << demix::format17(0.6 * sk) << ',' << demix::format17(0.4 * sk) << '\n';
     }
   write(name, csv.str());
   return missing;
@@ -142,10 +142,11 @@ inline std::string noisy_compacting_grid(const std::string& header, double x0, d
   for (int i = 0; i < 10; ++i) {
     const double x = x0 + (i + 0.5) * 0.005;
     for (int k = 0; k < 4; ++k)
-      grid << dc::format17(x - 0.0025) << ',' << dc::format17(x + 0.0025) << ',' << dc::format17(x) << ','
-           << dc::format17(z0 + dz * k) << ',' << dc::format17(z0 + dz * (k + 1)) << ','
-           << dc::format17(z0 + dz * (k + 0.5)) << ",0.6," << dc::format17(sigma(x)) << ','
-           << dc::format17(1e-3 * noise(rng)) << between << ',' << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
+      grid << demix::format17(x - 0.0025) << ',' << demix::format17(x + 0.0025) << ',' << demix::format17(x) << ','
+           << demix::format17(z0 + dz * k) << ',' << demix::format17(z0 + dz * (k + 1)) << ','
+           << demix::format17(z0 + dz * (k + 0.5)) << ",0.6," << demix::format17(sigma(x)) << ','
+           << demix::format17(1e-3 * noise(rng)) << between << ',' << demix::format17(-1e-3 + 1e-3 * noise(rng))
+           << '\n';
   }
   return grid.str();
 }
@@ -199,10 +200,11 @@ struct RzCase {
         for (int k = 0; k < g.nz; ++k) {  // analyze's order: r outer, z inner
           const auto c = static_cast<std::size_t>(k * g.nx + i);
           const double r = g.x_min + (i + 0.5) * dx, z = g.z_min + (k + 0.5) * dz;
-          csv << dc::format17(times[w]) << ',' << dc::format17(r - 0.5 * dx) << ',' << dc::format17(r + 0.5 * dx) << ','
-              << dc::format17(r) << ',' << dc::format17(z - 0.5 * dz) << ',' << dc::format17(z + 0.5 * dz) << ','
-              << dc::format17(z) << ",0.6," << dc::format17(phi[w][c]) << ',' << dc::format17(1 - phi[w][c]) << ','
-              << dc::format17(f.sigma_k[c]) << ",0,0\n";
+          csv << demix::format17(times[w]) << ',' << demix::format17(r - 0.5 * dx) << ','
+              << demix::format17(r + 0.5 * dx) << ',' << demix::format17(r) << ',' << demix::format17(z - 0.5 * dz)
+              << ',' << demix::format17(z + 0.5 * dz) << ',' << demix::format17(z) << ",0.6,"
+              << demix::format17(phi[w][c]) << ',' << demix::format17(1 - phi[w][c]) << ','
+              << demix::format17(f.sigma_k[c]) << ",0,0\n";
         }
     write(name, csv.str());
   }
@@ -235,8 +237,8 @@ inline double band_velocity(int i, int lo, int hi, double v) {
 /// the bin edges and centres, then `rest`.
 inline std::string grid_row(double y0, int i, int k, const std::string& rest) {
   const double y = y0 + (i + 0.5) * 0.005, z = 0.002 + (k + 0.5) * 0.002;
-  return dc::format17(y - 0.0025) + ',' + dc::format17(y + 0.0025) + ',' + dc::format17(y) + ',' +
-         dc::format17(z - 0.001) + ',' + dc::format17(z + 0.001) + ',' + dc::format17(z) + ',' + rest + '\n';
+  return demix::format17(y - 0.0025) + ',' + demix::format17(y + 0.0025) + ',' + demix::format17(y) + ',' +
+         demix::format17(z - 0.001) + ',' + demix::format17(z + 0.001) + ',' + demix::format17(z) + ',' + rest + '\n';
 }
 
 }  // namespace continuum_cases

@@ -121,7 +121,7 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeProfile) {
   prof << "bin_center,f_mix,sigma_k_yy\n";
   for (int j = 0; j < 12; ++j) {
     const double y = -0.03 + (j + 0.5) * 0.005;
-    prof << dc::format17(y) << ",0.6," << dc::format17(kA * std::exp(kB * std::abs(y))) << '\n';
+    prof << demix::format17(y) << ",0.6," << demix::format17(kA * std::exp(kB * std::abs(y))) << '\n';
   }
   write("profile.csv", prof.str());
   write("s2.toml",
@@ -134,8 +134,8 @@ TEST_F(ContinuumCli, Solve2dRunsOnAnAnalyzeProfile) {
                       "--t-end 2 --t-out 1 --dt 0.1 --out map1d.csv")
                 .code,
             0);
-  const dc::CsvTable two = dc::CsvTable::read((test_dir() / "map2d.csv").string());
-  const dc::CsvTable one = dc::CsvTable::read((test_dir() / "map1d.csv").string());
+  const demix::CsvTable two = demix::CsvTable::read((test_dir() / "map2d.csv").string());
+  const demix::CsvTable one = demix::CsvTable::read((test_dir() / "map1d.csv").string());
   ASSERT_EQ(two.rows(), 2 * one.rows());
   // Rows: frame, then z, then x; the 1-D rows: frame, then y.
   for (std::size_t r2 = 0; r2 < two.rows(); ++r2) {
@@ -151,7 +151,7 @@ TEST_F(ContinuumCli, Solve2dMobilityBadValueExitsTwo) {
     std::ostringstream g;
     g << "y_lo,y_hi,y_center,z_lo,z_hi,z_center,f_mix,sigma_k_yy,u_mix,v_mix,w_mix\n";
     for (int i = 0; i < 4; ++i)
-      for (int k = 0; k < 2; ++k) g << grid_row(-0.01, i, k, "0.6,1e-3," + dc::format17(0.01 * i) + ",0,0");
+      for (int k = 0; k < 2; ++k) g << grid_row(-0.01, i, k, "0.6,1e-3," + demix::format17(0.01 * i) + ",0,0");
     return g.str();
   }());
   const std::string head = "[grid]\nx = [-0.01, 0.01]\nnx = 4\nz = [0.002, 0.006]\nnz = 2\n[model]\nD = 1e-6\n";

@@ -140,7 +140,7 @@ TEST_F(ContinuumCommands, FitsAnAnalyzeMapWithEmptyBinsWithinTheReportedErrors) 
   EXPECT_EQ(j1["q_err_bootstrap"].get<double>(), j2["q_err_bootstrap"].get<double>());
   EXPECT_NE(j1["q_err_bootstrap"].get<double>(), j3["q_err_bootstrap"].get<double>());
   // The residual map keeps the empty cells as nan.
-  const dc::CsvTable res = dc::CsvTable::read((test_dir() / "res.csv").string());
+  const demix::CsvTable res = demix::CsvTable::read((test_dir() / "res.csv").string());
   int nan_rows = 0;
   for (const double v : res.column("residual")) nan_rows += std::isnan(v) ? 1 : 0;
   EXPECT_EQ(nan_rows, missing);
@@ -154,11 +154,11 @@ TEST_F(ContinuumCommands, Solve2dRunsOnAnAnalyzeGrid) {
   prof << "bin_center,f_mix,sigma_k_yy\n";
   for (int i = 0; i < 12; ++i) {
     const double y = -0.03 + (i + 0.5) * 0.005, sk = kA * std::exp(kB * std::abs(y));
-    prof << dc::format17(y) << ",0.6," << dc::format17(sk) << '\n';
+    prof << demix::format17(y) << ",0.6," << demix::format17(sk) << '\n';
     for (int k = 0; k < 3; ++k)
-      grid << dc::format17(y - 0.0025) << ',' << dc::format17(y + 0.0025) << ',' << dc::format17(y) << ','
-           << dc::format17(0.004 * k) << ',' << dc::format17(0.004 * (k + 1)) << ',' << dc::format17(0.004 * k + 0.002)
-           << ",0.6," << dc::format17(sk) << ",0,0\n";
+      grid << demix::format17(y - 0.0025) << ',' << demix::format17(y + 0.0025) << ',' << demix::format17(y) << ','
+           << demix::format17(0.004 * k) << ',' << demix::format17(0.004 * (k + 1)) << ','
+           << demix::format17(0.004 * k + 0.002) << ",0.6," << demix::format17(sk) << ",0,0\n";
   }
   write("cells.csv", grid.str());
   write("profile12.csv", prof.str());
@@ -168,8 +168,8 @@ TEST_F(ContinuumCommands, Solve2dRunsOnAnAnalyzeGrid) {
   const Result r = solve2d("s2g.toml");
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_EQ(solve_profile("profile12.csv", "grid1d.csv").code, 0);
-  const dc::CsvTable two = dc::CsvTable::read((test_dir() / "grid2d.csv").string());
-  const dc::CsvTable one = dc::CsvTable::read((test_dir() / "grid1d.csv").string());
+  const demix::CsvTable two = demix::CsvTable::read((test_dir() / "grid2d.csv").string());
+  const demix::CsvTable one = demix::CsvTable::read((test_dir() / "grid1d.csv").string());
   ASSERT_EQ(two.rows(), 3 * one.rows());
   for (std::size_t r2 = 0; r2 < two.rows(); ++r2)
     EXPECT_NEAR(two.column("phi_l")[r2], one.column("phi_l")[(r2 / 36) * 12 + r2 % 12], 1e-12);
@@ -214,8 +214,8 @@ TEST_F(ContinuumCommands, Solve2dTakesThePolarFlowOfAnRzGrid) {
   EXPECT_NE(jn["flow"], "projected");
   EXPECT_FALSE(jn.contains("projection"));
   // The flow moves material: the two solutions differ.
-  const dc::CsvTable a = dc::CsvTable::read((test_dir() / "rzp.csv").string());
-  const dc::CsvTable b = dc::CsvTable::read((test_dir() / "rzn.csv").string());
+  const demix::CsvTable a = demix::CsvTable::read((test_dir() / "rzp.csv").string());
+  const demix::CsvTable b = demix::CsvTable::read((test_dir() / "rzn.csv").string());
   ASSERT_EQ(a.rows(), b.rows());
   double diff = 0.0;
   for (std::size_t r = 0; r < a.rows(); ++r)
@@ -259,8 +259,8 @@ TEST_F(ContinuumCommands, Solve2dProjectsANoisyAnalyzeGridFlow) {
   fields << "x,z,sigma_k,rho,u_x,u_z\n";
   for (int i = 0; i < 10; ++i)
     for (int k = 0; k < 4; ++k)
-      fields << dc::format17(-0.0225 + 0.005 * i) << ',' << dc::format17(0.003 + 0.002 * k) << ",0.01,1500,"
-             << dc::format17(1e-3 * noise(rng)) << ',' << dc::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
+      fields << demix::format17(-0.0225 + 0.005 * i) << ',' << demix::format17(0.003 + 0.002 * k) << ",0.01,1500,"
+             << demix::format17(1e-3 * noise(rng)) << ',' << demix::format17(-1e-3 + 1e-3 * noise(rng)) << '\n';
   write("nf.csv", fields.str());
   const std::string fbase =
       "[grid]\nx = [-0.025, 0.025]\nnx = 10\nz = [0.002, 0.010]\nnz = 4\n[model]\nD = 1e-5\n[fields]\n"
@@ -326,7 +326,7 @@ TEST_F(ContinuumCommands, Fit2dRecoversTheParametersOfAnAnalyzeGridMap) {
   EXPECT_GT(j["baseline_rms"].get<double>(), 2.0 * j["residual_rms"].get<double>());
   EXPECT_NEAR(j["correlation"][0][0].get<double>(), 1.0, 1e-12);
   EXPECT_EQ(j["bootstrap_replicates"].get<int>() + j["bootstrap_failed"].get<int>(), 10);
-  const dc::CsvTable res = dc::CsvTable::read((test_dir() / "res2d.csv").string());
+  const demix::CsvTable res = demix::CsvTable::read((test_dir() / "res2d.csv").string());
   EXPECT_EQ(res.rows(), 320U);
   // A y-z map is read as planar; a map without phi of the species is refused.
   auto medium = fit2d_args("grid.csv", 1e-3, 4e-6);
@@ -350,7 +350,7 @@ TEST_F(ContinuumCommands, Solve2dShearMobilityFreezesTheRigidPart) {
     for (int k = 0; k < 4; ++k) {
       const double u = kV * std::min(i, 6) / 6.0;
       const double sk = 1e-4 + 0.02 * (1.0 - std::min(i, 7) / 7.0) * (1.0 + 0.5 * (3 - k) / 3.0);
-      grid << grid_row(-0.03, i, k, "0.6," + dc::format17(sk) + ',' + dc::format17(u) + ",0,0");
+      grid << grid_row(-0.03, i, k, "0.6," + demix::format17(sk) + ',' + demix::format17(u) + ",0,0");
     }
   write("shear.csv", grid.str());
   auto config = [](const std::string& mobility, const std::string& name) {
@@ -375,9 +375,9 @@ TEST_F(ContinuumCommands, Solve2dShearMobilityFreezesTheRigidPart) {
   const nlohmann::json jn = nlohmann::json::parse(slurp(test_dir() / "none.json"));
   EXPECT_EQ(jn["mobility"], "none");
   EXPECT_LT(std::abs(jn["relative_mass_change"].get<double>()), 1e-12);
-  const dc::CsvTable mob = dc::CsvTable::read((test_dir() / "mob.csv").string());
-  const dc::CsvTable none = dc::CsvTable::read((test_dir() / "none.csv").string());
-  const dc::CsvTable cli = dc::CsvTable::read((test_dir() / "cli.csv").string());
+  const demix::CsvTable mob = demix::CsvTable::read((test_dir() / "mob.csv").string());
+  const demix::CsvTable none = demix::CsvTable::read((test_dir() / "none.csv").string());
+  const demix::CsvTable cli = demix::CsvTable::read((test_dir() / "cli.csv").string());
   ASSERT_EQ(mob.rows(), 11U * 48U);
   ASSERT_EQ(none.rows(), mob.rows());
   ASSERT_EQ(cli.rows(), mob.rows());
@@ -434,8 +434,9 @@ TEST_F(ContinuumCommands, Solve2dWithTheFittedShearMobilityReproducesFit2d) {
         const double band = 1.0 - std::abs(band_velocity(i, 2, 7, 1.0));  // 1 at the centre, 0 outside
         const double sk = 1e-3 + 0.5 * band * (1.0 + 0.5 * (3 - k) / 3.0);
         rest[w][static_cast<std::size_t>(k * kNx + i)] =
-            dc::format17(0.6 + 0.01 * normal(rng)) + ',' + dc::format17(sk * (1.0 + 0.1 * normal(rng))) + ',' +
-            dc::format17(u) + ',' + dc::format17(1e-4 * normal(rng)) + ',' + dc::format17(-1e-4 + 1e-4 * normal(rng));
+            demix::format17(0.6 + 0.01 * normal(rng)) + ',' + demix::format17(sk * (1.0 + 0.1 * normal(rng))) + ',' +
+            demix::format17(u) + ',' + demix::format17(1e-4 * normal(rng)) + ',' +
+            demix::format17(-1e-4 + 1e-4 * normal(rng));
       }
   auto write_map = [&](const std::string& name, const dc::Map2D* phi) {
     std::ostringstream csv;
@@ -445,8 +446,8 @@ TEST_F(ContinuumCommands, Solve2dWithTheFittedShearMobilityReproducesFit2d) {
         for (int k = 0; k < kNz; ++k) {
           const auto c = static_cast<std::size_t>(k * kNx + i);
           const double p = phi == nullptr ? 0.5 : phi->phi[static_cast<std::size_t>(w)][c];
-          csv << dc::format17(kT * (w + 1)) << ','
-              << grid_row(-0.025, i, k, rest[static_cast<std::size_t>(w)][c] + ',' + dc::format17(p));
+          csv << demix::format17(kT * (w + 1)) << ','
+              << grid_row(-0.025, i, k, rest[static_cast<std::size_t>(w)][c] + ',' + demix::format17(p));
         }
     write(name, csv.str());
   };
@@ -489,21 +490,21 @@ TEST_F(ContinuumCommands, Solve2dWithTheFittedShearMobilityReproducesFit2d) {
   EXPECT_LT(std::abs(j["s_g"].get<double>() - truth.gravity_speed), 3.0 * j["s_g_std_error"].get<double>());
   auto solve = [&](const std::string& name, const std::string& mobility) {
     write(name + ".toml", "[grid]\nx = [-0.025, 0.025]\nnx = 10\nz = [0.002, 0.010]\nnz = 4\n[model]\nq = " +
-                              dc::format17(j["q"].get<double>()) + "\nD = " + dc::format17(j["D"].get<double>()) +
-                              "\nphi0 = 0.5\n[gravity]\ns_g = " + dc::format17(j["s_g"].get<double>()) +
+                              demix::format17(j["q"].get<double>()) + "\nD = " + demix::format17(j["D"].get<double>()) +
+                              "\nphi0 = 0.5\n[gravity]\ns_g = " + demix::format17(j["s_g"].get<double>()) +
                               "\n[fields]\ngrid = \"map.csv\"\n" + mobility +
                               "[time]\nt_end = 16.0\nt_out = 2.0\ndt = 0.2\n[output]\nfile = \"" + name +
                               ".csv\"\nreport = \"" + name + ".json\"\n");
     const Result r = solve2d(name + ".toml");
     EXPECT_EQ(r.code, 0) << r.err;
-    return dc::CsvTable::read((test_dir() / (name + ".csv")).string());
+    return demix::CsvTable::read((test_dir() / (name + ".csv")).string());
   };
-  const dc::CsvTable fwd = solve("fwd", "mobility = \"shear\"\n");
-  const dc::CsvTable res = dc::CsvTable::read((test_dir() / "res.csv").string());
+  const demix::CsvTable fwd = solve("fwd", "mobility = \"shear\"\n");
+  const demix::CsvTable res = demix::CsvTable::read((test_dir() / "res.csv").string());
   ASSERT_EQ(fwd.rows(), static_cast<std::size_t>((kW + 1) * kNx * kNz));  // t = 0 and the 8 windows
   ASSERT_EQ(res.rows(), static_cast<std::size_t>(kW * kNx * kNz));
   const std::size_t cells = kNx * kNz;
-  auto rms_against_data = [&](const dc::CsvTable& model, double& max_model_diff) {
+  auto rms_against_data = [&](const demix::CsvTable& model, double& max_model_diff) {
     double rss = 0;
     max_model_diff = 0;
     for (std::size_t r = 0; r < res.rows(); ++r) {

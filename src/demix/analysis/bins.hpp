@@ -9,14 +9,22 @@
 // periodic slab axes are included, so a sphere straddling a periodic face adds to the bins on
 // both sides. Vectors and tensors are written in the bins' frame (basis_at): Cartesian for slabs,
 // the local polar basis for shells and r–z cells.
+#include <array>
 #include <utility>
 #include <vector>
 
+#include "demix/core/enum_names.hpp"
 #include "demix/core/vec3.hpp"
 
 namespace demix::analysis {
 
 enum class Axis { x = 0, y = 1, z = 2, r = 3 };
+
+/// The names of the binning axes on the command line (--axis, --grid).
+inline constexpr std::array<NamedValue<Axis>, 4> kAxisNames{
+    {{"x", Axis::x}, {"y", Axis::y}, {"z", Axis::z}, {"r", Axis::r}}};
+/// The Cartesian axes only (slab directions, periodic directions).
+inline constexpr std::array<NamedValue<Axis>, 3> kCartesianAxisNames{{{"x", Axis::x}, {"y", Axis::y}, {"z", Axis::z}}};
 
 /// An orthonormal basis (e1, e2, e3) in which the fields of a bin are written: components 1, 2, 3
 /// are the CSV's u, v, w of velocities and x, y, z of tensors (docs/analysis.md "Frames").

@@ -16,13 +16,7 @@ Bins bins_from_options(const Dataset& d, const std::string& axis, int n, const s
   b.n = n;
   b.lo = range[0];
   b.hi = range[1];
-  if (axis == "x" || axis == "y" || axis == "z") {
-    b.axis = static_cast<Axis>(axis[0] - 'x');
-  } else if (axis == "r") {
-    b.axis = Axis::r;
-  } else {
-    throw InputError(fmt::format("--axis '{}': allowed: x, y, z, r", axis));
-  }
+  b.axis = parse_name(kAxisNames, "--axis", axis);
   if (b.axis == Axis::r) {
     if (b.lo < 0) throw InputError(fmt::format("--range {} {}: r must be >= 0", b.lo, b.hi));
     b.cx = center[0];

@@ -4,10 +4,11 @@
 
 #include <cmath>
 
-#include "demix/analysis/csv_out.hpp"
 #include "demix/analysis/derived_commands.hpp"
 #include "demix/analysis/fit_json.hpp"
 #include "demix/analysis/shear_band.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 #include "demix/fit/report.hpp"
 
@@ -79,15 +80,15 @@ std::string erf_command(const Dataset& d, const DerivedOutput& o, const ErfArgs&
                       f.residual_std, pred, f.converged ? 1.0 : 0.0});
     slices.push_back(erf_slice_json(g.z_lo[j], g.z_hi[j], g.z_center[j], f, pred));
   }
-  if (!a.grid.empty()) write_text_atomically(a.grid, table_csv_text(omega_grid_table(g, a.omega)));
-  write_text_atomically(o.out, table_csv_text(t));
+  if (!a.grid.empty()) write_file_atomically(a.grid, table_csv_text(omega_grid_table(g, a.omega)));
+  write_file_atomically(o.out, table_csv_text(t));
   if (!a.json.empty()) {
     const nlohmann::json j = {{"formula", "omega/Omega = 1/2 - 1/2 erf((r - R_c)/W)"},
                               {"omega", a.omega},
                               {"r_range", a.r_range},
                               {"frames", g.frame_count},
                               {"slices", slices}};
-    write_text_atomically(a.json, j.dump(2) + "\n");
+    write_file_atomically(a.json, j.dump(2) + "\n");
   }
   return fmt::format("erf: {} frames, {} of {} slices fitted → {}", g.frame_count, fitted, g.z_center.size(), o.out);
 }

@@ -3,10 +3,11 @@
 
 #include "demix/analysis/bins_option.hpp"
 #include "demix/analysis/clusters.hpp"
-#include "demix/analysis/csv_out.hpp"
 #include "demix/analysis/derived_commands.hpp"
 #include "demix/analysis/fit_json.hpp"
 #include "demix/analysis/segregation_index.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 #include "demix/fit/report.hpp"
 
@@ -82,8 +83,8 @@ std::string index_command(const Dataset& d, const DerivedOutput& o, const IndexA
   if (!a.fit.empty()) {
     fit = a.fit == "one" ? fit_index_one_stage(s.time, s.sigma, a.t0) : fit_index_two_stage(s.time, s.sigma, a.t0);
   }
-  write_text_atomically(o.out, table_csv_text(index_table(s, a, fit)));
-  if (!a.json.empty()) write_text_atomically(a.json, index_fit_json(a, fit).dump(2) + "\n");
+  write_file_atomically(o.out, table_csv_text(index_table(s, a, fit)));
+  if (!a.json.empty()) write_file_atomically(a.json, index_fit_json(a, fit).dump(2) + "\n");
   std::string fitted;
   if (!a.fit.empty()) {
     if (!fit.converged) fit::warn_not_a_result(fmt::format("analyze index: the {}-stage fit", a.fit), fit.reason);

@@ -6,10 +6,11 @@
 #include <utility>
 
 #include "demix/analysis/bins_option.hpp"
-#include "demix/analysis/csv_out.hpp"
 #include "demix/analysis/derived_commands.hpp"
 #include "demix/analysis/kinetic_theory.hpp"
 #include "demix/analysis/profiles.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::analysis {
@@ -76,7 +77,7 @@ kinetic::Pair kinetic_pair(const SpeciesPair& sp, const KineticArgs& a) {
   pair.mi = a.density * 4.0 / 3.0 * std::numbers::pi * pair.ri * pair.ri * pair.ri;
   pair.mk = a.density * 4.0 / 3.0 * std::numbers::pi * pair.rk * pair.rk * pair.rk;
   pair.e = a.restitution;
-  pair.form = a.pressure == "literal" ? kinetic::PressureForm::literal : kinetic::PressureForm::mixture;
+  pair.form = parse_name(kinetic::kPressureFormNames, "--pressure", a.pressure);
   return pair;
 }
 
@@ -100,13 +101,11 @@ NumericTable kinetic_table(const Profiles& p, const kinetic::Prediction& pr, con
 }  // namespace
 
 void check_kinetic_args(const KineticArgs& a) {
-  if (a.axis != "x" && a.axis != "y" && a.axis != "z")
-    throw InputError(fmt::format("--axis '{}': allowed: x, y, z (the segregation direction, slabs)", a.axis));
+  parse_name(kCartesianAxisNames, "--axis (the segregation direction, slabs)", a.axis);
   if (!(a.density > 0)) throw InputError(fmt::format("--density {}: must be > 0", a.density));
   if (!(a.restitution >= 0 && a.restitution <= 1))
     throw InputError(fmt::format("--restitution {}: allowed 0 <= e <= 1", a.restitution));
-  if (a.pressure != "mixture" && a.pressure != "literal")
-    throw InputError(fmt::format("--pressure '{}': allowed: mixture, literal", a.pressure));
+  parse_name(kinetic::kPressureFormNames, "--pressure", a.pressure);
   if (!a.radii.empty() && (a.radii.size() != 2 || !(a.radii[0] > 0 && a.radii[1] > 0)))
     throw InputError("--radii R_SMALL R_LARGE: two positive radii, m");
 }
@@ -131,7 +130,7 @@ std::string kinetic_command(const Dataset& d, const DerivedOutput& o, const Kine
   }
   if (!ps || !pl) throw InputError(fmt::format("{}: a species has no particles in the bins", d.source));
   const kinetic::Prediction pr = kinetic::predict(pair, p.center, ps->f, pl->f, ps->T, pl->T);
-  write_text_atomically(o.out, table_csv_text(kinetic_table(p, pr, *ps, *pl, a.axis[0] - 'x')));
+  write_file_atomically(o.out, table_csv_text(kinetic_table(p, pr, *ps, *pl, a.axis[0] - 'x')));
   return fmt::format("kinetic: {} frames, small '{}' (r = {:.4g} m), large '{}' (r = {:.4g} m), {} bins → {}", p.frames,
                      d.species_names[sp.small], pair.ri, d.species_names[sp.large], pair.rk, p.center.size(), o.out);
 }

@@ -6,8 +6,11 @@
 // Units: SI; T kinematic (m²/s²), T_D = m T "dynamic" (J), n number density (1/m³).
 // Equations [4.5]–[4.10] are steps of the dissertation's derivation that SPEC does not restate;
 // the prediction needs only the ones below.
+#include <array>
 #include <string>
 #include <vector>
+
+#include "demix/core/enum_names.hpp"
 
 namespace demix::analysis::kinetic {
 
@@ -37,6 +40,10 @@ enum class PressureForm {
   /// As SPEC prints it: T_Di (the species' own) in place of T_D in both places.
   literal,
 };
+
+/// The names of the forms on the command line (`analyze kinetic --pressure`).
+inline constexpr std::array<NamedValue<PressureForm>, 2> kPressureFormNames{
+    {{"mixture", PressureForm::mixture}, {"literal", PressureForm::literal}}};
 
 /// [4.2] partial pressure of species i (k ∈ {i, j} sums over both species): with
 /// K_ii, K_ij, ΔT_Di, ΔT_Dj, m_i, m_j and the temperature T of the chosen form (T_D or T_Di).

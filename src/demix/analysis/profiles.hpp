@@ -23,6 +23,13 @@ enum class StressMethod {
            ///< the binned coordinate (Weinhart et al. coarse-graining); slab bins only
 };
 
+/// The names of the stress methods on the command line (--stress).
+inline constexpr std::array<NamedValue<StressMethod>, 3> kStressMethodNames{
+    {{"branch", StressMethod::branch}, {"point", StressMethod::point}, {"kernel", StressMethod::kernel}}};
+/// The names of the flow directions (--flow): ProfileOptions::flow_axis 0, 1, 2 and 3 (θ, azimuthal,
+/// with --axis r).
+inline constexpr std::array<NamedValue<int>, 4> kFlowAxisNames{{{"x", 0}, {"y", 1}, {"z", 2}, {"theta", 3}}};
+
 struct ProfileOptions {
   Bins bins;
   double t_from = -std::numeric_limits<double>::infinity();

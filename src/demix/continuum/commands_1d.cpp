@@ -6,10 +6,11 @@
 #include <cmath>
 #include <sstream>
 
-#include "demix/continuum/csv.hpp"
 #include "demix/continuum/fit.hpp"
 #include "demix/continuum/fit_json.hpp"
 #include "demix/continuum/model1d.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::continuum {

@@ -8,9 +8,10 @@
 #include <limits>
 #include <sstream>
 
-#include "demix/continuum/csv.hpp"
 #include "demix/continuum/fit_json.hpp"
 #include "demix/continuum/projection.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 #include "demix/fit/report.hpp"
 

@@ -2,8 +2,9 @@
 
 #include <fmt/format.h>
 
-#include "demix/continuum/csv.hpp"
 #include "demix/continuum/fit.hpp"
+#include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::continuum {
