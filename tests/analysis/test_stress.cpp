@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "demix/analysis/profiles.hpp"
 
@@ -137,4 +139,78 @@ TEST(KineticStress, PerSpeciesAndPartition) {
   EXPECT_NEAR(p.mix.sigma_k[0][1], 2500 * fs * 0.05, 1e-15);
   EXPECT_NEAR(p.species[1].psi_k[0], 0.8, 1e-12);
   EXPECT_NEAR(p.species[1].R_k[0], 1.6, 1e-12);  // ψ/φ with φ = 1/2
+}
+
+// The pair-type split (Fig 6.6a): a small–large, a small–small and a large–large contact, a
+// contact with a flat wall and one with a fixed (rough-wall) particle, each with its own force,
+// in one bin: each pair's σ^c_yy is its own contact's P l / V, the wall partner collects the wall
+// and the fixed-particle contacts, the pairs add up to the mixture's σ^c in every component, and
+// the columns appear after all others in the profile table.
+TEST(ContactStress, PairTypesSplitTheStressAndAddUpToIt) {
+  Dataset d;
+  d.species_names = {"s", "l", "rough"};
+  Frame f;
+  const double rs = 1e-3, rl = 1.5e-3, V = 8e-6;
+  add(f, 1, 0, rs, {0.004, 0.004, 0.01});
+  add(f, 2, 1, rl, {0.004, 0.004 + rs + rl - 1e-5, 0.01});
+  add(f, 3, 0, rs, {0.012, 0.004, 0.01});
+  add(f, 4, 0, rs, {0.012, 0.004 + 2 * rs - 1e-5, 0.01});
+  add(f, 5, 1, rl, {0.004, 0.014, 0.01});
+  add(f, 6, 1, rl, {0.004, 0.014 + 2 * rl - 1e-5, 0.01});
+  add(f, 7, 2, rs, {0.016, 0.016, 0.01});
+  f.motion[6] = 0;  // prescribed: not counted, a wall partner
+  f.has_contacts = true;
+  struct Case {
+    std::int64_t i, j;
+    double P, l;
+  };
+  const double l_sl = rs + rl - 1e-5, l_ss = 2 * rs - 1e-5, l_ll = 2 * rl - 1e-5;
+  const std::vector<Case> cases{{1, 2, 2.0, l_sl}, {3, 4, 3.0, l_ss}, {5, 6, 5.0, l_ll}};
+  for (const Case& c : cases) {
+    const Vec3 xi = f.pos[static_cast<std::size_t>(c.i - 1)];
+    f.contacts.push_back({c.i, c.j, {0.1 * c.P, -c.P, 0.2 * c.P}, {0, c.l, 0}, {xi.x, xi.y + 0.5 * c.l, xi.z}});
+  }
+  f.contacts.push_back({3, -1, {0, 7.0, 0}, {0, -1e-3, 0}, {0.012, 0.003, 0.01}});       // a wall below s
+  f.contacts.push_back({5, 7, {0, 11.0, 0.5}, {0, -1.2e-3, 0}, {0.004, 0.0134, 0.01}});  // the fixed particle
+  d.frames.push_back(f);
+
+  const Profiles p = compute_profiles(d, one_bin(StressMethod::point));
+  ASSERT_EQ(p.pair_sigma_c.size(), 6u);  // s_s s_l s_wall l_l l_wall wall_wall
+  std::vector<std::string> names;
+  for (const PairStress& q : p.pair_sigma_c) names.push_back(q.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"s_s", "s_l", "s_wall", "l_l", "l_wall", "wall_wall"}));
+  EXPECT_NEAR(p.pair_sigma_c[0].sigma_c[0][1], 3.0 * l_ss / V, 1e-9);
+  EXPECT_NEAR(p.pair_sigma_c[1].sigma_c[0][1], 2.0 * l_sl / V, 1e-9);
+  EXPECT_NEAR(p.pair_sigma_c[2].sigma_c[0][1], 7.0 * 1e-3 / V, 1e-9);
+  EXPECT_NEAR(p.pair_sigma_c[3].sigma_c[0][1], 5.0 * l_ll / V, 1e-9);
+  EXPECT_NEAR(p.pair_sigma_c[4].sigma_c[0][1], 11.0 * 1.2e-3 / V, 1e-9);
+  EXPECT_EQ(p.pair_sigma_c[5].sigma_c[0][1], 0.0);
+  for (std::size_t c = 0; c < 6; ++c) {
+    double sum = 0.0;
+    for (const PairStress& q : p.pair_sigma_c) sum += q.sigma_c[0][c];
+    EXPECT_NEAR(sum, p.mix.sigma_c[0][c], 1e-12 * std::fabs(p.mix.sigma_c[0][1])) << "component " << c;
+  }
+  // The species split [6.24–6.25] is the pair split with unlike pairs halved.
+  EXPECT_NEAR(p.species[0].sigma_c[0][1],
+              p.pair_sigma_c[0].sigma_c[0][1] + 0.5 * p.pair_sigma_c[1].sigma_c[0][1] + p.pair_sigma_c[2].sigma_c[0][1],
+              1e-9);
+  const Table t = profile_table(p);
+  ASSERT_GE(t.head.size(), 6u);
+  EXPECT_EQ(std::vector<std::string>(t.head.end() - 6, t.head.end()),
+            (std::vector<std::string>{"sigma_c_yy_s_s", "sigma_c_yy_s_l", "sigma_c_yy_s_wall", "sigma_c_yy_l_l",
+                                      "sigma_c_yy_l_wall", "sigma_c_yy_wall_wall"}));
+  EXPECT_NEAR(t.rows[0][t.head.size() - 2], 11.0 * 1.2e-3 / V, 1e-9);  // l_wall
+
+  // Counting the fixed particle makes "rough" a species of its own: its contact moves to l_rough.
+  ProfileOptions with_fixed = one_bin(StressMethod::point);
+  with_fixed.include_fixed = true;
+  const Profiles q = compute_profiles(d, with_fixed);
+  ASSERT_EQ(q.pair_sigma_c.size(), 10u);
+  for (const PairStress& ps : q.pair_sigma_c) {
+    if (ps.name == "l_rough") {
+      EXPECT_NEAR(ps.sigma_c[0][1], 11.0 * 1.2e-3 / V, 1e-9);
+    } else if (ps.name == "l_wall") {
+      EXPECT_EQ(ps.sigma_c[0][1], 0.0);
+    }
+  }
 }

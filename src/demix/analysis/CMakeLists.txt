@@ -8,6 +8,7 @@ add_library(demix_analysis
   read_lammps.cpp
   bins.cpp
   profiles.cpp
+  profile_table.cpp
   curve_fit.cpp
   clusters.cpp
   segregation_index.cpp

@@ -68,6 +68,16 @@ struct SpeciesProfile {
   std::vector<double> psi_c, psi_k, R_c, R_k;  ///< yy partition coefficients (species only)
 };
 
+/// The contact stress of the contacts between one pair of kinds of particle (Fig 6.6a).
+struct PairStress {
+  std::string name;           ///< "<a>_<b>": two species names, or a species name and "wall"
+  std::vector<Sym6> sigma_c;  ///< per bin, Pa, compressive positive, in the bins' frame
+};
+
+/// The name of the partner kind that is not a counted species: a wall, or a particle that the
+/// profiles do not count (prescribed rough or glued particles unless include_fixed).
+inline constexpr const char* kWallPartner = "wall";
+
 struct Profiles {
   std::vector<double> lo, hi, center;  ///< per bin (2-D cells: of the first axis)
   /// 2-D cells (Bins::n2 > 0, not restrict_only): the second axis's edges and centre per cell,
@@ -77,7 +87,13 @@ struct Profiles {
   std::string axis1_name, axis2_name;
   std::vector<SpeciesProfile> species;  ///< the species that have counted particles
   SpeciesProfile mix;
-  std::vector<double> Z;       ///< contacts per particle
+  std::vector<double> Z;  ///< contacts per particle
+  /// The contact stress [6.23] split by the pair of kinds that each contact joins: every
+  /// unordered pair of the listed species (a before b in species order, like pairs included),
+  /// then each species with kWallPartner, then kWallPartner with itself (a contact that neither
+  /// end's species counts). Each contact is in exactly one pair, so the pairs add up to
+  /// mix.sigma_c (up to rounding). Empty without contacts.
+  std::vector<PairStress> pair_sigma_c;
   std::vector<double> d_mean;  ///< volume-weighted mean diameter of the counted particles, m
   int frames = 0, contact_frames = 0;
   bool have_contacts = false;
