@@ -9,6 +9,7 @@
 
 #include "analyze_input.hpp"
 #include "commands.hpp"
+#include "demix/analysis/bins_option.hpp"
 #include "demix/analysis/profiles.hpp"
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
@@ -84,13 +85,7 @@ int run_analyze(const AnalyzeOptions& given) {
   const bool sector = d.box.sector_angle > 0.0;
   // The second axis (a grid's, or the z slab of --z-range).
   if (!o.z_range.empty()) {
-    if (o.z_range.size() != 2 || !(o.z_range[1] > o.z_range[0]))
-      throw InputError("--z-range LO HI: needs two numbers with LO < HI");
-    if (b.axis == Axis::z) throw InputError("--z-range: the bins are along z already; use --range");
-    b.n2 = 1;
-    b.lo2 = o.z_range[0];
-    b.hi2 = o.z_range[1];
-    b.restrict_only = true;
+    restrict_to_layer(b, d, o.z_range);
   } else if (grid) {
     b.n2 = o.bins2;
     b.lo2 = o.range2[0];

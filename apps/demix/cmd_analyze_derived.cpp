@@ -148,6 +148,9 @@ void add_analyze_derived_commands(CLI::App& analyze, Action& action) {
     c->add_option("--density", o->a.density, "particle material density, kg/m3 (2520)");
     c->add_option("--restitution", o->a.restitution, "restitution coefficient e of [4.3] (0.9)");
     c->add_option("--pressure", o->a.pressure, "mixture (default) | literal: temperature in [4.2] (docs/analysis.md)");
+    c->add_option("--z-range", o->a.z_range,
+                  "LO HI: only the height layer LO < z < HI, m (the parallel cell's bulk or surface layer)")
+        ->expected(2);
     c->callback([o, &action] {
       action = [o] { return run_derived(o->in, o->a, analysis::check_kinetic_args, analysis::kinetic_command); };
     });

@@ -391,6 +391,49 @@ TEST_F(AnalyzeDerived, Kinetic) {
   EXPECT_FALSE(fs::exists(kDir / "x.csv"));
 }
 
+// The same lattice with a velocity spread twice as large above z = 0.4: `--z-range` gives each
+// layer's temperatures (the parallel cell's kinetic-theory test at several heights, Figs
+// 4.18-4.20), the whole height their mean, and a layer without room is bad input.
+TEST_F(AnalyzeDerived, KineticInHeightLayers) {
+  std::vector<std::pair<long, std::vector<Atom>>> frames;
+  for (int f = 0; f < 2; ++f) {
+    std::vector<Atom> atoms;
+    int id = 1;
+    for (int i = 0; i < 10; ++i)
+      for (int j = 0; j < 10; ++j)
+        for (int k = 0; k < 10; ++k) {
+          const int type = (i + j + k) % 2 ? 2 : 1;
+          const double y = 0.1 * j + 0.05, z = 0.1 * k + 0.05, layer = z > 0.4 ? 2.0 : 1.0;
+          const double s = layer * (type == 1 ? 0.2 : 0.1) * (1 + y), sign = (i + f) % 2 ? 1.0 : -1.0;
+          atoms.push_back({id++, type, type == 1 ? 0.02 : 0.03, 0.1 * i + 0.05, y, z, sign * s, 0, 0});
+        }
+    frames.push_back({f, atoms});
+  }
+  write_dump(kDir / "layers.dump", frames, 0, 1);
+  const std::string base = "kinetic " + shell_quote(kDir / "layers.dump") +
+                           " --type-names 1=small,2=large --axis y --bins 10 --range 0 1 --out ";
+  std::string err;
+  std::map<std::string, std::map<std::string, std::vector<double>>> t;
+  for (const auto& [name, layer] : std::vector<std::pair<std::string, std::string>>{
+           {"low", " --z-range 0 0.4"}, {"high", " --z-range 0.4 1"}, {"all", ""}}) {
+    const fs::path out = kDir / ("kt_" + name + ".csv");
+    ASSERT_EQ(run(base + shell_quote(out) + layer, err), 0) << err;
+    t[name] = read_csv(out);
+    ASSERT_EQ(t[name]["T_s"].size(), 10u) << name;
+  }
+  for (std::size_t k = 0; k < 10; ++k) {
+    const double T_low = std::pow(0.2 * (1 + t["low"]["bin_center"][k]), 2) / 3.0;
+    EXPECT_NEAR(t["low"]["T_s"][k], T_low, 1e-9) << k;
+    EXPECT_NEAR(t["high"]["T_s"][k], 4.0 * T_low, 1e-9) << k;
+    EXPECT_NEAR(t["all"]["T_s"][k], (0.4 * 1.0 + 0.6 * 4.0) * T_low, 1e-9) << k;  // 4 of 10 planes below
+    EXPECT_NEAR(t["low"]["f_s"][k], t["all"]["f_s"][k], 1e-12) << k;              // the same packing in each layer
+    EXPECT_TRUE(std::isfinite(t["high"]["v_rel_pred"][k])) << k;
+  }
+  EXPECT_EQ(run(base + shell_quote(kDir / "x.csv") + " --z-range 0.5 0.2", err), 2);
+  EXPECT_NE(err.find("--z-range LO HI: needs two numbers with LO < HI"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(kDir / "x.csv"));
+}
+
 // The profiles command still needs its options when no subcommand is given.
 TEST_F(AnalyzeDerived, ProfilesWithoutSubcommandStillCheckTheirOptions) {
   write_dump(kDir / "a.dump", {{0, {{1, 1, 0.001, 0.5, 0.5, 0.5, 0, 0, 0}}}}, 0, 1);

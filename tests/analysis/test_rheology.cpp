@@ -181,6 +181,41 @@ TEST(Rheology, UniformShearGivesTheKnownInertialNumber) {
   EXPECT_THROW(compute_profiles(nc, o), demix::InputError);
 }
 
+// Height layers (--z-range with --flow, Figs 4.11, 4.14c): the lattice sheared at γ̇₁ in its lower
+// half (z < 2a) and at γ̇₂ above; restricted to each half, the slabs give that half's shear rate,
+// the pressure of the uniform lattice (the z bonds that cross a layer's faces count with their
+// part inside it, periodic in z) and its inertial number; over the whole height, the mean rate.
+TEST(Rheology, HeightLayersGiveEachLayersShearRate) {
+  const double N = 0.01, T = 0.003, g1 = 2.0, g2 = 7.0, rho = 2520.0;
+  Dataset d = lattice(
+      N, [=](double) { return N; }, T, 0.0);
+  Frame& f = d.frames[0];
+  for (std::size_t i = 0; i < f.size(); ++i) f.vel[i] = {(f.pos[i].z < 2 * a ? g1 : g2) * f.pos[i].y, 0, 0};
+  ProfileOptions o = ybins(6, 2 * a, StressMethod::branch);
+  o.flow_axis = 0;
+  o.density = rho;
+  const double P = N / (a * a);
+  for (const auto& [z0, gdot] : std::vector<std::pair<double, double>>{{0.0, g1}, {2 * a, g2}}) {
+    ProfileOptions layer = o;
+    layer.bins.n2 = 1;
+    layer.bins.axis2 = Axis::z;
+    layer.bins.lo2 = z0;
+    layer.bins.hi2 = z0 + 2 * a;
+    layer.bins.restrict_only = true;
+    layer.bins.periodic2 = true;
+    layer.bins.period2 = NZ * a;
+    layer.bins.extent = NX * a;  // V = w_y × (HI − LO) × the box length along x
+    const Profiles p = compute_profiles(d, layer);
+    for (std::size_t k = 0; k < 6; ++k) {
+      EXPECT_NEAR(extra(p, "shear_rate")[k], gdot, 1e-12 * gdot) << z0 << " " << k;
+      EXPECT_NEAR(extra(p, "pressure")[k], P, 1e-12 * P) << z0 << " " << k;
+      EXPECT_NEAR(extra(p, "I")[k], gdot * a / std::sqrt(P / rho), 1e-9) << z0 << " " << k;
+    }
+  }
+  const Profiles all = compute_profiles(d, o);
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(extra(all, "shear_rate")[k], 0.5 * (g1 + g2), 1e-12) << k;
+}
+
 TEST(Balance, UniformStateIsBalancedAndAGradientIsMeasured) {
   // Uniform: d(σ^c + σ^k)_y·/dy = 0. Ny linear in y (slope g per m): dσ_yy/dy = g/a².
   const Dataset u = lattice(

@@ -46,4 +46,21 @@ Bins bins_from_options(const Dataset& d, const std::string& axis, int n, const s
   return b;
 }
 
+void restrict_to_layer(Bins& b, const Dataset& d, const std::vector<double>& z_range) {
+  if (z_range.size() != 2 || !(z_range[1] > z_range[0]))
+    throw InputError("--z-range LO HI: needs two numbers with LO < HI");
+  if (b.axis == Axis::z) throw InputError("--z-range: the bins are along z already; use --range");
+  b.n2 = 1;
+  b.axis2 = Axis::z;
+  b.lo2 = z_range[0];
+  b.hi2 = z_range[1];
+  b.restrict_only = true;
+  if (!d.box.known) return;
+  if (d.box.periodic[2]) {
+    b.periodic2 = true;
+    b.period2 = d.box.length(2);
+  }
+  if (b.axis != Axis::r) b.extent = d.box.length(3 - static_cast<int>(b.axis) - 2);
+}
+
 }  // namespace demix::analysis

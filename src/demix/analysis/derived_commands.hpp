@@ -42,6 +42,7 @@ struct KineticArgs {
   std::string axis = "y", small, large, pressure = "mixture";
   int bins = 0;
   std::vector<double> range, radii;
+  std::vector<double> z_range;  ///< LO HI: the bins restricted to this height layer (empty: all heights)
   double density = 2520.0, restitution = 0.9;
 };
 

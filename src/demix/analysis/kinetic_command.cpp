@@ -115,6 +115,7 @@ std::string kinetic_command(const Dataset& d, const DerivedOutput& o, const Kine
   const std::vector<double> no_center{0.0, 0.0};
   ProfileOptions po;
   po.bins = bins_from_options(d, a.axis, a.bins, a.range, no_center, true);
+  if (!a.z_range.empty()) restrict_to_layer(po.bins, d, a.z_range);
   po.t_from = o.from;
   po.t_to = o.to;
   po.include_fixed = o.include_fixed;

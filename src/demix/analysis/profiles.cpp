@@ -105,6 +105,9 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
   const Bins& bins = o.bins;
   const auto nb = static_cast<std::size_t>(bins.count());
   const bool slabs_1d = bins.axis != Axis::r && bins.n2 == 0;
+  // 1-D slabs, optionally restricted to a height layer (--z-range): the rheology and balance
+  // columns differentiate along the binned axis, within the layer.
+  const bool slab_layers = bins.axis != Axis::r && (bins.n2 == 0 || bins.restrict_only);
   if (o.method == StressMethod::kernel) {
     if (!(o.kernel_width > 0.0))
       throw InputError(fmt::format("--stress kernel: --kernel-width {}: must be > 0", o.kernel_width));
@@ -115,8 +118,7 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     throw InputError("--flow theta: shells (--axis r, optionally with --z-range) only");
   if (o.balance || (o.flow_axis >= 0 && !polar)) {
     const char* what = o.balance ? "--check-balance" : "--flow";
-    if (!slabs_1d)
-      throw InputError(fmt::format("{}: slab bins (--axis x, y or z) without --grid or --z-range only", what));
+    if (!slab_layers) throw InputError(fmt::format("{}: slab bins (--axis x, y or z), without --grid, only", what));
   }
   if (o.flow_axis >= 0 && !polar) {
     if (o.flow_axis > 2) throw InputError(fmt::format("--flow {}: allowed: x, y, z, theta", o.flow_axis));
