@@ -9,6 +9,7 @@
 #include "analyze_input.hpp"
 #include "commands.hpp"
 #include "demix/analysis/derived_commands.hpp"
+#include "demix/analysis/profile_fits.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix::app {
@@ -153,6 +154,36 @@ void add_analyze_derived_commands(CLI::App& analyze, Action& action) {
         ->expected(2);
     c->callback([o, &action] {
       action = [o] { return run_derived(o->in, o->a, analysis::check_kinetic_args, analysis::kinetic_command); };
+    });
+  }
+  {
+    struct ProfileFitOptions {
+      analysis::ProfileFitArgs a;
+      bool quiet = false;
+    };
+    auto o = std::make_shared<ProfileFitOptions>();
+    CLI::App* c = analyze.add_subcommand(
+        "profile-fit",
+        "Fit a column of a profile CSV: exp, offset_exp, proportional, wall_layering (Figs 6.5, 6.10, 7.1)");
+    c->add_option("csv", o->a.input, "a profile table written by demix analyze");
+    c->add_option("--x", o->a.x, "the abscissa column (default bin_center)");
+    c->add_option("--y", o->a.y, "the column fitted, e.g. sigma_k_yy");
+    c->add_option("--minus", o->a.minus, "fit y minus this column, e.g. --y R_c_3mm --minus R_k_3mm");
+    c->add_option("--model", o->a.model,
+                  "exp: A exp(B|x-x0|) | offset_exp: C - A exp(B|x-x0|) | proportional: B x | wall_layering "
+                  "(docs/analysis.md)");
+    c->add_option("--center", o->a.center, "x0 of exp and offset_exp; the wall's x of wall_layering (default 0)");
+    c->add_option("--period", o->a.period, "wall_layering: the expected layer spacing (about a diameter), m");
+    c->add_option("--range", o->a.range, "LO HI: fit only the rows with LO <= x <= HI")->expected(2);
+    c->add_option("--out", o->a.out, "the fit JSON to write");
+    c->add_option("--curve", o->a.curve, "also write x, y, y_fit, residual as CSV here");
+    c->add_flag("--quiet", o->quiet, "no summary line");
+    c->callback([o, &action] {
+      action = [o] {
+        const std::string line = analysis::profile_fit_command(o->a);
+        if (!o->quiet) std::cerr << "demix analyze " << line << '\n';
+        return 0;
+      };
     });
   }
 }

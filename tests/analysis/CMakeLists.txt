@@ -38,3 +38,8 @@ add_dependencies(test_analysis_cli_derived demix)
 demix_test(test_analysis_sector SOURCES test_sector.cpp LABELS unit LIBS demix_io demix_test_cli)
 target_compile_definitions(test_analysis_sector PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_analysis_sector demix)
+# Profile fits (Figs 6.5, 6.10, 7.1): the models, their verdicts and `demix analyze profile-fit`.
+demix_test(test_analysis_profile_fits SOURCES test_profile_fits.cpp LABELS unit
+  LIBS demix_analysis demix_test_cli nlohmann_json::nlohmann_json)
+target_compile_definitions(test_analysis_profile_fits PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
+add_dependencies(test_analysis_profile_fits demix)

@@ -9,6 +9,7 @@ add_library(demix_analysis
   bins.cpp
   profiles.cpp
   profile_table.cpp
+  profile_fits.cpp
   curve_fit.cpp
   clusters.cpp
   segregation_index.cpp
