@@ -27,6 +27,7 @@ struct AnalyzeOptions : AnalysisInput {
   int bins2 = 0;
   double kernel_width = 0.0;
   bool check_balance = false;
+  std::vector<double> gravity;
   double density = 2520.0, window = 0.0;
   bool include_fixed = false, quiet = false;
   AnalyzeOptions() { type_names_option = "--species"; }
@@ -148,6 +149,10 @@ int run_analyze(const AnalyzeOptions& given) {
   po.kernel_width = o.kernel_width;
   if (!o.flow.empty()) po.flow_axis = parse_name(kFlowAxisNames, "--flow", o.flow);
   po.balance = o.check_balance;
+  if (!o.gravity.empty()) {
+    if (!o.check_balance) throw InputError("--gravity is for --check-balance (the body-force term)");
+    po.gravity = {o.gravity[0], o.gravity[1], o.gravity[2]};
+  }
   if (o.window != 0.0) {
     // Space–time map: one row per (window, bin), a leading column t (window centre).
     if (!(o.window > 0.0)) throw InputError(fmt::format("--window {}: must be > 0", o.window));
@@ -208,7 +213,11 @@ void add_analyze_command(CLI::App& app, Action& action) {
                   "x | y | z | theta: streamwise direction (theta: about the r axis, with --axis r); adds shear_rate, "
                   "pressure, tau, mu, I, d_mean");
   cmd->add_flag("--check-balance", o->check_balance,
-                "adds dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of sigma_c + sigma_k along the axis a");
+                "adds the momentum balance along the axis a: dsigma_<a>b_d<a> of sigma_c + sigma_k and each term "
+                "(contact, kinetic, mean-flow, species and correlation fluxes, body force, time derivative, "
+                "residual) for b = x, y, z");
+  cmd->add_option("--gravity", o->gravity, "GX GY GZ, m/s2: gravity for the balance's body force (default 0 0 0)")
+      ->expected(3);
   cmd->add_option("--density", o->density, "particle material density for the kinetic stress, kg/m3 (2520)");
   cmd->add_flag("--include-fixed", o->include_fixed, "average prescribed (rough-wall, frozen) particles too");
   cmd->add_option("--species", o->type_names, "LAMMPS: names of atom types, e.g. 1=small,2=large");

@@ -142,20 +142,20 @@ TEST(ProfileFits, CommandFitsACsvColumn) {
     const std::vector<double> y = chute_bins();
     for (std::size_t k = 0; k < y.size(); ++k) {
       const double sk = 3.0 * std::exp(120.0 * std::fabs(y[k]));
-      o << y[k] - 0.001 << ',' << y[k] + 0.001 << ',' << y[k] << ',' << (k == 3 ? std::string("nan") : std::to_string(sk))
-        << ',' << 1.0 + 0.5 * y[k] << ',' << 1.0 << '\n';
+      o << y[k] - 0.001 << ',' << y[k] + 0.001 << ',' << y[k] << ','
+        << (k == 3 ? std::string("nan") : std::to_string(sk)) << ',' << 1.0 + 0.5 * y[k] << ',' << 1.0 << '\n';
     }
   }
   std::string err;
   const fs::path out = dir / "fit.json", curve = dir / "curve.csv";
   const std::string bin = DEMIX_BIN;
   using demix::test_support::shell_quote;
-  ASSERT_EQ(demix::test_support::run_demix(bin,
-                                           "analyze profile-fit " + shell_quote(csv) +
-                                               " --y sigma_k_yy --model exp --out " + shell_quote(out) + " --curve " +
-                                               shell_quote(curve),
-                                           dir, err),
-            0)
+  ASSERT_EQ(
+      demix::test_support::run_demix(bin,
+                                     "analyze profile-fit " + shell_quote(csv) + " --y sigma_k_yy --model exp --out " +
+                                         shell_quote(out) + " --curve " + shell_quote(curve),
+                                     dir, err),
+      0)
       << err;
   const nlohmann::json j = nlohmann::json::parse(demix::test_support::slurp(out));
   EXPECT_TRUE(j["converged"].get<bool>());
@@ -179,10 +179,11 @@ TEST(ProfileFits, CommandFitsACsvColumn) {
   EXPECT_EQ(p["points"].get<int>(), 12);
   // Bad input: unknown model, unknown column, wall_layering without --period.
   const fs::path bad = dir / "bad.json";
-  EXPECT_EQ(demix::test_support::run_demix(
-                bin, "analyze profile-fit " + shell_quote(csv) + " --y sigma_k_yy --model gauss --out " + shell_quote(bad),
-                dir, err),
-            2);
+  EXPECT_EQ(
+      demix::test_support::run_demix(
+          bin, "analyze profile-fit " + shell_quote(csv) + " --y sigma_k_yy --model gauss --out " + shell_quote(bad),
+          dir, err),
+      2);
   EXPECT_NE(err.find("--model 'gauss' is unknown; allowed: exp, offset_exp, proportional, wall_layering"),
             std::string::npos)
       << err;

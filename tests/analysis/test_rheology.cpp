@@ -236,6 +236,63 @@ TEST(Balance, UniformStateIsBalancedAndAGradientIsMeasured) {
   for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(extra(q, "dsigma_yy_dy")[k], g / (a * a), 1e-9 * g / (a * a)) << k;
 }
 
+// The full momentum balance (Fig 6.4): a static lattice whose y bonds grow linearly in y (dσ^c_yy/dy
+// = g/a²) is balanced by a gravity g_y = (g/a²)/(ρ_m f) of the lattice's solids fraction f = π/6:
+// the residual vanishes; with no gravity the residual is the unbalanced dσ^c_yy/dy. Two frames in
+// which every particle moves at +V and then −V along x have no velocity fluctuation in either
+// frame (σ^k = 0) and no mean flow, but ⟨ρ u u⟩ = ρ_m f V²: all of it is the correlation flux
+// (uniform here, so its derivative is 0 in the interior); a second frame at rest one second later
+// gives ∂_t(ρ u) = −ρ_m f V.
+TEST(Balance, TheFullMomentumBalanceClosesAndNamesEachTerm) {
+  const double g = 4.0, rho = 2520.0, f = std::numbers::pi / 6.0;
+  const Dataset l = lattice(
+      0.01, [=](double y) { return 0.02 + g * y; }, 0.0, 0.0);
+  ProfileOptions o = ybins(6, 2 * a, StressMethod::branch);
+  o.balance = true;
+  o.density = rho;
+  o.gravity = {0.0, g / (a * a) / (rho * f), 0.0};
+  const Profiles p = compute_profiles(l, o);
+  const double scale = g / (a * a);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(extra(p, "dsigma_c_yy_dy")[k], scale, 1e-9 * scale) << k;
+    EXPECT_NEAR(extra(p, "body_y")[k], scale, 1e-9 * scale) << k;
+    EXPECT_LT(std::fabs(extra(p, "balance_residual_y")[k]), 1e-9 * scale) << k;
+    EXPECT_EQ(extra(p, "dsigma_k_yy_dy")[k], 0.0) << k;
+    EXPECT_EQ(extra(p, "dmomentum_y_dt")[k], 0.0) << k;
+  }
+  o.gravity = {0.0, 0.0, 0.0};
+  const Profiles q = compute_profiles(l, o);
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(extra(q, "balance_residual_y")[k], scale, 1e-9 * scale) << k;
+
+  // Density–velocity correlation in time, and the time derivative: every particle moves along y at
+  // +V(y) in the first frame and at −V(y) in the second, one second later, V = V0 (1 + y/L).
+  const double V0 = 0.3, L = 0.01;
+  Dataset two = lattice(
+      0.01, [](double) { return 0.01; }, 0.0, 0.0);
+  Frame back = two.frames[0];
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    const double V = V0 * (1.0 + back.pos[i].y / L);
+    two.frames[0].vel[i] = {0, V, 0};
+    back.vel[i] = {0, -V, 0};
+  }
+  back.time = 1.0;
+  two.frames.push_back(back);
+  ProfileOptions ob = ybins(6, 2 * a, StressMethod::branch);
+  ob.balance = true;
+  ob.density = rho;
+  const Profiles c = compute_profiles(two, ob);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const double y = c.center[k], V = V0 * (1.0 + y / L);
+    EXPECT_NEAR(c.mix.sigma_k[k][1], 0.0, 1e-12) << k;  // no fluctuation within a frame
+    EXPECT_NEAR(c.mix.vel[k][1], 0.0, 1e-15) << k;      // no mean flow
+    EXPECT_NEAR(extra(c, "dflux_mean_yy_dy")[k], 0.0, 1e-12) << k;
+    EXPECT_NEAR(extra(c, "dmomentum_y_dt")[k], -2.0 * rho * f * V, 1e-9 * rho * V) << k;
+    if (k == 0 || k == 5) continue;  // one-sided differences at the ends
+    // ∂_y ⟨ρ v v⟩ = ∂_y (ρ_m f V²) = 2 ρ_m f V V0/L: all of it in the correlation flux.
+    EXPECT_NEAR(extra(c, "dflux_corr_yy_dy")[k], 2.0 * rho * f * V * V0 / L, 1e-9 * rho * V0 * V0 / L) << k;
+  }
+}
+
 namespace {
 
 /// Rings of M small spheres at the centres r_k of 5 shells (2 mm wide from 10 mm) about the z axis,

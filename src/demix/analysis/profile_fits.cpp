@@ -185,7 +185,8 @@ CurveFit fit_proportional(const std::vector<double>& x, const std::vector<double
 }
 
 CurveFit fit_wall_layering(const std::vector<double>& x, const std::vector<double>& y, double x_wall, double period) {
-  if (!(period > 0.0)) throw InputError(fmt::format("--period {}: must be > 0 (the expected layer spacing, m)", period));
+  if (!(period > 0.0))
+    throw InputError(fmt::format("--period {}: must be > 0 (the expected layer spacing, m)", period));
   const std::vector<double> d = distances(x, x_wall);
   const Eigen::VectorXd Y = as_vector(y);
   // Start: a grid over (λ, ξ, p, δ) with f_inf, a, b by linear least squares at each point.
@@ -196,7 +197,8 @@ CurveFit fit_wall_layering(const std::vector<double>& x, const std::vector<doubl
     for (const double lf : {0.25, 0.5, 1.0, 2.0})
       for (const double xf : {0.5, 1.0, 2.0, 4.0})
         for (int k = 0; k < 8; ++k) {
-          const double p = pf * period, lambda = lf * period, xi = xf * period, delta = 2.0 * std::numbers::pi * k / 8.0;
+          const double p = pf * period, lambda = lf * period, xi = xf * period,
+                       delta = 2.0 * std::numbers::pi * k / 8.0;
           for (Eigen::Index r = 0; r < Y.size(); ++r) {
             const double dr = d[static_cast<std::size_t>(r)];
             E(r, 0) = 1.0;
@@ -250,8 +252,8 @@ std::string profile_fit_command(const ProfileFitArgs& a) {
   if (!a.range.empty() && (a.range.size() != 2 || !(a.range[1] > a.range[0])))
     throw InputError("--range LO HI: needs two numbers with LO < HI");
   if (m == ProfileModel::wall_layering && !(a.period > 0.0))
-    throw InputError(fmt::format("--model wall_layering needs --period P > 0 (the expected layer spacing, m), got {}",
-                                 a.period));
+    throw InputError(
+        fmt::format("--model wall_layering needs --period P > 0 (the expected layer spacing, m), got {}", a.period));
   const CsvTable t = CsvTable::read(a.input);
   const std::vector<double>& xs = t.column(a.x);
   const std::vector<double>& ys = t.column(a.y);
@@ -273,10 +275,10 @@ std::string profile_fit_command(const ProfileFitArgs& a) {
                              : m == ProfileModel::proportional ? 1
                                                                : 7;
   if (x.size() <= params) {
-    throw InputError(fmt::format("{}: {} rows with finite {} and {}{} (of {}; {} skipped as nan); the {} fit needs "
-                                 "more than {}",
-                                 a.input, x.size(), a.x, a.y, a.minus.empty() ? "" : " - " + a.minus, t.rows(),
-                                 skipped, a.model, params));
+    throw InputError(fmt::format(
+        "{}: {} rows with finite {} and {}{} (of {}; {} skipped as nan); the {} fit needs "
+        "more than {}",
+        a.input, x.size(), a.x, a.y, a.minus.empty() ? "" : " - " + a.minus, t.rows(), skipped, a.model, params));
   }
   CurveFit f;
   switch (m) {

@@ -47,16 +47,16 @@ CurveFit fit_wall_layering(const std::vector<double>& x, const std::vector<doubl
 
 /// `demix analyze profile-fit CSV …`: what is fitted and where the results go.
 struct ProfileFitArgs {
-  std::string input;        ///< the profile CSV (a `demix analyze` table)
+  std::string input;  ///< the profile CSV (a `demix analyze` table)
   std::string x = "bin_center";
-  std::string y;            ///< the column fitted
-  std::string minus;        ///< optional: fit y − minus
+  std::string y;      ///< the column fitted
+  std::string minus;  ///< optional: fit y − minus
   std::string model = "exp";
-  double center = 0.0;      ///< x0 of exp/offset_exp; x_wall of wall_layering
-  double period = 0.0;      ///< wall_layering: the expected layer spacing, m (required, > 0)
+  double center = 0.0;        ///< x0 of exp/offset_exp; x_wall of wall_layering
+  double period = 0.0;        ///< wall_layering: the expected layer spacing, m (required, > 0)
   std::vector<double> range;  ///< LO HI: only the rows with LO <= x <= HI
-  std::string out;          ///< the fit JSON
-  std::string curve;        ///< optional: CSV of x, y, the model and the residual per point
+  std::string out;            ///< the fit JSON
+  std::string curve;          ///< optional: CSV of x, y, the model and the residual per point
 };
 
 /// Reads the table, fits, writes `out` (and `curve`) and returns the summary line. InputError for

@@ -88,6 +88,61 @@ std::vector<double> gradient(const std::vector<double>& q, const std::vector<dou
   return g;
 }
 
+/// The momentum balance along the binned axis a for each component b (docs/analysis.md, "Momentum
+/// balance"), in a time window of `frames` frames spanning `span` seconds:
+///   ∂_t⟨ρ v_b⟩ + ∂_a(σ^c_ab + σ^k_ab + F^mean_ab + F^species_ab + F^corr_ab) − ρ_m f g_b = residual_b,
+/// with ⟨ρ v_a v_b⟩ = F^mean + σ^k + F^species + F^corr the whole momentum flux of the particles:
+/// F^mean = ρ_m f v̄_a v̄_b (the mean flow), σ^k [3.18] about each species' snapshot mean,
+/// F^species = ρ_m Σ_s f_s Δv_s,a Δv_s,b (the species' relative motion [3.22]) and F^corr the
+/// rest: the correlations in time of density and velocity that products of averages leave out.
+void add_momentum_balance(Profiles& p, const Bins& bins, const ProfileOptions& o, const std::vector<Sym6>& flux_sum,
+                          const std::vector<std::array<double, 3>>& first,
+                          const std::vector<std::array<double, 3>>& last, double frames, double span) {
+  static constexpr int idx[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
+  const std::size_t nb = p.center.size();
+  const int a = static_cast<int>(bins.axis);
+  const auto ua = static_cast<std::size_t>(a);
+  const double rho = o.density;
+  const char* xyz = "xyz";
+  for (int b = 0; b < 3; ++b) {
+    const auto c = static_cast<std::size_t>(idx[a][b]);
+    const auto ub = static_cast<std::size_t>(b);
+    std::vector<double> sc(nb), sk(nb), mean(nb), species(nb), corr(nb), body(nb), dt(nb);
+    for (std::size_t k = 0; k < nb; ++k) {
+      const double vbin = bins.volume(static_cast<int>(k)), f = p.mix.f[k];
+      const bool occupied = f > 0.0;
+      const double whole = rho * flux_sum[k][c] / (frames * vbin);  // ⟨ρ v_a v_b⟩
+      sc[k] = p.mix.sigma_c[k][c];
+      sk[k] = occupied ? p.mix.sigma_k[k][c] : 0.0;
+      mean[k] = occupied ? rho * f * p.mix.vel[k][ua] * p.mix.vel[k][ub] : 0.0;
+      species[k] = 0.0;
+      for (const SpeciesProfile& s : p.species) {
+        if (!(s.f[k] > 0.0) || !std::isfinite(s.vel[k][ua])) continue;
+        species[k] += rho * s.f[k] * (s.vel[k][ua] - p.mix.vel[k][ua]) * (s.vel[k][ub] - p.mix.vel[k][ub]);
+      }
+      corr[k] = whole - sk[k] - mean[k] - species[k];
+      body[k] = rho * (occupied ? f : 0.0) * o.gravity[b];
+      dt[k] = span > 0.0 ? rho * (last[k][ub] - first[k][ub]) / (vbin * span) : 0.0;
+    }
+    const std::string ab = fmt::format("{}{}", xyz[a], xyz[b]), da = fmt::format("_d{}", xyz[a]);
+    std::vector<std::vector<double>> terms{gradient(sc, p.center), gradient(sk, p.center), gradient(mean, p.center),
+                                           gradient(species, p.center), gradient(corr, p.center)};
+    std::vector<double> residual(nb);
+    for (std::size_t k = 0; k < nb; ++k) {
+      residual[k] = dt[k] - body[k];
+      for (const auto& t : terms) residual[k] += t[k];
+    }
+    p.extra.emplace_back("dsigma_c_" + ab + da, std::move(terms[0]));
+    p.extra.emplace_back("dsigma_k_" + ab + da, std::move(terms[1]));
+    p.extra.emplace_back("dflux_mean_" + ab + da, std::move(terms[2]));
+    p.extra.emplace_back("dflux_species_" + ab + da, std::move(terms[3]));
+    p.extra.emplace_back("dflux_corr_" + ab + da, std::move(terms[4]));
+    p.extra.emplace_back(fmt::format("body_{}", xyz[b]), std::move(body));
+    p.extra.emplace_back(fmt::format("dmomentum_{}_dt", xyz[b]), std::move(dt));
+    p.extra.emplace_back(fmt::format("balance_residual_{}", xyz[b]), std::move(residual));
+  }
+}
+
 }  // namespace
 
 double kernel_below(double e, double s0, double ds, double W) {
@@ -140,6 +195,10 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
   const std::size_t kinds = S + 1;
   std::vector<std::vector<Sym6>> sig_pair(kinds * kinds, std::vector<Sym6>(nb, Sym6{}));
   std::vector<double> z_sum(nb, 0.0), dia_sum(nb, 0.0), dia_vol(nb, 0.0);
+  // Momentum balance: Σ_frames Σ_j V_j v_a v_b per bin (the whole momentum flux, before any
+  // split), and Σ_j V_j v of the first and the last frame (the time derivative).
+  std::vector<Sym6> flux_sum(nb, Sym6{});
+  std::vector<std::array<double, 3>> momentum_first(nb), momentum_last(nb);
   std::vector<int> z_frames(nb, 0);
   std::vector<bool> present(S, false);
   if (o.all_species) {
@@ -196,6 +255,23 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       const double du = v.x - M[s][0], dv = v.y - M[s][1], dw = v.z - M[s][2];
       const Sym6 q{du * du, dv * dv, dw * dw, du * dv, du * dw, dv * dw};
       for (std::size_t c = 0; c < 6; ++c) C[s][c] += e.vol * q[c];
+    }
+    if (o.balance) {
+      // Σ_j V v_a v_b = W M_a M_b + Σ_j V (v − M)_a (v − M)_b per species, exactly.
+      const bool first = fp == frames.front();
+      for (std::size_t k = 0; k < nb; ++k) {
+        std::array<double, 3>& mom = momentum_last[k];
+        mom = {};
+        for (std::size_t sp = 0; sp < S; ++sp) {
+          const std::size_t s = sp * nb + k;
+          if (!(W[s] > 0.0)) continue;
+          const std::array<double, 3>& m = M[s];
+          const Sym6 mm{m[0] * m[0], m[1] * m[1], m[2] * m[2], m[0] * m[1], m[0] * m[2], m[1] * m[2]};
+          for (std::size_t c = 0; c < 6; ++c) flux_sum[k][c] += W[s] * mm[c] + C[s][c];
+          for (std::size_t c = 0; c < 3; ++c) mom[c] += W[s] * m[c];
+        }
+        if (first) momentum_first[k] = mom;
+      }
     }
     for (std::size_t sp = 0; sp < S; ++sp) {
       for (std::size_t k = 0; k < nb; ++k) {
@@ -434,6 +510,8 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
       for (std::size_t k = 0; k < nb; ++k) q[k] = total(k, ax, b);
       p.extra.emplace_back(fmt::format("dsigma_{}{}_d{}", "xyz"[ax], "xyz"[b], "xyz"[ax]), gradient(q, p.center));
     }
+    const double span = frames.back()->time - frames.front()->time;
+    add_momentum_balance(p, bins, o, flux_sum, momentum_first, momentum_last, static_cast<double>(frames.size()), span);
   }
   return p;
 }

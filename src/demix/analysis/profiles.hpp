@@ -49,6 +49,8 @@ struct ProfileOptions {
   /// Adds the momentum-balance columns dsigma_<a>x_d<a>, dsigma_<a>y_d<a>, dsigma_<a>z_d<a> of
   /// the total stress σ^c + σ^k along the binned axis a (1-D slab bins, needs contacts).
   bool balance = false;
+  /// Gravity g, m/s², for the body-force term ρ_m f g of the balance (`--gravity`; default none).
+  Vec3 gravity{0.0, 0.0, 0.0};
 };
 
 /// Symmetric tensor components in the order xx yy zz xy xz yz.
