@@ -52,13 +52,14 @@ analysis::Box box_from_run_dir(const std::string& snapshots, std::vector<double>
   // The geometry only: no particles placed (the split-bottom fills would be slow).
   c.chute.place_particles = c.parallel.place_particles = c.circular.place_particles = c.experiment.place_particles =
       false;
-  Simulation sim;
-  build_system(c, sim);
+  System sys;
+  EngineOptions opt;
+  build_system(c, sys, opt);
   b.known = true;
-  b.lo = sim.domain.lo;
-  b.hi = sim.domain.hi;
-  b.periodic = sim.domain.periodic;
-  b.sector_angle = sim.domain.sector_angle;
+  b.lo = sys.domain.lo;
+  b.hi = sys.domain.hi;
+  b.periodic = sys.domain.periodic;
+  b.sector_angle = sys.domain.sector_angle;
   return b;
 }
 

@@ -31,9 +31,10 @@ struct BenchOptions {
 double mean_fall_velocity(const Simulation& sim) {
   double v = 0.0;
   long n = 0;
-  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
-    if (!sim.particles.is_free(i)) continue;
-    v += sim.particles.vel[i].z;
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    if (!p.is_free(i)) continue;
+    v += p.vel[i].z;
     ++n;
   }
   return n ? v / static_cast<double>(n) : 0.0;
@@ -99,41 +100,47 @@ int run_bench(const BenchOptions& o) {
                          ? static_cast<int>(std::lround(static_cast<double>(o.particles) / kBoxParticles))
                          : 1;
   const long per_box = copies > 1 ? kBoxParticles : o.particles;
-  Simulation box;
+  System box_sys;
+  EngineOptions opt;
   const bool cached = !o.state.empty() && std::filesystem::exists(o.state);
-  ReferenceChute ref = build_reference_chute(box, per_box, o.seed, !cached);
+  ReferenceChute ref = build_reference_chute(box_sys, opt, per_box, o.seed, !cached);
   double warm_seconds = 0.0, start_time = 0.0;
   long warm_steps = 0;
   if (cached) {
     // A state saved by an earlier run of the same workload: flowed already.
-    start_time = load_particle_state(box.particles, o.state);
+    start_time = load_particle_state(box_sys.particles, o.state);
   }
-  box.threads = o.threads;
-  box.skin = o.skin;
-  box.warn = [](const std::string&) {};  // dt = 1e-5 s is the workload's definition
+  opt.threads = o.threads;
+  opt.skin = o.skin;
+  opt.warn = [](const std::string&) {};  // dt = 1e-5 s is the workload's definition
+  const double box_length_x = box_sys.domain.length(0);
+  Simulation box(std::move(box_sys), opt);
   if (!cached) {
     box.setup();
     const auto w0 = std::chrono::steady_clock::now();
-    warm_steps = std::lround(o.warmup_time / box.dt);
+    warm_steps = std::lround(o.warmup_time / box.dt());
     box.run(warm_steps);
     warm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     start_time = box.time();
-    if (!o.state.empty()) save_particle_state(box.particles, start_time, o.state);
+    if (!o.state.empty()) save_particle_state(box.particles(), start_time, o.state);
   }
   std::unique_ptr<Simulation> tiled;
   Simulation* sim = &box;
   if (copies > 1) {
-    tiled = std::make_unique<Simulation>();
-    build_reference_chute(*tiled, per_box * copies, o.seed, false);
-    const Particles& b = box.particles;
-    tiled->particles.reserve(b.n_owned * static_cast<std::size_t>(copies));
+    System tiled_sys;
+    EngineOptions tiled_opt;
+    build_reference_chute(tiled_sys, tiled_opt, per_box * copies, o.seed, false);
+    const Particles& b = box.particles();
+    tiled_sys.particles.reserve(b.n_owned * static_cast<std::size_t>(copies));
     for (std::size_t i = 0; i < b.n_owned; ++i) {
-      tiled->particles.add(b.id[i], b.species[i], b.radius[i], b.mass[i], b.pos[i], b.vel[i], b.omega[i], b.motion[i]);
+      tiled_sys.particles.add(b.id[i], b.species[i], b.radius[i], b.mass[i], b.pos[i], b.vel[i], b.omega[i],
+                              b.motion[i]);
     }
-    replicate_along_x(tiled->particles, box.domain.length(0), copies);
-    tiled->threads = o.threads;
-    tiled->skin = o.skin;
-    tiled->warn = box.warn;
+    replicate_along_x(tiled_sys.particles, box_length_x, copies);
+    tiled_opt.threads = o.threads;
+    tiled_opt.skin = o.skin;
+    tiled_opt.warn = opt.warn;
+    tiled = std::make_unique<Simulation>(std::move(tiled_sys), std::move(tiled_opt));
     tiled->setup();
     box = Simulation{};  // the box's memory is not the tiled system's
     sim = tiled.get();
@@ -141,12 +148,12 @@ int run_bench(const BenchOptions& o) {
     box.setup();
   }
   ref.info.rough = ref.info.flowing = 0;
-  for (std::size_t i = 0; i < sim->particles.n_owned; ++i) {
-    ++(sim->particles.is_free(i) ? ref.info.flowing : ref.info.rough);
+  for (std::size_t i = 0; i < sim->particles().n_owned; ++i) {
+    ++(sim->particles().is_free(i) ? ref.info.flowing : ref.info.rough);
   }
   if (!o.lammps_dir.empty()) write_lammps_workload(*sim, ref.info.rough_species, o.lammps_dir, o.steps, o.skin);
 
-  sim->profile = o.profile;
+  sim->set_profile(o.profile);
   sim->reset_profile();
   const std::int64_t rebuilds0 = sim->rebuild_count();
   const auto t0 = std::chrono::steady_clock::now();
@@ -154,7 +161,7 @@ int run_bench(const BenchOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double flowing = static_cast<double>(ref.info.flowing);
   const double rate = flowing * static_cast<double>(o.steps) / seconds;
-  const double all = static_cast<double>(sim->particles.n_owned);
+  const double all = static_cast<double>(sim->particles().n_owned);
   const long rss = peak_rss_bytes();
   const std::size_t engine = sim->memory_bytes();
   // Work per particle of the pair loop: list entries scanned and contacts evaluated (final state).
@@ -175,7 +182,7 @@ int run_bench(const BenchOptions& o) {
                         {"rebuilds", sim->rebuild_count() - rebuilds0},
                         {"mean_fall_velocity", mean_fall_velocity(*sim)},
                         {"solids_fraction", ref.info.solids_fraction},
-                        {"warmup_simulated_seconds", static_cast<double>(warm_steps) * box.dt},
+                        {"warmup_simulated_seconds", static_cast<double>(warm_steps) * opt.dt},
                         {"flowed_time_at_start", start_time},
                         {"warmup_wall_seconds", warm_seconds},
                         {"skin", sim->interaction_skin()},

@@ -11,15 +11,17 @@
 using namespace demix;
 
 TEST(EngineSnapshots, RendererReadsWhatTheRunWrites) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  test_support::fill_lattice(sim, 4, 12e-3, 0.2, 10.0, 8);
-  sim.motions.push_back(Motion::at_rest());
-  sim.particles.add(1000, 0, 1e-3, sphere_mass(2520.0, 1e-3), {6e-3, 6e-3, -1e-3}, {}, {}, 0);  // a glued bead
-  sim.walls.planes.push_back({{0, 0, -2e-3}, {0, 0, 1}, 0, -1, "floor"});
-  sim.gravity = {0, 0, -9.81};
-  sim.dt = 2e-6;
-  sim.threads = 1;
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sys, 4, 12e-3, 0.2, 10.0, 8);
+  sys.motions.push_back(Motion::at_rest());
+  sys.particles.add(1000, 0, 1e-3, sphere_mass(2520.0, 1e-3), {6e-3, 6e-3, -1e-3}, {}, {}, 0);  // a glued bead
+  sys.walls.planes.push_back({{0, 0, -2e-3}, {0, 0, 1}, 0, -1, "floor"});
+  sys.gravity = {0, 0, -9.81};
+  opt.dt = 2e-6;
+  opt.threads = 1;
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "demix-test-engine-snapshots";
   std::filesystem::remove_all(dir);
@@ -31,7 +33,7 @@ TEST(EngineSnapshots, RendererReadsWhatTheRunWrites) {
     for (int f = 0; f < 2; ++f) {
       sim.run(100);
       w.write(sim, true);
-      states.push_back(sim.particles);
+      states.push_back(sim.particles());
       times.push_back(sim.time());
     }
     w.close();

@@ -125,10 +125,12 @@ inline void expect_readable_run_dir(const fs::path& dir) {
       RunConfig dry = c;
       dry.chute.place_particles = dry.parallel.place_particles = dry.circular.place_particles =
           dry.experiment.place_particles = false;
-      Simulation sim;
-      build_system(dry, sim);
-      sim.particles = Particles{};
-      sim.warn = [](const std::string&) {};
+      System sys;
+      EngineOptions opt;
+      build_system(dry, sys, opt);
+      sys.particles = Particles{};
+      opt.warn = [](const std::string&) {};
+      Simulation sim(std::move(sys), opt);
       ASSERT_NO_THROW((void)read_checkpoint(sim, e.path().string())) << e.path();
     }
   }

@@ -90,21 +90,23 @@ class CheckpointGuard : public ::testing::Test {
 }  // namespace
 
 TEST_F(CheckpointGuard, NoCheckpointIsWrittenWithANonFiniteValue) {
-  Simulation sim;
+  System sys;
+  EngineOptions opt;
   RunConfig c = small_chute();
-  build_system(c, sim);
-  sim.warn = [](const std::string&) {};
+  build_system(c, sys, opt);
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   fs::create_directories(dir_);
   const fs::path path = dir_ / "step-000000000000.h5";
   std::size_t k = 0;
-  while (!sim.particles.is_free(k)) ++k;
-  sim.particles.omega[k].z = std::numeric_limits<double>::infinity();
+  while (!sim.particles().is_free(k)) ++k;
+  sim.edit_particles([k](Particles& p) { p.omega[k].z = std::numeric_limits<double>::infinity(); });
   try {
     write_checkpoint(sim, path.string(), {});
     ADD_FAILURE() << "a checkpoint with an infinite angular velocity was written";
   } catch (const SimulationError& e) {
-    EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(sim.particles.id[k]) +
+    EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(sim.particles().id[k]) +
                                          " has a non-finite angular velocity"),
               std::string::npos)
         << e.what();
@@ -126,13 +128,15 @@ TEST_F(CheckpointGuard, ADamagedCheckpointIsSetAsideAndTheLastGoodOneResumes) {
   const std::int64_t id = id_at_row(newest, 17);
   // Read back alone, the damaged checkpoint names the particle and the quantity.
   {
-    Simulation sim;
+    System sys;
+    EngineOptions opt;
     RunConfig dry = small_chute();
     dry.chute.place_particles = false;
-    build_system(dry, sim);
-    sim.particles = Particles{};
-    sim.warn = [](const std::string&) {};
+    build_system(dry, sys, opt);
+    sys.particles = Particles{};
+    opt.warn = [](const std::string&) {};
     try {
+      Simulation sim(std::move(sys), opt);
       read_checkpoint(sim, newest.string());
       ADD_FAILURE() << "a checkpoint with a non-finite velocity was read";
     } catch (const InputError& e) {
@@ -148,13 +152,15 @@ TEST_F(CheckpointGuard, ADamagedCheckpointIsSetAsideAndTheLastGoodOneResumes) {
   const std::vector<fs::path> after = files_in(ck, ".h5");
   ASSERT_EQ(after.size(), 2u);
   for (const fs::path& p : after) {
-    Simulation sim;
+    System sys;
+    EngineOptions opt;
     RunConfig dry = small_chute();
     dry.duration = 0.006;
     dry.chute.place_particles = false;
-    build_system(dry, sim);
-    sim.particles = Particles{};
-    sim.warn = [](const std::string&) {};
+    build_system(dry, sys, opt);
+    sys.particles = Particles{};
+    opt.warn = [](const std::string&) {};
+    Simulation sim(std::move(sys), opt);
     EXPECT_NO_THROW(read_checkpoint(sim, p.string())) << p;
   }
   EXPECT_GT(after.back().filename().string(), newest.filename().string());  // the run got past it

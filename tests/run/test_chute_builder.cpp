@@ -10,20 +10,22 @@
 
 #include "demix/contact/presets.hpp"
 #include "demix/core/error.hpp"
+#include "demix/engine/simulation.hpp"
 #include "demix/neighbor/verlet_list.hpp"
 #include "demix/scenario/chute.hpp"
 
 using namespace demix;
 
 TEST(ChuteBuilder, DensePackingAsAsked) {
-  Simulation sim;
-  sim.model = make_preset("glass-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("glass-soft").model;
   ChuteSpec spec;
   spec.depth_x = 0.012;
   spec.length_z = 0.015;
   spec.solids_fraction = 0.60;
-  const ChuteInfo info = build_chute(spec, sim, 0);
-  const Particles& p = sim.particles;
+  const ChuteInfo info = build_chute(spec, sys, 0);
+  const Particles& p = sys.particles;
   ASSERT_GT(info.flowing, 500u);
   // Realised solids fraction within 2 % of the target (finite counts and polydispersity).
   EXPECT_NEAR(info.solids_fraction / 0.60, 1.0, 0.02);
@@ -51,21 +53,23 @@ TEST(ChuteBuilder, DensePackingAsAsked) {
     EXPECT_LT(p.pos[i].z, spec.length_z);
   }
   // No overlap above 1e-6 d, also through the periodic faces.
-  sim.dt = 1e-5;
-  sim.warn = [](const std::string&) {};
+  opt.dt = 1e-5;
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   double worst = 0.0;
   for (const ContactRecord& c : sim.contacts()) {
-    const double d = 2.0 * (c.id_j < 0 ? p.radius[c.i] : std::min(p.radius[c.i], p.radius[c.j]));
+    const double d = 2.0 * (c.id_j < 0 ? sim.particles().radius[c.i]
+                                       : std::min(sim.particles().radius[c.i], sim.particles().radius[c.j]));
     worst = std::max(worst, c.overlap / d);
   }
   EXPECT_LT(worst, 1e-6);
   // The rough layer does not move.
-  const std::int64_t rough_id = p.id[0];
-  const Vec3 x0 = p.pos[0];
-  ASSERT_FALSE(p.is_free(0));
+  const std::int64_t rough_id = sim.particles().id[0];
+  const Vec3 x0 = sim.particles().pos[0];
+  ASSERT_FALSE(sim.particles().is_free(0));
   sim.run(200);
-  EXPECT_EQ(sim.particles.pos[sim.local_index(rough_id)], x0);
+  EXPECT_EQ(sim.particles().pos[sim.local_index(rough_id)], x0);
 }
 
 namespace {
@@ -81,9 +85,9 @@ ChuteSpec thesis_chute(double f, ChuteFraction convention) {
   return spec;
 }
 
-ChuteInfo build_thesis_chute(Simulation& sim, double f, ChuteFraction convention) {
-  sim.model = make_preset("thesis-soft").model;
-  return build_chute(thesis_chute(f, convention), sim, 0);
+ChuteInfo build_thesis_chute(System& sys, double f, ChuteFraction convention) {
+  sys.model = make_preset("thesis-soft").model;
+  return build_chute(thesis_chute(f, convention), sys, 0);
 }
 
 struct ThesisCase {
@@ -108,8 +112,8 @@ TEST(ChuteBuilder, DissertationCountsForTheSevenCases) {
   }
   // The builder places them: the published dilute case in full (the dense one is the same code
   // and the slow part of the placement).
-  Simulation sim;
-  const ChuteInfo info = build_thesis_chute(sim, 0.21, kDissertation);
+  System sys;
+  const ChuteInfo info = build_thesis_chute(sys, 0.21, kDissertation);
   EXPECT_EQ(info.flowing, 2976u);  // published
   EXPECT_EQ(info.per_species, (std::vector<std::size_t>{2296, 680}));
   EXPECT_NEAR(info.realised_fraction, 0.21, 0.002);  // the placed radii, in the same convention
@@ -126,8 +130,8 @@ TEST(ChuteBuilder, FreeSlabConventionKept) {
   const ContactModel model = make_preset("thesis-soft").model;
   EXPECT_EQ(chute_flowing_counts(thesis_chute(0.21, kFreeSlab), model), (std::vector<long>{2184, 647}));
   EXPECT_EQ(chute_flowing_counts(thesis_chute(0.60, kFreeSlab), model), (std::vector<long>{6240, 1849}));
-  Simulation sim;
-  const ChuteInfo info = build_thesis_chute(sim, 0.21, kFreeSlab);
+  System sys;
+  const ChuteInfo info = build_thesis_chute(sys, 0.21, kFreeSlab);
   EXPECT_EQ(info.flowing, 2831u);
   EXPECT_DOUBLE_EQ(info.realised_fraction, info.solids_fraction);
   EXPECT_NEAR(info.solids_fraction, 0.21, 0.002);

@@ -7,24 +7,27 @@
 #include <cstdio>
 
 #include "demix/contact/presets.hpp"
+#include "demix/engine/simulation.hpp"
 #include "demix/scenario/chute.hpp"
 
 using namespace demix;
 
 TEST(ChuteFlow, SteadyStateAndWallsCarryTheWeight) {
-  Simulation sim;
+  System sys;
+  EngineOptions opt;
   const Preset preset = make_preset("glass-soft");
-  sim.model = preset.model;
+  sys.model = preset.model;
   ChuteSpec spec;
   spec.depth_x = 0.020;
   spec.length_z = 0.025;
   spec.solids_fraction = 0.60;
-  build_chute(spec, sim, preset.wall_material);
-  sim.dt = 1e-5;
-  sim.threads = 2;  // the slow tier runs on a quiet machine
-  sim.warn = [](const std::string&) {};
+  build_chute(spec, sys, preset.wall_material);
+  opt.dt = 1e-5;
+  opt.threads = 2;  // the slow tier runs on a quiet machine
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
-  const Particles& p = sim.particles;
+  const Particles& p = sim.particles();
   double mass = 0.0;
   for (std::size_t i = 0; i < p.n_owned; ++i) mass += p.is_free(i) ? p.mass[i] : 0.0;
   auto mean_vz = [&]() {

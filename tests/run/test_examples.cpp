@@ -33,10 +33,10 @@ std::vector<fs::path> example_files() {
 }
 
 /// The system of `c` without its particles (the thesis cells hold up to 2e5).
-void build_dry(RunConfig c, Simulation& sim) {
+Simulation build_dry(RunConfig c) {
   c.chute.place_particles = c.parallel.place_particles = c.circular.place_particles = c.experiment.place_particles =
       false;
-  build_system(c, sim);
+  return build_simulation(c);
 }
 
 /// A run file from `text` in a scratch directory.
@@ -71,14 +71,13 @@ TEST(Examples, EveryExamplePassesTheTimeStepRuleWithoutAWarning) {
               "warn<");
   for (const fs::path& p : example_files()) {
     const RunConfig c = load_run_config(p.string());
-    Simulation sim;
-    build_dry(c, sim);
+    Simulation sim = build_dry(c);
     std::string warning;
     ASSERT_NO_THROW(warning = check_run_time_step(c, sim)) << p;
     EXPECT_EQ(warning, "") << p;
-    const ContactCase lim = shortest_contact_case(sim.model, c.expected_impact_speed, run_species_roles(c, sim));
+    const ContactCase lim = shortest_contact_case(sim.model(), c.expected_impact_speed, run_species_roles(c, sim));
     std::printf("%-48s %-9g %-8.3g %-6.1f %-6g %s; %s\n", fs::relative(p, DEMIX_EXAMPLES_DIR).c_str(), c.dt,
-                c.expected_impact_speed, lim.duration / c.dt, c.warn_steps, lim.describe(sim.model).c_str(),
+                c.expected_impact_speed, lim.duration / c.dt, c.warn_steps, lim.describe(sim.model()).c_str(),
                 c.impact_speed_basis.c_str());
   }
 }
@@ -88,10 +87,8 @@ TEST(Examples, QuickExamplesGiveTheSameVerdictWithTheirParticles) {
   for (const char* name : {"chute", "parallel_split_bottom", "circular_split_bottom"}) {
     RunConfig c = load_run_config(std::string(DEMIX_EXAMPLES_DIR) + "/quick/" + name + ".toml");
     c.warn_steps = 1e6;  // always a warning: compare its text
-    Simulation dry, full;
-    build_dry(c, dry);
-    build_system(c, full);
-    ASSERT_GT(full.particles.n_owned, 0u);
+    Simulation dry = build_dry(c), full = build_simulation(c);
+    ASSERT_GT(full.particles().n_owned, 0u);
     EXPECT_EQ(check_run_time_step(c, dry), check_run_time_step(c, full)) << name;
   }
 }
@@ -111,8 +108,7 @@ TEST(Examples, UserConfigurationsThatResolvePoorlyStillWarn) {
     return out;
   };
   RunConfig c = config("user-chute.toml", without({"warn_steps_per_contact"}));
-  Simulation sim;
-  build_dry(c, sim);
+  Simulation sim = build_dry(c);
   const std::string w = check_run_time_step(c, sim);
   EXPECT_NE(w.find("warning: time step 9e-06 s resolves the shortest contact (2mm (R = 0.9 mm) on 2mm (R = 0.9 mm)"),
             std::string::npos)
@@ -157,8 +153,7 @@ dt = 1e-5
 speed = 1.0
 )");
   EXPECT_DOUBLE_EQ(fast.expected_impact_speed, 2.0);
-  Simulation cell;
-  build_dry(fast, cell);
+  Simulation cell = build_dry(fast);
   try {
     (void)check_run_time_step(fast, cell);
     ADD_FAILURE() << "V_s = 1 m/s at dt = 1e-5 s was accepted";

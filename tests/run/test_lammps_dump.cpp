@@ -11,25 +11,27 @@
 using namespace demix;
 
 TEST(LammpsDump, RoundTripThroughTheAnalysisReader) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  test_support::fill_lattice(sim, 4, 12e-3, 0.2, 10.0, 4);
-  sim.domain.periodic = {true, true, false};
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, -1, "floor"});
-  sim.gravity = {0, 0, -9.81};
-  sim.dt = 2e-6;
-  sim.threads = 1;
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sys, 4, 12e-3, 0.2, 10.0, 4);
+  sys.domain.periodic = {true, true, false};
+  sys.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, -1, "floor"});
+  sys.gravity = {0, 0, -9.81};
+  opt.dt = 2e-6;
+  opt.threads = 1;
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "demix-test-dump";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::vector<Particles> states;
   {
-    LammpsDumpWriter w(dir.string(), sim.domain);
+    LammpsDumpWriter w(dir.string(), sim.domain());
     for (int f = 0; f < 3; ++f) {
       sim.run(200);
-      w.write(sim.particles, sim.step_count());
-      states.push_back(sim.particles);
+      w.write(sim.particles(), sim.step_count());
+      states.push_back(sim.particles());
     }
     w.close();
   }

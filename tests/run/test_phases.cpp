@@ -106,9 +106,11 @@ TEST(Phases, SplitBottomRecordsTheSettleTimeAsShearStartAndAnalysisSkipsThePour)
   ASSERT_EQ(run(c, dir / "out"), 0);
 
   // The same fill settled on its own, by the library's settling protocol (filling.hpp).
-  Simulation sim;
-  build_system(c, sim);
-  sim.warn = [](const std::string&) {};
+  System sys;
+  EngineOptions opt;
+  build_system(c, sys, opt);
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   const SettleResult settled = settle(sim, c.settle);
   ASSERT_GE(settled.time, 0.03 - 1e-12);

@@ -23,7 +23,7 @@ constexpr double kPi = std::numbers::pi;
 /// Largest overlap over all contacts (pairs and walls) divided by the smaller diameter.
 double worst_relative_overlap(const Simulation& sim) {
   double worst = 0.0;
-  const Particles& p = sim.particles;
+  const Particles& p = sim.particles();
   for (const ContactRecord& c : sim.contacts()) {
     const double d = 2.0 * (c.id_j < 0 ? p.radius[c.i] : std::min(p.radius[c.i], p.radius[c.j]));
     worst = std::max(worst, c.overlap / d);
@@ -50,10 +50,10 @@ double large_mass_fraction(const Particles& p) {
   return m[1] / (m[0] + m[1]);
 }
 
-void quiet(Simulation& sim) {
-  sim.dt = 1e-5;
-  sim.threads = 1;  // small systems: one thread is faster, and CI has two cores
-  sim.warn = [](const std::string&) {};
+void quiet(EngineOptions& opt) {
+  opt.dt = 1e-5;
+  opt.threads = 1;  // small systems: one thread is faster, and CI has two cores
+  opt.warn = [](const std::string&) {};
 }
 
 double u_theta(const Vec3& x, const Vec3& v) { return (x.x * v.y - x.y * v.x) / std::hypot(x.x, x.y); }
@@ -89,15 +89,16 @@ TEST(PlaneRegion, SplitBaseTouchesOnlyWhereItExists) {
 }
 
 TEST(ParallelSplitBottom, BuiltAsAskedAndHalvesMoveApart) {
-  Simulation sim;
-  sim.model = make_preset("thesis-hard").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("thesis-hard").model;
   ParallelSplitBottomSpec spec;  // the dissertation's 21 × 50 mm cross-section, thinner fill
   spec.fill.height = 0.012;
-  const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
-  const Particles& p = sim.particles;
+  const SplitBottomInfo info = build_parallel_split_bottom(spec, sys, 0);
+  const Particles& p = sys.particles;
   // Counts: the settled fill of 0.6 between the glued layer's top (2 mm) and H, within rounding.
   const double solid = 0.6 * 0.021 * 0.050 * (0.012 - 0.002);
-  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sim.model, solid), 2.0);
+  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sys.model, solid), 2.0);
   ASSERT_GT(info.flowing, 700u);
   EXPECT_NEAR(large_mass_fraction(p), 0.5, 0.02);
   // Glued beads: 0.6 of the base area outside the groove along the split (half-width
@@ -106,7 +107,7 @@ TEST(ParallelSplitBottom, BuiltAsAskedAndHalvesMoveApart) {
   const double mean_disk = kPi * (0.75e-3 * 0.75e-3 + 0.75e-3 * 1e-3 + 1e-3 * 1e-3) / 3.0;
   const double groove = 2.0 * 2.0 * std::sqrt(0.875e-3 * 1.65e-3) * 0.021;
   EXPECT_NEAR(static_cast<double>(info.glued), 0.6 * (0.021 * 0.050 - groove) / mean_disk, 1.0);
-  ASSERT_EQ(sim.motions.size(), 2u);
+  ASSERT_EQ(sys.motions.size(), 2u);
   EXPECT_GT(info.glued_per_motion[0], 100u);
   EXPECT_GT(info.glued_per_motion[1], 100u);
   for (std::size_t i = 0; i < p.n_owned; ++i) {
@@ -128,29 +129,30 @@ TEST(ParallelSplitBottom, BuiltAsAskedAndHalvesMoveApart) {
   // The realised pour is the loose 0.45 asked.
   EXPECT_NEAR(info.pour_solids_fraction, 0.45, 0.01);
   // No overlap above 1e-6 d, also through the periodic faces and with the glued beads.
-  sim.dt = 1e-6;
-  sim.threads = 1;
-  sim.expected_impact_speed = 0.05;  // the shear's impacts (the dissertation's dt resolves 9 steps there)
-  sim.warn = [](const std::string&) {};
+  opt.dt = 1e-6;
+  opt.threads = 1;
+  opt.expected_impact_speed = 0.05;  // the shear's impacts (the dissertation's dt resolves 9 steps there)
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   EXPECT_LT(worst_relative_overlap(sim), 1e-6);
   // The glued halves and their side walls move at ∓V_s x̂.
   std::size_t km = 0, kp = 0;  // (setup() reorders the particles: find them by id afterwards)
-  while (p.pos[km].y >= 0 || p.is_free(km)) ++km;
-  while (p.pos[kp].y < 0 || p.is_free(kp)) ++kp;
-  const std::int64_t id_minus = p.id[km], id_plus = p.id[kp];
-  const Vec3 xm = p.pos[km], xp = p.pos[kp];
+  while (sim.particles().pos[km].y >= 0 || sim.particles().is_free(km)) ++km;
+  while (sim.particles().pos[kp].y < 0 || sim.particles().is_free(kp)) ++kp;
+  const std::int64_t id_minus = sim.particles().id[km], id_plus = sim.particles().id[kp];
+  const Vec3 xm = sim.particles().pos[km], xp = sim.particles().pos[kp];
   sim.run(100);
   const double t = sim.time();
   const long im = sim.local_index(id_minus), ip = sim.local_index(id_plus);
-  EXPECT_NEAR(sim.particles.vel[static_cast<std::size_t>(im)].x, -0.01, 1e-15);
-  EXPECT_NEAR(sim.particles.vel[static_cast<std::size_t>(ip)].x, 0.01, 1e-15);
+  EXPECT_NEAR(sim.particles().vel[static_cast<std::size_t>(im)].x, -0.01, 1e-15);
+  EXPECT_NEAR(sim.particles().vel[static_cast<std::size_t>(ip)].x, 0.01, 1e-15);
   auto unwrap = [](double dx) { return dx - 0.021 * std::round(dx / 0.021); };
-  EXPECT_NEAR(unwrap(sim.particles.pos[static_cast<std::size_t>(im)].x - xm.x), -0.01 * t, 1e-12);
-  EXPECT_NEAR(unwrap(sim.particles.pos[static_cast<std::size_t>(ip)].x - xp.x), 0.01 * t, 1e-12);
-  EXPECT_EQ(sim.walls.planes[2].motion, 0);  // side wall y-
-  EXPECT_EQ(sim.walls.planes[3].motion, 1);  // side wall y+
-  EXPECT_NEAR(sim.walls.planes[3].point.x, 0.01 * t, 1e-12);
+  EXPECT_NEAR(unwrap(sim.particles().pos[static_cast<std::size_t>(im)].x - xm.x), -0.01 * t, 1e-12);
+  EXPECT_NEAR(unwrap(sim.particles().pos[static_cast<std::size_t>(ip)].x - xp.x), 0.01 * t, 1e-12);
+  EXPECT_EQ(sim.walls().planes[2].motion, 0);  // side wall y-
+  EXPECT_EQ(sim.walls().planes[3].motion, 1);  // side wall y+
+  EXPECT_NEAR(sim.walls().planes[3].point.x, 0.01 * t, 1e-12);
 }
 
 namespace {
@@ -202,12 +204,13 @@ TEST(ParallelSplitBottom, GluedLayerLeavesAGrooveAtTheSplit) {
   // halves' beads pass through each other (prescribed pairs never interact); and no grain resting
   // on the base may touch beads of both halves at once, or friction locks it there while the
   // halves close the gap around it (docs/validation.md, "Split-bottom glued layer at the split").
-  Simulation sim;
-  sim.model = make_preset("thesis-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("thesis-soft").model;
   ParallelSplitBottomSpec spec;  // the dissertation's cross-section and glued layer
   spec.fill.height = 0.006;
-  const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
-  const Particles& p = sim.particles;
+  const SplitBottomInfo info = build_parallel_split_bottom(spec, sys, 0);
+  const Particles& p = sys.particles;
   const double grain = 1.65e-3;  // the largest flowing radius: 3 mm + 10 %
   std::size_t reach_over = 0, near_groove = 0;
   double closest = 1.0;
@@ -234,7 +237,7 @@ TEST(ParallelSplitBottom, GluedLayerLeavesAGrooveAtTheSplit) {
               0.15 * static_cast<double>(info.glued));
 
   // Without the groove the beads reach up to the split but still never over it.
-  Simulation bare;
+  System bare;
   bare.model = make_preset("thesis-soft").model;
   spec.glued.split_groove = false;
   build_parallel_split_bottom(spec, bare, 0);
@@ -251,13 +254,14 @@ TEST(ParallelSplitBottom, GluedLayerLeavesAGrooveAtTheSplit) {
 
 TEST(CircularSplitBottom, GluedLayerLeavesAGrooveAtTheSplit) {
   // The same at the circle r = R_s between the rotating inner base and the fixed outer one.
-  Simulation sim;
-  sim.model = make_preset("thesis-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("thesis-soft").model;
   CircularSplitBottomSpec spec;
   spec.sector_angle = 0.2;
   spec.fill.height = 0.006;
-  build_circular_split_bottom(spec, sim, 0);
-  const Particles& p = sim.particles;
+  build_circular_split_bottom(spec, sys, 0);
+  const Particles& p = sys.particles;
   std::size_t reach_over = 0;
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     if (p.is_free(i)) continue;
@@ -270,11 +274,11 @@ TEST(CircularSplitBottom, GluedLayerLeavesAGrooveAtTheSplit) {
   EXPECT_EQ(meet, 0) << "deepest overlap " << deepest << " of a radius";
   EXPECT_GE(gap_between_reaches(p, 1.65e-3, across_rho, spec.r_split), -1e-12);
   // A half too narrow for beads outside the groove is refused, not left bare.
-  Simulation narrow;
+  System narrow;
   narrow.model = make_preset("thesis-soft").model;
   spec.r_inner = 0.118;  // 3 mm of inner base: no room beyond the 2.6 mm clearance + 1 mm radius
   EXPECT_THROW(build_circular_split_bottom(spec, narrow, 0), InputError);
-  Simulation bare;
+  System bare;
   bare.model = make_preset("thesis-soft").model;
   spec.glued.split_groove = false;
   EXPECT_NO_THROW(build_circular_split_bottom(spec, bare, 0));
@@ -285,33 +289,35 @@ TEST(CircularSplitBottom, GluedLayerLeavesAGrooveAtTheSplit) {
 /// beads converging at 2 V_s until they have passed. Returns the grain's peak overlap over R and
 /// sets `rise` to its highest lift off the base.
 double wedge_peak(double offset, double friction, double speed, double& rise) {
-  Simulation sim;
-  sim.model = make_preset("thesis-soft").model;
-  for (PairOverride& o : sim.model.overrides) o.mu = friction;
-  for (Material& m : sim.model.materials) m.friction = friction;
-  sim.model.species.push_back({"glued", 0, 1.7e-3, 0.0});
-  sim.model.build();
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("thesis-soft").model;
+  for (PairOverride& o : sys.model.overrides) o.mu = friction;
+  for (Material& m : sys.model.materials) m.friction = friction;
+  sys.model.species.push_back({"glued", 0, 1.7e-3, 0.0});
+  sys.model.build();
   const double L = 0.010, inf = 1e300, rb = 0.85e-3, R = 0.96e-3;
-  sim.domain.periodic = {true, false, false};
-  sim.domain.lo = {0, -0.005, 0};
-  sim.domain.hi = {L, 0.005, 0.02};
-  sim.motions = {Motion::translating({-speed, 0, 0}), Motion::translating({speed, 0, 0})};
+  sys.domain.periodic = {true, false, false};
+  sys.domain.lo = {0, -0.005, 0};
+  sys.domain.hi = {L, 0.005, 0.02};
+  sys.motions = {Motion::translating({-speed, 0, 0}), Motion::translating({speed, 0, 0})};
   const Vec3 ey{0, 1, 0};
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, 0, "base y<0", PlaneRegion::band(ey, -inf, 0.0)});
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, 1, "base y>0", PlaneRegion::band(ey, 0.0, inf)});
-  sim.gravity = {0, 0, -9.81};
-  sim.particles.add(0, 2, rb, sphere_mass(2520, rb), {0.5 * L + 2.5e-3, -offset, rb}, {}, {}, 0);
-  sim.particles.add(1, 2, rb, sphere_mass(2520, rb), {0.5 * L - 2.5e-3, offset, rb}, {}, {}, 1);
-  sim.particles.add(2, 0, R, sphere_mass(2520, R), {0.5 * L, 0.0, R});
-  quiet(sim);
-  sim.max_overlap_fraction = 0.0;  // the squeeze itself is measured, past the engine's limit of 0.5 R
+  sys.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, 0, "base y<0", PlaneRegion::band(ey, -inf, 0.0)});
+  sys.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, 1, "base y>0", PlaneRegion::band(ey, 0.0, inf)});
+  sys.gravity = {0, 0, -9.81};
+  sys.particles.add(0, 2, rb, sphere_mass(2520, rb), {0.5 * L + 2.5e-3, -offset, rb}, {}, {}, 0);
+  sys.particles.add(1, 2, rb, sphere_mass(2520, rb), {0.5 * L - 2.5e-3, offset, rb}, {}, {}, 1);
+  sys.particles.add(2, 0, R, sphere_mass(2520, R), {0.5 * L, 0.0, R});
+  quiet(opt);
+  opt.max_overlap_fraction = 0.0;  // the squeeze itself is measured, past the engine's limit of 0.5 R
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   double peak = 0.0;
   rise = 0.0;
-  const long steps = std::lround(5e-3 / speed / sim.dt);  // each bead travels 5 mm: past the grain
+  const long steps = std::lround(5e-3 / speed / sim.dt());  // each bead travels 5 mm: past the grain
   for (long k = 0; k < steps; ++k) {
     sim.step();
-    const Particles& P = sim.particles;
+    const Particles& P = sim.particles();
     const std::size_t g = static_cast<std::size_t>(sim.local_index(2));
     for (std::size_t i = 0; i < P.size(); ++i) {
       if (P.id[i] != 2) peak = std::max(peak, (P.radius[i] + R - norm(P.pos[i] - P.pos[g])) / R);
@@ -346,8 +352,9 @@ TEST(SplitBottomMechanism, GrainOnTheBaseBetweenBeadsOfBothHalvesIsLockedAndSque
 
 TEST(ParallelSplitBottom, InitialConditionsTwoAndThree) {
   for (InitialCondition ic : {InitialCondition::overburden, InitialCondition::layered}) {
-    Simulation sim;
-    sim.model = make_preset("glass-soft").model;
+    System sys;
+    EngineOptions opt;
+    sys.model = make_preset("glass-soft").model;
     ParallelSplitBottomSpec spec;
     spec.length_x = 0.015;
     spec.width_y = 0.020;
@@ -355,8 +362,8 @@ TEST(ParallelSplitBottom, InitialConditionsTwoAndThree) {
     spec.fill.initial_condition = ic;
     spec.fill.overburden = 0.004;
     spec.fill.mixed_layer = 0.004;
-    const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
-    const Particles& p = sim.particles;
+    const SplitBottomInfo info = build_parallel_split_bottom(spec, sys, 0);
+    const Particles& p = sys.particles;
     // The boundary between the layers, in the loose pour's coordinates.
     const double stretch = spec.fill.solids_fraction / spec.fill.pour_solids_fraction;
     const double z_b = 0.002 + (0.014 - 0.004 - 0.002) * stretch;
@@ -386,17 +393,19 @@ TEST(ParallelSplitBottom, InitialConditionsTwoAndThree) {
 }
 
 TEST(Filling, SettledFillHasSmallOverlapsAndLittleEnergyThenMotionsStart) {
-  Simulation sim;
-  sim.model = make_preset("glass-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("glass-soft").model;
   ParallelSplitBottomSpec spec;
   spec.length_x = 0.010;
   spec.width_y = 0.020;
   spec.fill.height = 0.010;
-  const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
-  quiet(sim);
-  const Vec3 glued0 = sim.particles.pos[0];
-  const std::int64_t glued_id = sim.particles.id[0];
-  ASSERT_FALSE(sim.particles.is_free(0));
+  const SplitBottomInfo info = build_parallel_split_bottom(spec, sys, 0);
+  quiet(opt);
+  Simulation sim(std::move(sys), opt);
+  const Vec3 glued0 = sim.particles().pos[0];
+  const std::int64_t glued_id = sim.particles().id[0];
+  ASSERT_FALSE(sim.particles().is_free(0));
   SettleSpec st;
   st.kinetic_energy = 1e-10;
   double peak = 0.0;
@@ -408,33 +417,34 @@ TEST(Filling, SettledFillHasSmallOverlapsAndLittleEnergyThenMotionsStart) {
   EXPECT_LT(kinetic_energy_per_particle(sim), st.kinetic_energy);
   EXPECT_LT(worst_relative_overlap(sim), 0.01);
   // The glued beads were held at rest while settling; the fill top is near H.
-  EXPECT_EQ(sim.particles.pos[static_cast<std::size_t>(sim.local_index(glued_id))], glued0);
+  EXPECT_EQ(sim.particles().pos[static_cast<std::size_t>(sim.local_index(glued_id))], glued0);
   double top = 0.0;
-  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
-    if (sim.particles.is_free(i)) top = std::max(top, sim.particles.pos[i].z + sim.particles.radius[i]);
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) {
+    if (sim.particles().is_free(i)) top = std::max(top, sim.particles().pos[i].z + sim.particles().radius[i]);
   }
   EXPECT_NEAR(top, spec.fill.height, 0.003) << info.flowing << " particles";
   std::printf(
       "%zu particles settled at t = %.3f s: kinetic energy %.3g J per particle, largest overlap %.3g d, top %.2f mm\n",
       info.flowing, r.time, r.kinetic_energy_per_particle, worst_relative_overlap(sim), top * 1e3);
   // Now the boundary motion runs from the settle time.
-  EXPECT_DOUBLE_EQ(sim.motions[0].start_time, r.time);
+  EXPECT_DOUBLE_EQ(sim.motions()[0].start_time, r.time);
   sim.run(10);
   const std::size_t g = static_cast<std::size_t>(sim.local_index(glued_id));
-  EXPECT_NEAR(sim.particles.vel[g].x, glued0.y < 0 ? -0.01 : 0.01, 1e-15);
+  EXPECT_NEAR(sim.particles().vel[g].x, glued0.y < 0 ? -0.01 : 0.01, 1e-15);
 }
 
 TEST(CircularSplitBottom, SectorBuiltAsAskedAndBaseRotatesAtOmegaR) {
-  Simulation sim;
-  sim.model = make_preset("thesis-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("thesis-soft").model;
   CircularSplitBottomSpec spec;  // the small cell, a narrow sector, a thin fill
   spec.sector_angle = 0.08;
   spec.fill.height = 0.010;
-  const SplitBottomInfo info = build_circular_split_bottom(spec, sim, 0);
-  const Particles& p = sim.particles;
+  const SplitBottomInfo info = build_circular_split_bottom(spec, sys, 0);
+  const Particles& p = sys.particles;
   const double area = 0.5 * 0.08 * (0.145 * 0.145 - 0.095 * 0.095);
   EXPECT_NEAR(info.base_area, area, 1e-15);
-  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sim.model, 0.6 * area * 0.008), 2.0);
+  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sys.model, 0.6 * area * 0.008), 2.0);
   // 2 mm beads at 0.6 of the base outside the groove r = R_s ± 2 sqrt(1 mm × 1.65 mm).
   const double clearance = 2.0 * std::sqrt(1e-3 * 1.65e-3);
   const double groove =
@@ -452,14 +462,15 @@ TEST(CircularSplitBottom, SectorBuiltAsAskedAndBaseRotatesAtOmegaR) {
       EXPECT_DOUBLE_EQ(p.pos[i].z, p.radius[i]);
     }
   }
-  quiet(sim);
+  quiet(opt);
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   EXPECT_LT(worst_relative_overlap(sim), 1e-6);
   sim.run(50);
   // Streamwise velocity of the glued beads: Ω r inside R_s (and no radial or vertical part), 0 outside.
   std::size_t inner = 0;
-  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
-    const Particles& q = sim.particles;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) {
+    const Particles& q = sim.particles();
     if (q.is_free(i)) continue;
     const double rho = std::hypot(q.pos[i].x, q.pos[i].y);
     const double expect = rho < 0.121 ? 0.15 * rho : 0.0;
@@ -470,31 +481,33 @@ TEST(CircularSplitBottom, SectorBuiltAsAskedAndBaseRotatesAtOmegaR) {
   }
   EXPECT_GT(inner, 30u);  // 0.47 of the 92 beads lie inside R_s
   // The walls: base split at R_s, inner cylinder rotating with the inner base, outer fixed.
-  ASSERT_EQ(sim.walls.cylinders.size(), 2u);
-  EXPECT_EQ(sim.walls.cylinders[0].motion, 0);
-  EXPECT_EQ(sim.walls.cylinders[1].motion, -1);
-  EXPECT_EQ(sim.walls.planes[0].motion, 0);
-  EXPECT_EQ(sim.walls.planes[1].motion, -1);
+  ASSERT_EQ(sim.walls().cylinders.size(), 2u);
+  EXPECT_EQ(sim.walls().cylinders[0].motion, 0);
+  EXPECT_EQ(sim.walls().cylinders[1].motion, -1);
+  EXPECT_EQ(sim.walls().planes[0].motion, 0);
+  EXPECT_EQ(sim.walls().planes[1].motion, -1);
 }
 
 TEST(CircularSplitBottom, ParticleCrossingTheSectorFaceKeepsCylindricalComponents) {
-  Simulation sim;
-  sim.model = make_preset("glass-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("glass-soft").model;
   CircularSplitBottomSpec spec;
   spec.sector_angle = 0.1;
   spec.place_particles = false;
-  build_circular_split_bottom(spec, sim, 0);
-  sim.gravity = {};
+  build_circular_split_bottom(spec, sys, 0);
+  sys.gravity = {};
   // One free 2 mm sphere near the face θ = Θ, moving forward (u_θ > 0) and outward.
   const double th0 = 0.095, r0 = 0.120;
   const Vec3 x0{r0 * std::cos(th0), r0 * std::sin(th0), 0.010};
   const Vec3 er{std::cos(th0), std::sin(th0), 0}, et{-std::sin(th0), std::cos(th0), 0};
   const Vec3 v0 = 0.2 * et + 0.01 * er + Vec3{0, 0, 0.003};
-  sim.particles.add(0, 0, 1e-3, sphere_mass(2520, 1e-3), x0, v0);
-  quiet(sim);
+  sys.particles.add(0, 0, 1e-3, sphere_mass(2520, 1e-3), x0, v0);
+  quiet(opt);
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   sim.run(600);  // 6 ms: 1.2 mm along the arc, past the face (0.6 mm away)
-  const Vec3 x = sim.particles.pos[0], v = sim.particles.vel[0];
+  const Vec3 x = sim.particles().pos[0], v = sim.particles().vel[0];
   const double t = sim.time();
   const Vec3 x_ref = x0 + t * v0;  // straight line, unwrapped
   const double th = std::atan2(x.y, x.x), th_ref = std::atan2(x_ref.y, x_ref.x);
@@ -507,40 +520,42 @@ TEST(CircularSplitBottom, ParticleCrossingTheSectorFaceKeepsCylindricalComponent
 }
 
 TEST(CircularSplitBottom, SphereRestingOnTheRotatingBaseMovesAtOmegaR) {
-  Simulation built;
-  built.model = make_preset("glass-soft").model;
+  System built_sys;
+  built_sys.model = make_preset("glass-soft").model;
   CircularSplitBottomSpec spec;
   spec.sector_angle = 0.08;
   spec.fill.height = 0.006;
-  build_circular_split_bottom(spec, built, 0);
+  build_circular_split_bottom(spec, built_sys, 0);
   // Keep the glued layer, replace the fill by one 3 mm sphere dropped onto the inner base.
-  Simulation sim;
-  sim.model = built.model;
-  sim.walls = built.walls;
-  sim.motions = built.motions;
-  sim.domain = built.domain;
-  sim.gravity = built.gravity;
-  for (std::size_t i = 0; i < built.particles.n_owned; ++i) {
-    const Particles& q = built.particles;
-    if (!q.is_free(i)) sim.particles.add(q.id[i], q.species[i], q.radius[i], q.mass[i], q.pos[i], {}, {}, q.motion[i]);
+  System sys;
+  sys.model = built_sys.model;
+  sys.walls = built_sys.walls;
+  sys.motions = built_sys.motions;
+  sys.domain = built_sys.domain;
+  sys.gravity = built_sys.gravity;
+  for (std::size_t i = 0; i < built_sys.particles.n_owned; ++i) {
+    const Particles& q = built_sys.particles;
+    if (!q.is_free(i)) sys.particles.add(q.id[i], q.species[i], q.radius[i], q.mass[i], q.pos[i], {}, {}, q.motion[i]);
   }
   const double r0 = 0.105, th0 = 0.04;
-  sim.particles.add(1000000, 1, 1.5e-3, sphere_mass(2520, 1.5e-3), {r0 * std::cos(th0), r0 * std::sin(th0), 0.0045});
-  quiet(sim);
+  sys.particles.add(1000000, 1, 1.5e-3, sphere_mass(2520, 1.5e-3), {r0 * std::cos(th0), r0 * std::sin(th0), 0.0045});
+  EngineOptions opt;
+  quiet(opt);
+  Simulation sim(std::move(sys), opt);
   SettleSpec st;
   st.kinetic_energy = 1e-12;
   const SettleResult s = settle(sim, st);
   std::printf("settled after %.3f s, %lld steps\n", s.time, static_cast<long long>(s.steps));
   EXPECT_GE(s.time, st.min_time);
   EXPECT_LT(s.kinetic_energy_per_particle, 1e-12);
-  EXPECT_DOUBLE_EQ(sim.motions[0].start_time, s.time);
+  EXPECT_DOUBLE_EQ(sim.motions()[0].start_time, s.time);
   // Where it came to rest: in a pocket of the random layer, within a bead or so of where it fell.
-  const Vec3 x_rest = sim.particles.pos[static_cast<std::size_t>(sim.local_index(1000000))];
+  const Vec3 x_rest = sim.particles().pos[static_cast<std::size_t>(sim.local_index(1000000))];
   const double rho_rest = std::hypot(x_rest.x, x_rest.y);
   EXPECT_NEAR(rho_rest, r0, 3e-3);
   sim.run(30000);  // 0.3 s of rotation: about 4.7 mm along the arc, across the sector face
   const std::size_t i = static_cast<std::size_t>(sim.local_index(1000000));
-  const Vec3 x = sim.particles.pos[i], v = sim.particles.vel[i];
+  const Vec3 x = sim.particles().pos[i], v = sim.particles().vel[i];
   const double rho = std::hypot(x.x, x.y);
   std::printf("resting sphere at r = %.2f mm: u_theta / (Omega r) = %.5f, v_r = %.3g m/s\n", rho * 1e3,
               u_theta(x, v) / (0.15 * rho), v_r(x, v));
@@ -550,20 +565,21 @@ TEST(CircularSplitBottom, SphereRestingOnTheRotatingBaseMovesAtOmegaR) {
 }
 
 TEST(ExperimentCell, FullCylinderBuiltAsAsked) {
-  Simulation sim;
-  sim.model = make_preset("glass-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("glass-soft").model;
   ExperimentCellSpec spec;  // a small version of the full container
   spec.r_outer = 0.030;
   spec.r_split = 0.020;
   spec.fill.height = 0.008;
-  const SplitBottomInfo info = build_experiment_cell(spec, sim, 0);
-  const Particles& p = sim.particles;
+  const SplitBottomInfo info = build_experiment_cell(spec, sys, 0);
+  const Particles& p = sys.particles;
   const double area = kPi * 0.030 * 0.030;
-  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sim.model, 0.6 * area * 0.006), 2.0);
+  EXPECT_NEAR(static_cast<double>(info.flowing), expected_count(sys.model, 0.6 * area * 0.006), 2.0);
   EXPECT_NEAR(large_mass_fraction(p), 0.5, 0.02);
-  EXPECT_FALSE(sim.domain.has_periodicity());
-  ASSERT_EQ(sim.walls.cylinders.size(), 1u);  // no inner wall
-  EXPECT_NEAR(sim.motions[0].omega, 2 * kPi * 0.01, 1e-15);
+  EXPECT_FALSE(sys.domain.has_periodicity());
+  ASSERT_EQ(sys.walls.cylinders.size(), 1u);  // no inner wall
+  EXPECT_NEAR(sys.motions[0].omega, 2 * kPi * 0.01, 1e-15);
   std::size_t inner = 0;
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     const double rho = std::hypot(p.pos[i].x, p.pos[i].y);
@@ -574,37 +590,40 @@ TEST(ExperimentCell, FullCylinderBuiltAsAsked) {
     }
   }
   EXPECT_NEAR(static_cast<double>(inner) / static_cast<double>(info.glued), (0.020 * 0.020) / (0.030 * 0.030), 0.05);
-  quiet(sim);
+  quiet(opt);
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   EXPECT_LT(worst_relative_overlap(sim), 1e-6);
 }
 
 TEST(SplitBottom, ParticleCountIsExactAndSetsThePourHeight) {
-  Simulation sim;
-  sim.model = make_preset("glass-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("glass-soft").model;
   ParallelSplitBottomSpec spec;
   spec.length_x = 0.015;
   spec.width_y = 0.020;
   spec.fill.particle_count = 301;
-  const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
+  const SplitBottomInfo info = build_parallel_split_bottom(spec, sys, 0);
   EXPECT_EQ(info.flowing, 301u);
   EXPECT_NEAR(static_cast<double>(info.per_species[0]) / static_cast<double>(info.per_species[1]), 3.375,
               0.05);  // (3/2)³ by number
   // Their settled height above the glued layer at f = 0.6, stretched by 0.6 / 0.45 for the pour.
   double solid = 0.0;
-  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
-    if (sim.particles.is_free(i)) solid += sim.particles.mass[i] / 2520.0;
+  for (std::size_t i = 0; i < sys.particles.n_owned; ++i) {
+    if (sys.particles.is_free(i)) solid += sys.particles.mass[i] / 2520.0;
   }
   EXPECT_NEAR((info.pour_top - 0.002) / (solid / (0.6 * 0.015 * 0.020) * 0.6 / 0.45), 1.0, 0.03);
 }
 
 TEST(SplitBottom, BadSpecificationsAreRefused) {
-  Simulation sim;
-  sim.model = make_preset("glass-soft").model;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("glass-soft").model;
   CircularSplitBottomSpec narrow;
   narrow.sector_angle = 0.02;  // 1.9 mm of arc at R_i: less than two interaction ranges
-  EXPECT_THROW(build_circular_split_bottom(narrow, sim, 0), InputError);
-  Simulation sim2;
+  EXPECT_THROW(build_circular_split_bottom(narrow, sys, 0), InputError);
+  System sim2;
   sim2.model = make_preset("glass-soft").model;
   ParallelSplitBottomSpec low;
   low.fill.height = 0.003;  // below the glued top + one diameter

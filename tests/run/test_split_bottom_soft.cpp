@@ -21,7 +21,7 @@ namespace {
 
 /// Largest pair overlap over the smaller radius (list pairs, ghosts included).
 double worst_pair_overlap(const Simulation& sim) {
-  const Particles& P = sim.particles;
+  const Particles& P = sim.particles();
   const NeighborList& L = sim.neighbor_list();
   double worst = 0.0;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
@@ -38,18 +38,20 @@ double worst_pair_overlap(const Simulation& sim) {
 
 TEST(ParallelSplitBottomSoft, ShearAtFiveCentimetresPerSecondKeepsOverlapsSmall) {
   for (std::uint64_t seed : {1u, 2u}) {
-    Simulation sim;
-    sim.model = make_preset("thesis-soft").model;
+    System sys;
+    EngineOptions opt;
+    sys.model = make_preset("thesis-soft").model;
     ParallelSplitBottomSpec spec;
     spec.length_x = 0.010;
     spec.width_y = 0.016;
     spec.speed = 0.05;
     spec.fill.height = 0.012;
     spec.fill.seed = seed;
-    const SplitBottomInfo info = build_parallel_split_bottom(spec, sim, 0);
-    sim.dt = 1e-5;
-    sim.threads = 1;
-    sim.warn = [](const std::string&) {};
+    const SplitBottomInfo info = build_parallel_split_bottom(spec, sys, 0);
+    opt.dt = 1e-5;
+    opt.threads = 1;
+    opt.warn = [](const std::string&) {};
+    Simulation sim(std::move(sys), opt);
     const SettleResult settled = settle(sim, SettleSpec{});
     double worst = 0.0, worst_time = 0.0, top = 0.0;
     const long steps = 150000;  // 1.5 s of shear: each half travels 75 mm, 7.5 periods
@@ -58,8 +60,8 @@ TEST(ParallelSplitBottomSoft, ShearAtFiveCentimetresPerSecondKeepsOverlapsSmall)
       if (k % 10 != 0) continue;  // a squeeze builds up over milliseconds
       const double w = worst_pair_overlap(sim);
       if (w > worst) worst = w, worst_time = sim.time() - settled.time;
-      for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
-        if (sim.particles.is_free(i)) top = std::max(top, sim.particles.pos[i].z);
+      for (std::size_t i = 0; i < sim.particles().n_owned; ++i) {
+        if (sim.particles().is_free(i)) top = std::max(top, sim.particles().pos[i].z);
       }
     }
     std::printf(

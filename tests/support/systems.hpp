@@ -26,7 +26,7 @@ inline ContactModel glass_model(double restitution, double friction, double soft
 /// A 50/50-by-number mixture of 2 mm and 3 mm spheres (radii ±10 %) on a jittered cubic lattice
 /// filling the box [0, L)^3 with `per_side`^3 sites, random velocities of scale v and spins w.
 /// Neighbouring sites hold unlike species; a spacing of at least 2.9 mm avoids initial overlaps.
-inline void fill_lattice(Simulation& sim, int per_side, double box, double v, double w, std::uint64_t seed,
+inline void fill_lattice(System& sys, int per_side, double box, double v, double w, std::uint64_t seed,
                          bool periodic = true) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -36,18 +36,18 @@ inline void fill_lattice(Simulation& sim, int per_side, double box, double v, do
     for (int j = 0; j < per_side; ++j) {
       for (int k = 0; k < per_side; ++k) {
         const int s = static_cast<int>((i + j + k) % 2);
-        const double r = sim.model.species[static_cast<std::size_t>(s)].mean_radius() * (1.0 + 0.1 * u(rng));
+        const double r = sys.model.species[static_cast<std::size_t>(s)].mean_radius() * (1.0 + 0.1 * u(rng));
         const double m = sphere_mass(2520.0, r);
         const Vec3 x{(i + 0.5) * a + 0.02 * a * u(rng), (j + 0.5) * a + 0.02 * a * u(rng),
                      (k + 0.5) * a + 0.02 * a * u(rng)};
-        sim.particles.add(id++, s, r, m, x, {v * u(rng), v * u(rng), v * u(rng)}, {w * u(rng), w * u(rng), w * u(rng)});
+        sys.particles.add(id++, s, r, m, x, {v * u(rng), v * u(rng), v * u(rng)}, {w * u(rng), w * u(rng), w * u(rng)});
       }
     }
   }
   if (periodic) {
-    sim.domain.periodic = {true, true, true};
-    sim.domain.lo = {0, 0, 0};
-    sim.domain.hi = {box, box, box};
+    sys.domain.periodic = {true, true, true};
+    sys.domain.lo = {0, 0, 0};
+    sys.domain.hi = {box, box, box};
   }
 }
 

@@ -20,10 +20,11 @@ constexpr double kRadius = 1e-3;  // m
 /// the line of centres, slow enough to stick for part of the contact (a loaded spring).
 Simulation oblique_pair(Integrator integrator) {
   const Preset p = make_preset("glass-soft");
-  Simulation sim;
-  sim.model = p.model;
-  sim.integrator = integrator;
-  sim.threads = 1;
+  System sys;
+  EngineOptions opt;
+  sys.model = p.model;
+  opt.integrator = integrator;
+  opt.threads = 1;
   const int species = find_species_by_diameter(p.model, 2 * kRadius);
   const double density =
       p.model.materials.at(static_cast<std::size_t>(p.model.species.at(static_cast<std::size_t>(species)).material))
@@ -32,34 +33,38 @@ Simulation oblique_pair(Integrator integrator) {
   const double speed = 0.2, angle = 30.0 * M_PI / 180.0;
   const double vn = speed * std::cos(angle), vt = speed * std::sin(angle);
   const double kn = p.model.pair_entry(species, species).kn;
-  sim.dt = contact_duration_estimate(p.model.law, kn, 0.5 * m, vn) / 200.0;
-  sim.skin = 0.5 * kRadius;  // the list entry outlives the separation
-  sim.particles.add(0, species, kRadius, m, {0, 0, 0}, {vn, vt, 0});
-  sim.particles.add(1, species, kRadius, m, {2 * kRadius + 1.5 * vn * sim.dt, 0, 0});
+  opt.dt = contact_duration_estimate(p.model.law, kn, 0.5 * m, vn) / 200.0;
+  opt.skin = 0.5 * kRadius;  // the list entry outlives the separation
+  sys.particles.add(0, species, kRadius, m, {0, 0, 0}, {vn, vt, 0});
+  sys.particles.add(1, species, kRadius, m, {2 * kRadius + 1.5 * vn * opt.dt, 0, 0});
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   return sim;
 }
 
-/// An empty simulation with the contact model and numerics of `sim` (one thread).
-Simulation same_settings(const Simulation& sim) {
-  Simulation c;
-  c.model = sim.model;
-  c.integrator = sim.integrator;
-  c.dt = sim.dt;
-  c.skin = sim.skin;
-  c.threads = 1;
-  return c;
+/// A simulation of the particles `p` with the contact model and numerics of `sim` (one thread).
+Simulation same_settings(const Simulation& sim, Particles p = {}) {
+  System c_sys;
+  EngineOptions c_opt;
+  c_sys.model = sim.model();
+  c_sys.particles = std::move(p);
+  c_opt.integrator = sim.integrator();
+  c_opt.dt = sim.dt();
+  c_opt.skin = sim.options().skin;
+  c_opt.threads = 1;
+  return Simulation(std::move(c_sys), c_opt);
 }
 
 /// A new simulation of the same spheres in the state of `sim` (positions, velocities, spins), with
 /// no contact history.
 Simulation fresh_copy(const Simulation& sim) {
-  Simulation c = same_settings(sim);
-  const Particles& P = sim.particles;
+  const Particles& P = sim.particles();
+  Particles q;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
-    c.particles.add(P.id[i], P.species[i], P.radius[i], P.mass[i], P.pos[i], P.vel[i]);
-    c.particles.omega.back() = P.omega[i];
+    q.add(P.id[i], P.species[i], P.radius[i], P.mass[i], P.pos[i], P.vel[i]);
+    q.omega.back() = P.omega[i];
   }
+  Simulation c = same_settings(sim, std::move(q));
   c.setup();
   return c;
 }
@@ -92,10 +97,12 @@ TEST_P(ContactHistory, SecondContactStartsFromAZeroSpring) {
   sim.step();
   EXPECT_EQ(norm(sim.spring_between(0, 1)), 0.0) << "a separated pair reports no spring";
   // Turn both spheres around: they meet again, with other relative velocities.
-  for (std::size_t i = 0; i < 2; ++i) {
-    sim.particles.vel[i] = -1.0 * sim.particles.vel[i];
-    sim.particles.omega[i] = -0.5 * sim.particles.omega[i];
-  }
+  sim.edit_particles([](Particles& p) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      p.vel[i] = -1.0 * p.vel[i];
+      p.omega[i] = -0.5 * p.omega[i];
+    }
+  });
   Simulation ref = fresh_copy(sim);
   // Through the whole second contact both must agree: a spring left from the first contact
   // would change the tangential force from the first step on.
@@ -108,8 +115,9 @@ TEST_P(ContactHistory, SecondContactStartsFromAZeroSpring) {
     max_spring = std::max(max_spring, norm(b));
     ASSERT_LE(norm(a - b), 1e-9 * std::max(norm(b), 1e-12)) << "step " << s;
     for (std::size_t i = 0; i < 2; ++i) {
-      ASSERT_LE(norm(sim.particles.vel[i] - ref.particles.vel[i]), 1e-12 * norm(ref.particles.vel[i])) << s;
-      ASSERT_LE(norm(sim.particles.omega[i] - ref.particles.omega[i]), 1e-12 * (norm(ref.particles.omega[i]) + 1.0))
+      ASSERT_LE(norm(sim.particles().vel[i] - ref.particles().vel[i]), 1e-12 * norm(ref.particles().vel[i])) << s;
+      ASSERT_LE(norm(sim.particles().omega[i] - ref.particles().omega[i]),
+                1e-12 * (norm(ref.particles().omega[i]) + 1.0))
           << s;
     }
     const bool touching = ref.contact_count() > 0;
@@ -123,17 +131,18 @@ TEST_P(ContactHistory, SecondContactStartsFromAZeroSpring) {
 TEST_P(ContactHistory, CheckpointBetweenContactsResumesBitForBit) {
   Simulation sim = oblique_pair(GetParam());
   run_until_separated(sim);
-  for (std::size_t i = 0; i < 2; ++i) sim.particles.vel[i] = -1.0 * sim.particles.vel[i];
+  sim.edit_particles([](Particles& p) {
+    for (std::size_t i = 0; i < 2; ++i) p.vel[i] = -1.0 * p.vel[i];
+  });
   // Resume a copy from the exported state: it has no stale flags, only settled springs.
   Simulation copy = same_settings(sim);
-  copy.particles = sim.particles;
-  copy.resume(sim.export_state());
+  copy.resume(sim.particles(), sim.export_state());
   for (int s = 0; s < 2000; ++s) {
     sim.step();
     copy.step();
     for (std::size_t i = 0; i < 2; ++i) {
-      ASSERT_EQ(sim.particles.vel[i], copy.particles.vel[i]) << s;
-      ASSERT_EQ(sim.particles.omega[i], copy.particles.omega[i]) << s;
+      ASSERT_EQ(sim.particles().vel[i], copy.particles().vel[i]) << s;
+      ASSERT_EQ(sim.particles().omega[i], copy.particles().omega[i]) << s;
     }
   }
 }

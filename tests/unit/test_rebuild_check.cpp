@@ -96,11 +96,12 @@ namespace {
 /// A gas of free spheres streaming at `drift` among fixed ones, in a periodic box: every fourth
 /// lattice site fixed, or (fixed_layer) the layer of sites nearest y = 0.
 Simulation streaming_gas(const Vec3& drift, double fluctuation, bool fixed_layer = false) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  test_support::fill_lattice(sim, 6, 20e-3, fluctuation, 30.0, 11);
-  sim.motions.push_back(Motion::at_rest());
-  Particles& P = sim.particles;
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sys, 6, 20e-3, fluctuation, 30.0, 11);
+  sys.motions.push_back(Motion::at_rest());
+  Particles& P = sys.particles;
   for (std::size_t i = 0; i < P.size(); ++i) {
     if (fixed_layer ? (i / 6) % 6 == 0 : i % 4 == 0) {  // fill_lattice's site order: x, y, z (fastest)
       P.motion[i] = 0;
@@ -112,15 +113,16 @@ Simulation streaming_gas(const Vec3& drift, double fluctuation, bool fixed_layer
       P.vel[i] += drift;
     }
   }
-  sim.dt = 2e-6;
-  sim.skin = kSkin;
-  sim.threads = 1;
+  opt.dt = 2e-6;
+  opt.skin = kSkin;
+  opt.threads = 1;
+  Simulation sim(std::move(sys), opt);
   return sim;
 }
 
 /// Unordered id pairs that overlap through the minimum image of the periodic box of edge L.
 std::set<std::pair<std::int64_t, std::int64_t>> overlapping_pairs(const Simulation& sim, double L) {
-  const Particles& P = sim.particles;
+  const Particles& P = sim.particles();
   std::set<std::pair<std::int64_t, std::int64_t>> s;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     for (std::size_t j = i + 1; j < P.n_owned; ++j) {
@@ -161,7 +163,9 @@ TEST(RebuildCheck, StreamingPastFixedSpheresRebuildsOncePerSkinOfTravel) {
   // (never touching): the list expires when they have moved by the skin relative to the fixed
   // ones, every s / (|V| dt) = 30 steps here (the half-skin criterion: every 15).
   Simulation sim = streaming_gas({0.0, 0.0, 5.0}, 0.0, true);
-  for (std::size_t i = 0; i < sim.particles.size(); ++i) sim.particles.radius[i] *= 0.5;  // no contacts
+  sim.edit_particles([](Particles& p) {
+    for (std::size_t i = 0; i < p.size(); ++i) p.radius[i] *= 0.5;  // no contacts
+  });
   sim.setup();
   const std::int64_t start = sim.rebuild_count();
   sim.run(600);
@@ -172,23 +176,25 @@ TEST(RebuildCheck, APackingMovingAsAWholeStillMeetsAnUnlistedWall) {
   // All spheres move alike (no relative displacement), towards a static wall they are beyond the
   // skin from at the build: only the wall bound (max |Δx| ≤ s) rebuilds the lists in time, and
   // then every sphere bounces off the wall.
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.0);
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.0);
   for (int k = 0; k < 9; ++k) {
     const double r = 1e-3, m = sphere_mass(2520.0, r);
-    sim.particles.add(k, 0, r, m, {4e-3 * (k % 3), 4e-3 + 3.0 * kSkin, 4e-3 * (k / 3)}, {0.0, -0.5, 0.0});
+    sys.particles.add(k, 0, r, m, {4e-3 * (k % 3), 4e-3 + 3.0 * kSkin, 4e-3 * (k / 3)}, {0.0, -0.5, 0.0});
   }
   PlaneWall floor;
   floor.point = {0, 3e-3, 0};
   floor.normal = {0, 1, 0};
-  sim.walls.planes.push_back(floor);
-  sim.dt = 2e-6;
-  sim.skin = kSkin;
-  sim.threads = 1;
+  sys.walls.planes.push_back(floor);
+  opt.dt = 2e-6;
+  opt.skin = kSkin;
+  opt.threads = 1;
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   sim.run(3000);  // 6 ms: 3 mm of travel, the bounce after about 1 mm
-  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) {
-    EXPECT_GT(sim.particles.vel[i].y, 0.3) << "sphere " << i << " went through the wall";
-    EXPECT_GT(sim.particles.pos[i].y, 3e-3);
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) {
+    EXPECT_GT(sim.particles().vel[i].y, 0.3) << "sphere " << i << " went through the wall";
+    EXPECT_GT(sim.particles().pos[i].y, 3e-3);
   }
 }

@@ -90,16 +90,18 @@ TEST(TimeStep, GlassSoftAtTheDissertationStepResolvesTheSmallestPairWith8Point3S
   // smallest pair (R = 0.9 mm) keeps the table k_n but has 0.9³ of the mass:
   // 9.45 · 0.9^{6/5} = 8.33 steps (the engine's collision of that pair lasts 8.4 steps, the
   // damping lengthening it by 1 %).
-  Simulation sim;
-  sim.model = make_preset("glass-soft").model;
-  sim.dt = 1e-5;
-  const PairEntry& e = sim.model.pair_entry(0, 0);
-  const double mean_steps = contact_duration_estimate(sim.model.law, e.kn, e.m_eff, 0.5) / sim.dt;
+  System sys;
+  EngineOptions opt;
+  sys.model = make_preset("glass-soft").model;
+  opt.dt = 1e-5;
+  const PairEntry& e = sys.model.pair_entry(0, 0);
+  const double mean_steps = contact_duration_estimate(sys.model.law, e.kn, e.m_eff, 0.5) / opt.dt;
   EXPECT_NEAR(mean_steps, 9.45, 0.01);
+  Simulation sim(std::move(sys), opt);
   const double steps = sim.steps_per_shortest_contact(0.5);
   EXPECT_NEAR(steps, 8.33, 0.01);
   EXPECT_NEAR(steps / mean_steps, std::pow(0.9, 1.2), 1e-12);
-  EXPECT_NEAR(steps, brute_force_shortest(sim.model, 0.5) / sim.dt, 1e-9);
+  EXPECT_NEAR(steps, brute_force_shortest(sim.model(), 0.5) / sim.dt(), 1e-9);
 
   // The engine's collision of the two smallest 2 mm spheres at this very dt.
   CollisionSetup c;
@@ -107,7 +109,7 @@ TEST(TimeStep, GlassSoftAtTheDissertationStepResolvesTheSmallestPairWith8Point3S
   c.speed = 0.5;
   c.dt = 1e-5;
   c.min_steps = 5;
-  const CollisionResult r = simulate_collision(sim.model, c);
+  const CollisionResult r = simulate_collision(sim.model(), c);
   EXPECT_NEAR(r.contact_time / c.dt, 8.4, 0.1);
   EXPECT_LT(r.contact_time / c.dt, 9.0);
 }
@@ -230,25 +232,27 @@ TEST(TimeStep, PrescribedSpeciesMeetOnlyFreeParticles) {
 
 TEST(TimeStep, MessagesNameTheLimitingPairAndRadii) {
   auto system = [](double dt) {
-    Simulation sim;
-    sim.model = make_preset("glass-soft").model;
-    sim.dt = dt;
-    sim.threads = 1;
-    sim.domain.hi = {0.01, 0.01, 0.01};
-    sim.particles.add(0, 0, 1e-3, sphere_mass(2520, 1e-3), {0.003, 0.005, 0.005});
-    sim.particles.add(1, 1, 1.5e-3, sphere_mass(2520, 1.5e-3), {0.007, 0.005, 0.005});
+    System sys;
+    EngineOptions opt;
+    sys.model = make_preset("glass-soft").model;
+    opt.dt = dt;
+    opt.threads = 1;
+    sys.domain.hi = {0.01, 0.01, 0.01};
+    sys.particles.add(0, 0, 1e-3, sphere_mass(2520, 1e-3), {0.003, 0.005, 0.005});
+    sys.particles.add(1, 1, 1.5e-3, sphere_mass(2520, 1.5e-3), {0.007, 0.005, 0.005});
+    Simulation sim(std::move(sys), opt);
     return sim;
   };
   std::vector<std::string> warnings;
   Simulation ok = system(1e-5);  // 8.33 steps: a warning (< 20), no refusal
-  ok.warn = [&](const std::string& w) { warnings.push_back(w); };
+  ok.set_warning_sink([&](const std::string& w) { warnings.push_back(w); });
   ASSERT_NO_THROW(ok.setup());
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("2mm (R = 0.9 mm) on 2mm (R = 0.9 mm)"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("with 8.3 steps"), std::string::npos) << warnings[0];
 
   Simulation bad = system(1.2e-5);  // 6.9 steps: refused
-  bad.warn = [](const std::string&) {};
+  bad.set_warning_sink([](const std::string&) {});
   try {
     bad.setup();
     FAIL() << "dt = 1.2e-5 s was accepted";

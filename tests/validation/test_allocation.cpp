@@ -30,15 +30,17 @@ using namespace demix;
 TEST(StepLoop, DoesNotAllocateInSteadyState) {
   for (Integrator integ : {Integrator::velocity_verlet, Integrator::rk4}) {
     for (int threads : {1, 2}) {
-      Simulation sim;
-      sim.model = test_support::glass_model(0.9, 0.4);
-      test_support::fill_lattice(sim, 5, 14.5e-3, 0.3, 20.0, 5);
-      sim.walls.planes.push_back({{0, 0, -1e-3}, {0, 0, 1}, 0, -1, "floor"});
-      sim.domain.periodic = {true, true, false};
-      sim.gravity = {0, 0, -9.81};
-      sim.dt = 2e-6;
-      sim.threads = threads;
-      sim.integrator = integ;
+      System sys;
+      EngineOptions opt;
+      sys.model = test_support::glass_model(0.9, 0.4);
+      test_support::fill_lattice(sys, 5, 14.5e-3, 0.3, 20.0, 5);
+      sys.walls.planes.push_back({{0, 0, -1e-3}, {0, 0, 1}, 0, -1, "floor"});
+      sys.domain.periodic = {true, true, false};
+      sys.gravity = {0, 0, -9.81};
+      opt.dt = 2e-6;
+      opt.threads = threads;
+      opt.integrator = integ;
+      Simulation sim(std::move(sys), opt);
       sim.setup();
       sim.run(1500);  // buffers reach their working sizes
       const std::int64_t rebuilds = sim.rebuild_count();

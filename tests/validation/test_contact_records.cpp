@@ -16,16 +16,18 @@ namespace {
 /// A frictional box, periodic in x and y, pressed onto a floor by a strong gravity (500 m/s²: it
 /// packs within the run), after `steps`.
 Simulation settling_box(int threads, int steps) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  test_support::fill_lattice(sim, 6, 16e-3, 0.4, 60.0, 13);
-  sim.domain.periodic = {true, true, false};
-  sim.walls.planes.push_back({{0, 0, -0.3e-3}, {0, 0, 1}, 0, -1, "floor"});  // the lowest layer falls onto it
-  sim.gravity = {0, 0, -500.0};
-  sim.dt = 2e-6;
-  sim.threads = threads;
-  sim.record_contact_forces = true;
-  sim.warn = [](const std::string&) {};
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sys, 6, 16e-3, 0.4, 60.0, 13);
+  sys.domain.periodic = {true, true, false};
+  sys.walls.planes.push_back({{0, 0, -0.3e-3}, {0, 0, 1}, 0, -1, "floor"});  // the lowest layer falls onto it
+  sys.gravity = {0, 0, -500.0};
+  opt.dt = 2e-6;
+  opt.threads = threads;
+  Simulation sim(std::move(sys), opt);
+  sim.record_contact_forces(true);
+  sim.set_warning_sink([](const std::string&) {});
   sim.setup();
   sim.run(steps);
   return sim;
@@ -36,9 +38,9 @@ Simulation settling_box(int threads, int steps) {
 TEST(ContactRecords, ForcesAreThoseTheStepApplied) {
   for (int threads : {1, 2}) {
     const Simulation sim = settling_box(threads, 3000);
-    const Particles& P = sim.particles;
+    const Particles& P = sim.particles();
     std::vector<Vec3> total(P.n_owned);
-    for (std::size_t i = 0; i < P.n_owned; ++i) total[i] = P.mass[i] * sim.gravity;
+    for (std::size_t i = 0; i < P.n_owned; ++i) total[i] = P.mass[i] * sim.gravity();
     std::size_t walls = 0, through_faces = 0;
     double scale = 0.0;
     for (const ContactRecord& c : sim.contacts()) {
@@ -62,20 +64,22 @@ TEST(ContactRecords, ForcesAreThoseTheStepApplied) {
 }
 
 TEST(ContactRecords, APairThroughAPeriodicFaceIsOneContact) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
   const double r = 1e-3, L = 0.01;
-  sim.domain.periodic = {true, true, true};
-  sim.domain.lo = {0, 0, 0};
-  sim.domain.hi = {L, L, L};
+  sys.domain.periodic = {true, true, true};
+  sys.domain.lo = {0, 0, 0};
+  sys.domain.hi = {L, L, L};
   // 0 and 1 touch through the face x = 0; 2 and 3 touch directly.
-  sim.particles.add(0, 0, r, sphere_mass(2520.0, r), {0.5 * r, 0.5 * L, 0.5 * L});
-  sim.particles.add(1, 0, r, sphere_mass(2520.0, r), {L - 1.4 * r, 0.5 * L, 0.5 * L});
-  sim.particles.add(2, 0, r, sphere_mass(2520.0, r), {0.5 * L, 0.2 * L, 0.5 * L});
-  sim.particles.add(3, 0, r, sphere_mass(2520.0, r), {0.5 * L + 1.9 * r, 0.2 * L, 0.5 * L});
-  sim.dt = 1e-6;
-  sim.threads = 1;
-  sim.warn = [](const std::string&) {};
+  sys.particles.add(0, 0, r, sphere_mass(2520.0, r), {0.5 * r, 0.5 * L, 0.5 * L});
+  sys.particles.add(1, 0, r, sphere_mass(2520.0, r), {L - 1.4 * r, 0.5 * L, 0.5 * L});
+  sys.particles.add(2, 0, r, sphere_mass(2520.0, r), {0.5 * L, 0.2 * L, 0.5 * L});
+  sys.particles.add(3, 0, r, sphere_mass(2520.0, r), {0.5 * L + 1.9 * r, 0.2 * L, 0.5 * L});
+  opt.dt = 1e-6;
+  opt.threads = 1;
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   EXPECT_EQ(sim.contacts().size(), 3u);  // the face pair from both owners, the direct pair once
   EXPECT_EQ(sim.contact_count(), 2u);

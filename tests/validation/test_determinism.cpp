@@ -11,16 +11,18 @@ using namespace demix;
 namespace {
 
 Simulation dense_box(int threads, bool profile = false) {
-  Simulation sim;
-  sim.profile = profile;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  test_support::fill_lattice(sim, 7, 17e-3, 0.2, 50.0, 99);
-  sim.gravity = {0, 0, -9.81};
-  sim.dt = 1e-6;
-  sim.threads = threads;
+  System sys;
+  EngineOptions opt;
+  opt.profile = profile;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sys, 7, 17e-3, 0.2, 50.0, 99);
+  sys.gravity = {0, 0, -9.81};
+  opt.dt = 1e-6;
+  opt.threads = threads;
   // Seven sites per side: like species meet across the periodic faces, up to 0.56 R deep at the
   // start (the engine's limit is lifted: this box tests bits, not physics).
-  sim.max_overlap_fraction = 0.0;
+  opt.max_overlap_fraction = 0.0;
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   sim.run(3000);
   return sim;
@@ -36,9 +38,9 @@ TEST(Determinism, SameThreadCountSameBits) {
   for (int threads : {1, 2}) {
     const Simulation a = dense_box(threads), b = dense_box(threads);
     EXPECT_GT(a.rebuild_count(), 1);
-    EXPECT_TRUE(same_bits(a.particles.pos, b.particles.pos)) << threads;
-    EXPECT_TRUE(same_bits(a.particles.vel, b.particles.vel)) << threads;
-    EXPECT_TRUE(same_bits(a.particles.omega, b.particles.omega)) << threads;
+    EXPECT_TRUE(same_bits(a.particles().pos, b.particles().pos)) << threads;
+    EXPECT_TRUE(same_bits(a.particles().vel, b.particles().vel)) << threads;
+    EXPECT_TRUE(same_bits(a.particles().omega, b.particles().omega)) << threads;
   }
 }
 
@@ -46,16 +48,16 @@ TEST(Determinism, ThreadCountsAgreeToRoundOff) {
   // Different thread counts sum forces in another order: states agree to round-off only.
   const Simulation a = dense_box(1), b = dense_box(2);
   double worst = 0.0;
-  for (std::size_t i = 0; i < a.particles.n_owned; ++i)
-    worst = std::max(worst, norm(a.particles.pos[i] - b.particles.pos[i]));
+  for (std::size_t i = 0; i < a.particles().n_owned; ++i)
+    worst = std::max(worst, norm(a.particles().pos[i] - b.particles().pos[i]));
   EXPECT_LT(worst, 1e-9);
 }
 
 TEST(StepProfile, ChangesNoBitAndAccountsForAllTimeOfEveryThread) {
   for (int threads : {1, 2}) {
     const Simulation plain = dense_box(threads), timed = dense_box(threads, true);
-    EXPECT_TRUE(same_bits(plain.particles.pos, timed.particles.pos)) << threads;
-    EXPECT_TRUE(same_bits(plain.particles.vel, timed.particles.vel)) << threads;
+    EXPECT_TRUE(same_bits(plain.particles().pos, timed.particles().pos)) << threads;
+    EXPECT_TRUE(same_bits(plain.particles().vel, timed.particles().vel)) << threads;
     const StepProfile& p = timed.step_profile();
     ASSERT_EQ(p.threads, threads);
     EXPECT_EQ(p.steps, 3000);
@@ -85,14 +87,16 @@ TEST(ContactHistory, SurvivesRebuildsReorderingAndWrapping) {
   // wrapped — nearly every step. Springs handed over by id give the same trajectories up to
   // round-off; a lost or misassigned spring would change them at the first rebuild.
   auto run = [](double skin, int sort_every) {
-    Simulation sim;
-    sim.model = test_support::glass_model(0.9, 0.4);
-    test_support::fill_lattice(sim, 5, 14.5e-3, 0.3, 30.0, 17);
-    sim.gravity = {0, 0, -9.81};
-    sim.dt = 2e-6;
-    sim.threads = 1;
-    sim.skin = skin;
-    sim.sort_every = sort_every;
+    System sys;
+    EngineOptions opt;
+    sys.model = test_support::glass_model(0.9, 0.4);
+    test_support::fill_lattice(sys, 5, 14.5e-3, 0.3, 30.0, 17);
+    sys.gravity = {0, 0, -9.81};
+    opt.dt = 2e-6;
+    opt.threads = 1;
+    opt.skin = skin;
+    opt.sort_every = sort_every;
+    Simulation sim(std::move(sys), opt);
     sim.setup();
     sim.run(1500);
     return sim;
@@ -102,13 +106,13 @@ TEST(ContactHistory, SurvivesRebuildsReorderingAndWrapping) {
   EXPECT_GT(many.rebuild_count(), 1000);
   double worst = 0.0, spin = 0.0;
   std::size_t sticking = 0;
-  for (std::size_t k = 0; k < few.particles.n_owned; ++k) {
-    const long i = many.local_index(few.particles.id[k]);
+  for (std::size_t k = 0; k < few.particles().n_owned; ++k) {
+    const long i = many.local_index(few.particles().id[k]);
     ASSERT_GE(i, 0);
-    Vec3 d = few.particles.pos[k] - many.particles.pos[static_cast<std::size_t>(i)];
+    Vec3 d = few.particles().pos[k] - many.particles().pos[static_cast<std::size_t>(i)];
     for (int a = 0; a < 3; ++a) d[a] -= 14.5e-3 * std::round(d[a] / 14.5e-3);  // wrapped in one run only
     worst = std::max(worst, norm(d));
-    spin = std::max(spin, norm(few.particles.omega[k] - many.particles.omega[static_cast<std::size_t>(i)]));
+    spin = std::max(spin, norm(few.particles().omega[k] - many.particles().omega[static_cast<std::size_t>(i)]));
   }
   for (const ContactRecord& c : few.contacts()) sticking += norm(c.spring) > 0.0;
   EXPECT_GT(sticking, 20u);  // springs were really loaded

@@ -14,8 +14,9 @@
 using namespace demix;
 
 TEST(EnergyConservation, DensePeriodicPolydisperseBoxNoDampingNoFriction) {
-  Simulation sim;
-  sim.model = test_support::glass_model(1.0, 0.0);
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(1.0, 0.0);
   // 400 spheres of 2 and 3 mm (±10 %), 50/50 by number, packed without overlap at solids
   // fraction 0.62 in a periodic box by overlap relaxation, then compressed affinely by 0.5 % in
   // length (f = 0.63, near jamming): a dense elastic packing whose contacts persist, with random
@@ -30,19 +31,20 @@ TEST(EnergyConservation, DensePeriodicPolydisperseBoxNoDampingNoFriction) {
   }
   const double box = std::cbrt(volume / 0.62);
   for (int i = 0; i < 400; ++i) {
-    sim.particles.add(i, i % 2, radii[static_cast<std::size_t>(i)],
+    sys.particles.add(i, i % 2, radii[static_cast<std::size_t>(i)],
                       sphere_mass(2520.0, radii[static_cast<std::size_t>(i)]),
                       {box * u(rng), box * u(rng), box * u(rng)},
                       {0.05 * (2 * u(rng) - 1), 0.05 * (2 * u(rng) - 1), 0.05 * (2 * u(rng) - 1)});
   }
-  sim.domain.periodic = {true, true, true};
-  sim.domain.hi = {box, box, box};
-  relax_overlaps(sim.particles, sim.domain, {}, sim.domain.hi, 1e-6, 100000);
+  sys.domain.periodic = {true, true, true};
+  sys.domain.hi = {box, box, box};
+  relax_overlaps(sys.particles, sys.domain, {}, sys.domain.hi, 1e-6, 100000);
   const double squeeze = 0.995;
-  for (Vec3& x : sim.particles.pos) x *= squeeze;
-  sim.domain.hi = squeeze * sim.domain.hi;
-  sim.dt = 1e-6;  // ≈ 100 steps per contact at the speeds the released elastic energy gives
-  sim.threads = 1;
+  for (Vec3& x : sys.particles.pos) x *= squeeze;
+  sys.domain.hi = squeeze * sys.domain.hi;
+  opt.dt = 1e-6;  // ≈ 100 steps per contact at the speeds the released elastic energy gives
+  opt.threads = 1;
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   const double e0 = test_support::total_energy(sim);
   const Vec3 p0 = sim.momentum();

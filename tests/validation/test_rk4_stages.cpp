@@ -17,18 +17,20 @@ namespace {
 /// gravity (300 m/s²) onto a floor that moves at 0.3 m/s along x (it drags the bottom layer:
 /// contacts slide), integrated with RK4.
 Simulation sheared_box(double skin, int steps) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  test_support::fill_lattice(sim, 6, 18.6e-3, 0.3, 60.0, 31);
-  sim.domain.periodic = {true, true, false};
-  sim.motions.push_back(Motion::translating({0.3, 0, 0}));
-  sim.walls.planes.push_back({{0, 0, -0.3e-3}, {0, 0, 1}, 0, 0, "floor"});
-  sim.gravity = {0, 0, -300.0};
-  sim.dt = 2e-6;
-  sim.integrator = Integrator::rk4;
-  sim.threads = 1;
-  sim.skin = skin;
-  sim.warn = [](const std::string&) {};
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sys, 6, 18.6e-3, 0.3, 60.0, 31);
+  sys.domain.periodic = {true, true, false};
+  sys.motions.push_back(Motion::translating({0.3, 0, 0}));
+  sys.walls.planes.push_back({{0, 0, -0.3e-3}, {0, 0, 1}, 0, 0, "floor"});
+  sys.gravity = {0, 0, -300.0};
+  opt.dt = 2e-6;
+  opt.integrator = Integrator::rk4;
+  opt.threads = 1;
+  opt.skin = skin;
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   sim.run(steps);
   return sim;
@@ -43,10 +45,10 @@ TEST(Rk4Stages, TrajectoriesDoNotDependOnHowOftenListsAreRebuilt) {
   EXPECT_GT(thin.stage_rebuild_count(), 10);  // stages that left the thin lists were caught
   double worst = 0.0;
   const double L = 18.6e-3;
-  for (std::size_t k = 0; k < wide.particles.n_owned; ++k) {
-    const long i = thin.local_index(wide.particles.id[k]);
+  for (std::size_t k = 0; k < wide.particles().n_owned; ++k) {
+    const long i = thin.local_index(wide.particles().id[k]);
     ASSERT_GE(i, 0);
-    Vec3 d = wide.particles.pos[k] - thin.particles.pos[static_cast<std::size_t>(i)];
+    Vec3 d = wide.particles().pos[k] - thin.particles().pos[static_cast<std::size_t>(i)];
     for (int a = 0; a < 2; ++a) d[a] -= L * std::round(d[a] / L);  // wrapped in one run only
     worst = std::max(worst, norm(d));
   }
@@ -59,12 +61,12 @@ TEST(Rk4Stages, ReportedSpringsObeyTheCoulombLimit) {
   // state): the smaller of the two never exceeds μ |F_n|. A spring that RK4's combination of
   // stage rates carried past the limit breaks both.
   const Simulation sim = sheared_box(0.3e-3, 2500);
-  const Particles& P = sim.particles;
+  const Particles& P = sim.particles();
   std::size_t sliding = 0;
   double worst = -1.0;
   for (const ContactRecord& c : sim.contacts()) {
     if (c.id_j < 0) continue;  // pairs: their parameters are the table's
-    const PairParams pp = sim.model.table_params(P.species[c.i], P.species[c.j], false);
+    const PairParams pp = sim.model().table_params(P.species[c.i], P.species[c.j], false);
     const Vec3& n = c.normal;
     const Vec3 vrel =
         (P.vel[c.j] + cross(P.omega[c.j], -P.radius[c.j] * n)) - (P.vel[c.i] + cross(P.omega[c.i], P.radius[c.i] * n));

@@ -27,16 +27,17 @@ constexpr double kRin = 0.050, kRout = 0.080, kTop = 0.018;
 /// base rotating at 6 rad/s, under gravity, swirling at about 0.5 m/s so that many touching
 /// pairs cross the faces.
 Simulation sheared_sector(double skin, int sort_every, int steps = 4000) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  sim.domain.sector_angle = kTheta;
-  sim.domain.sector_inner_radius = kRin;
-  sim.domain.lo = {-kRout, -kRout, 0.0};
-  sim.domain.hi = {kRout, kRout, kTop};
-  sim.motions.push_back(Motion::rotating(6.0, {0, 0, 0}, {0, 0, 1}));
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, 0, "base", {}});
-  sim.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, kRin, false, 0, -1, "inner"});
-  sim.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, kRout, true, 0, -1, "outer"});
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  sys.domain.sector_angle = kTheta;
+  sys.domain.sector_inner_radius = kRin;
+  sys.domain.lo = {-kRout, -kRout, 0.0};
+  sys.domain.hi = {kRout, kRout, kTop};
+  sys.motions.push_back(Motion::rotating(6.0, {0, 0, 0}, {0, 0, 1}));
+  sys.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, 0, "base", {}});
+  sys.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, kRin, false, 0, -1, "inner"});
+  sys.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, kRout, true, 0, -1, "outer"});
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double a = 2.95e-3;  // lattice spacing in r, z and arc length at r: no initial overlap
@@ -47,21 +48,22 @@ Simulation sheared_sector(double skin, int sort_every, int steps = 4000) {
     for (int k = 0; k < n_theta; ++k) {
       for (double z = 1.6e-3; z < kTop - 1.6e-3; z += a, ++site) {
         const int s = site % 2;
-        const double rad = sim.model.species[static_cast<std::size_t>(s)].mean_radius() * (1.0 + 0.1 * u(rng));
+        const double rad = sys.model.species[static_cast<std::size_t>(s)].mean_radius() * (1.0 + 0.1 * u(rng));
         const double th = (k + 0.5) * kTheta / n_theta;
         const Vec3 x{r * std::cos(th), r * std::sin(th), z};
         const Vec3 swirl = 8.0 * Vec3{-x.y, x.x, 0.0};
-        sim.particles.add(id++, s, rad, sphere_mass(2520.0, rad), x, swirl + 0.3 * Vec3{u(rng), u(rng), u(rng)},
+        sys.particles.add(id++, s, rad, sphere_mass(2520.0, rad), x, swirl + 0.3 * Vec3{u(rng), u(rng), u(rng)},
                           50.0 * Vec3{u(rng), u(rng), u(rng)});
       }
     }
   }
-  sim.gravity = {0, 0, -300.0};  // packs the layers onto the base within the run: lasting contacts
-  sim.dt = 2e-6;
-  sim.threads = 1;
-  sim.skin = skin;
-  sim.sort_every = sort_every;
-  sim.warn = [](const std::string&) {};
+  sys.gravity = {0, 0, -300.0};  // packs the layers onto the base within the run: lasting contacts
+  opt.dt = 2e-6;
+  opt.threads = 1;
+  opt.skin = skin;
+  opt.sort_every = sort_every;
+  opt.warn = [](const std::string&) {};
+  Simulation sim(std::move(sys), opt);
   sim.setup();
   sim.run(steps);
   return sim;
@@ -81,7 +83,7 @@ double wrapped_distance(const Vec3& a, const Vec3& b) {
 /// Over the pairs that touch through a face and are listed from both sides, the largest
 /// |ξ_ji + R ξ_ij| / |ξ_ij|; `loaded` counts the pairs compared.
 double worst_face_mismatch(const Simulation& sim, std::size_t& loaded) {
-  const Particles& P = sim.particles;
+  const Particles& P = sim.particles();
   std::map<std::pair<std::int64_t, std::int64_t>, ContactRecord> across;  // (id_i, id_j), j a ghost
   for (const ContactRecord& c : sim.contacts()) {
     if (c.id_j >= 0 && c.j >= P.n_owned) across.emplace(std::make_pair(c.id_i, c.id_j), c);
@@ -126,10 +128,11 @@ TEST(SectorHistory, TrajectoriesDoNotDependOnHowOftenListsAreRebuilt) {
   EXPECT_LT(few.rebuild_count(), 100);
   EXPECT_GT(many.rebuild_count(), 1900);
   double worst = 0.0;
-  for (std::size_t k = 0; k < few.particles.n_owned; ++k) {
-    const long i = many.local_index(few.particles.id[k]);
+  for (std::size_t k = 0; k < few.particles().n_owned; ++k) {
+    const long i = many.local_index(few.particles().id[k]);
     ASSERT_GE(i, 0);
-    worst = std::max(worst, wrapped_distance(few.particles.pos[k], many.particles.pos[static_cast<std::size_t>(i)]));
+    worst =
+        std::max(worst, wrapped_distance(few.particles().pos[k], many.particles().pos[static_cast<std::size_t>(i)]));
   }
   EXPECT_LT(worst, 1e-10);
 }

@@ -16,20 +16,23 @@ constexpr double g = 9.81;
 
 /// A 2 mm glass-soft sphere at rest on the plane z = 0 (normal +z) under gravity `grav`,
 /// placed at its static overlap for the normal gravity component.
-Simulation sphere_on_plane(const Vec3& grav, int motion = -1) {
-  Simulation sim;
+Simulation sphere_on_plane(const Vec3& grav, int motion = -1, std::vector<Motion> motions = {}) {
+  System sys;
+  EngineOptions opt;
+  sys.motions = std::move(motions);
   Preset p = make_preset("glass-soft");
-  sim.model = p.model;
+  sys.model = p.model;
   const double r = 1e-3;
   const double m = sphere_mass(2520.0, r);
-  const PairParams w = sim.model.table_wall_params(0, 0);
+  const PairParams w = sys.model.table_wall_params(0, 0);
   const double d0 = std::pow(m * std::fabs(grav.z) / w.kn, 2.0 / 3.0);
-  sim.particles.add(0, 0, r, m, {0.02, 0, r - d0});
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, motion, "base"});
-  sim.gravity = grav;
-  sim.dt = 2e-6;
-  sim.threads = 1;
-  sim.skin = 2e-4;
+  sys.particles.add(0, 0, r, m, {0.02, 0, r - d0});
+  sys.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0, motion, "base"});
+  sys.gravity = grav;
+  opt.dt = 2e-6;
+  opt.threads = 1;
+  opt.skin = 2e-4;
+  Simulation sim(std::move(sys), opt);
   return sim;
 }
 
@@ -38,16 +41,16 @@ Simulation sphere_on_plane(const Vec3& grav, int motion = -1) {
 TEST(SingleSphere, RestsAtHertzOverlap) {
   // Test 4: k_n δ^{3/2} = m g  →  δ = (m g / k_n)^{2/3}, within 0.1 %.
   Simulation sim = sphere_on_plane({0, 0, -g});
-  sim.particles.pos[0].z += 2e-7;  // start off equilibrium: it must settle by itself
+  sim.edit_particles([](Particles& p) { p.pos[0].z += 2e-7; });  // start off equilibrium: it must settle by itself
   sim.setup();
   sim.run(100000);  // 0.2 s: the contact oscillation (period ≈ 0.6 ms) has decayed
-  const double m = sim.particles.mass[0];
-  const double kn = sim.model.table_wall_params(0, 0).kn;
+  const double m = sim.particles().mass[0];
+  const double kn = sim.model().table_wall_params(0, 0).kn;
   const double expected = std::pow(m * g / kn, 2.0 / 3.0);
-  const double overlap = 1e-3 - sim.particles.pos[0].z;
+  const double overlap = 1e-3 - sim.particles().pos[0].z;
   std::printf("resting overlap %.6e m, Hertz %.6e m, relative error %.2e\n", overlap, expected, overlap / expected - 1);
   EXPECT_NEAR(overlap / expected, 1.0, 1e-3);
-  EXPECT_LT(norm(sim.particles.vel[0]), 1e-6);
+  EXPECT_LT(norm(sim.particles().vel[0]), 1e-6);
 }
 
 namespace {
@@ -58,9 +61,9 @@ double incline_acceleration(double theta_deg) {
   Simulation sim = sphere_on_plane({g * std::sin(th), 0, -g * std::cos(th)});
   sim.setup();
   sim.run(20000);  // 0.04 s of transient (spring loading, normal oscillation)
-  const double t1 = sim.time(), v1 = sim.particles.vel[0].x;
+  const double t1 = sim.time(), v1 = sim.particles().vel[0].x;
   sim.run(50000);  // measure over the next 0.1 s
-  return (sim.particles.vel[0].x - v1) / (sim.time() - t1);
+  return (sim.particles().vel[0].x - v1) / (sim.time() - t1);
 }
 
 }  // namespace
@@ -90,22 +93,21 @@ TEST(SingleSphere, OnRotatingPlateRollsWithoutSlip) {
   // moves with the plate's surface; then it rolls without slip, and (classic result for a
   // uniform sphere on a turntable) its centre circles at the rate 2Ω/7.
   const double omega = 2.0;  // rad/s
-  Simulation sim = sphere_on_plane({0, 0, -g}, 0);
-  sim.motions.push_back(Motion::rotating(omega));
+  Simulation sim = sphere_on_plane({0, 0, -g}, 0, {Motion::rotating(omega)});
   sim.setup();
   sim.run(100000);  // 0.2 s: the slip has stopped
   auto slip = [&]() {
-    const Particles& p = sim.particles;
+    const Particles& p = sim.particles();
     const Vec3 contact = p.pos[0] - Vec3{0, 0, p.radius[0]};
-    const Vec3 plate = sim.motions[0].velocity_at(contact, sim.time());
+    const Vec3 plate = sim.motions()[0].velocity_at(contact, sim.time());
     const Vec3 point = p.vel[0] + cross(p.omega[0], Vec3{0, 0, -p.radius[0]});
     return norm(point - plate) / norm(plate);
   };
   EXPECT_LT(slip(), 1e-3);
-  const Vec3 v1 = sim.particles.vel[0];
+  const Vec3 v1 = sim.particles().vel[0];
   const double t1 = sim.time();
   sim.run(100000);
-  const Vec3 v2 = sim.particles.vel[0];
+  const Vec3 v2 = sim.particles().vel[0];
   const double turned = std::atan2(cross(v1, v2).z, dot(v1, v2));
   const double rate = turned / (sim.time() - t1);
   std::printf("rotating plate: slip %.2e, velocity turns at %.6f rad/s, 2/7 Omega = %.6f\n", slip(), rate,

@@ -27,22 +27,25 @@ struct Outcome {
 /// ranges), run for `steps` with `threads` engine threads; `wrap` runs the steps (default: plain).
 template <class Wrap>
 Outcome dense_box(int threads, Integrator integrator, Wrap wrap) {
-  Simulation sim;
-  sim.model = test_support::glass_model(0.9, 0.4);
-  test_support::fill_lattice(sim, 6, 15e-3, 0.3, 50.0, 5);
-  sim.gravity = {0, 0, -9.81};
-  sim.dt = 1e-6;
-  sim.threads = threads;
-  sim.integrator = integrator;
+  System sys;
+  EngineOptions opt;
+  sys.model = test_support::glass_model(0.9, 0.4);
+  test_support::fill_lattice(sys, 6, 15e-3, 0.3, 50.0, 5);
+  sys.gravity = {0, 0, -9.81};
+  opt.dt = 1e-6;
+  opt.threads = threads;
+  opt.integrator = integrator;
   Outcome out;
-  sim.warn = [&](const std::string& m) { out.warnings.push_back(m); };
+  opt.warn = [&](const std::string& m) { out.warnings.push_back(m); };
+  Simulation sim(std::move(sys), opt);
   wrap([&] {
     sim.setup();
     sim.run(integrator == Integrator::rk4 ? 400 : 1500);
   });
-  out.pos.assign(sim.particles.pos.begin(), sim.particles.pos.begin() + static_cast<long>(sim.particles.n_owned));
-  out.vel.assign(sim.particles.vel.begin(), sim.particles.vel.begin() + static_cast<long>(sim.particles.n_owned));
-  out.omega.assign(sim.particles.omega.begin(), sim.particles.omega.begin() + static_cast<long>(sim.particles.n_owned));
+  out.pos.assign(sim.particles().pos.begin(), sim.particles().pos.begin() + static_cast<long>(sim.particles().n_owned));
+  out.vel.assign(sim.particles().vel.begin(), sim.particles().vel.begin() + static_cast<long>(sim.particles().n_owned));
+  out.omega.assign(sim.particles().omega.begin(),
+                   sim.particles().omega.begin() + static_cast<long>(sim.particles().n_owned));
   out.rebuilds = sim.rebuild_count();
   return out;
 }

@@ -58,29 +58,31 @@ CollisionResult simulate_collision(const ContactModel& model, const CollisionSet
                     dt, tc, vn, tc / dt, s.min_steps, tc / s.min_steps, tc / 100.0));
   }
 
-  Simulation sim;
-  sim.model = model;
-  sim.dt = dt;
-  sim.integrator = s.integrator;
-  sim.min_steps_per_contact = 0;  // checked above for this very contact
-  sim.warn_steps_per_contact = 0;
-  sim.threads = 1;
+  System sys;
+  EngineOptions opt;
+  sys.model = model;
+  opt.dt = dt;
+  opt.integrator = s.integrator;
+  opt.min_steps_per_contact = 0;  // checked above for this very contact
+  opt.warn_steps_per_contact = 0;
+  opt.threads = 1;
   // Start one step of free flight away from contact.
   const double gap = 1.5 * vn * dt;
-  sim.particles.add(0, s.species_1, s.radius_1, m1, {0, 0, 0}, {vn, vt, 0});
+  sys.particles.add(0, s.species_1, s.radius_1, m1, {0, 0, 0}, {vn, vt, 0});
   if (s.wall) {
-    sim.walls.planes.push_back({{s.radius_1 + gap, 0, 0}, {-1, 0, 0}, s.wall_material, -1, "target"});
+    sys.walls.planes.push_back({{s.radius_1 + gap, 0, 0}, {-1, 0, 0}, s.wall_material, -1, "target"});
   } else {
-    sim.particles.add(1, s.species_2, s.radius_2, m2, {s.radius_1 + s.radius_2 + gap, 0, 0});
+    sys.particles.add(1, s.species_2, s.radius_2, m2, {s.radius_1 + s.radius_2 + gap, 0, 0});
   }
-  sim.skin = 0.5 * std::min(s.radius_1, s.wall ? s.radius_1 : s.radius_2);
+  opt.skin = 0.5 * std::min(s.radius_1, s.wall ? s.radius_1 : s.radius_2);
+  Simulation sim(std::move(sys), opt);
   sim.setup();
 
-  const Particles& P = sim.particles;
+  const Particles& P = sim.particles();
   auto state = [&]() {
     PairState st;
     if (s.wall) {
-      const WallContact g = wall_contact(sim.walls.planes[0], P.pos[0], P.radius[0]);
+      const WallContact g = wall_contact(sim.walls().planes[0], P.pos[0], P.radius[0]);
       st.overlap = g.overlap;
       st.normal = g.normal;
       st.v_contact = -(P.vel[0] + cross(P.omega[0], P.radius[0] * g.normal));

@@ -149,9 +149,9 @@ void scan_verlet_entries(const Particles& P, const NeighborList& list, const det
 
 template <class Springs>
 void Simulation::compute_forces(Springs pair_springs, Springs wall_springs, bool refresh_ghosts, double kick) {
-  with_contact_law(model.law, [&](auto law) {
+  with_contact_law(model_.law, [&](auto law) {
     using Law = decltype(law);
-    if (profile) {
+    if (opt_.profile) {
       force_region<Law, Springs, true>(pair_springs, wall_springs, refresh_ghosts, kick);
     } else {
       force_region<Law, Springs, false>(pair_springs, wall_springs, refresh_ghosts, kick);
@@ -160,17 +160,17 @@ void Simulation::compute_forces(Springs pair_springs, Springs wall_springs, bool
 }
 
 WallForceInputs Simulation::wall_inputs(Vec3* applied) const {
-  return {walls, motions, model, wall_slot_.data(), gravity, force_time_, overlap_limit(), applied};
+  return {walls_, motions_, model_, wall_slot_.data(), gravity_, force_time_, overlap_limit(), applied};
 }
 
 template <class Law, class Springs, bool kProfile>
 void Simulation::force_region(Springs ps, Springs ws, bool refresh_ghosts, double kick) {
-  Particles& P = particles;
+  Particles& P = particles_;
   const std::size_t n = P.n_owned;
-  const bool clamp = model.clamp_normal;
+  const bool clamp = model_.clamp_normal;
   const int T = threads_;
-  const bool table = !model.per_contact_radii;
-  const std::size_t ns = static_cast<std::size_t>(model.n_species());
+  const bool table = !model_.per_contact_radii;
+  const std::size_t ns = static_cast<std::size_t>(model_.n_species());
   const PairParams* pair_table = pair_table_.data();
   const int* spc = P.species.data();
   const int* mot = P.motion.data();
@@ -190,7 +190,7 @@ void Simulation::force_region(Springs ps, Springs ws, bool refresh_ghosts, doubl
   // The force applied to each contact, kept at this evaluation if asked (contacts() reports it).
   Vec3* applied = nullptr;
   Vec3* applied_walls = nullptr;
-  if (record_contact_forces) {
+  if (record_contact_forces_) {
     reserve_with_headroom(applied_pair_, list_.size());
     applied_pair_.resize(list_.size());
     reserve_with_headroom(applied_wall_, wall_list_.size());

@@ -31,24 +31,24 @@ void Simulation::step_rk4() {
 }
 
 void Simulation::restore_step_start() {
-  Particles& P = particles;
+  Particles& P = particles_;
   std::copy(rk4_.x0.begin(), rk4_.x0.end(), P.pos.begin());
   std::copy(rk4_.v0.begin(), rk4_.v0.end(), P.vel.begin());
   std::copy(rk4_.w0.begin(), rk4_.w0.end(), P.omega.begin());
   std::copy(rk4_.spring0.begin(), rk4_.spring0.end(), history_.spring_vector().begin());
   std::copy(rk4_.wall_spring0.begin(), rk4_.wall_spring0.end(), wall_list_.spring_vector().begin());
-  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
-    walls.planes[w].point = wall_start_.plane_point[w];
-    walls.planes[w].normal = wall_start_.plane_normal[w];
+  for (std::size_t w = 0; w < walls_.planes.size(); ++w) {
+    walls_.planes[w].point = wall_start_.plane_point[w];
+    walls_.planes[w].normal = wall_start_.plane_normal[w];
   }
-  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
-    walls.cylinders[w].axis_point = wall_start_.cylinder_point[w];
-    walls.cylinders[w].axis_dir = wall_start_.cylinder_dir[w];
+  for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
+    walls_.cylinders[w].axis_point = wall_start_.cylinder_point[w];
+    walls_.cylinders[w].axis_dir = wall_start_.cylinder_dir[w];
   }
 }
 
 bool Simulation::rk4_attempt() {
-  Particles& P = particles;
+  Particles& P = particles_;
   const std::size_t n = P.n_owned;
   Rk4Work& W = rk4_;
   {
@@ -91,7 +91,7 @@ bool Simulation::rk4_attempt() {
   static constexpr double c[4] = {0.0, 0.5, 0.5, 1.0};
   static constexpr double weight[4] = {1.0, 2.0, 2.0, 1.0};
   for (int stage = 0; stage < 4; ++stage) {
-    const double h = c[stage] * dt;
+    const double h = c[stage] * opt_.dt;
     if (stage > 0) {
       double probe = 0.0;  // finite if and only if every stage position, velocity and spin is
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : probe)
@@ -136,7 +136,7 @@ bool Simulation::rk4_attempt() {
       for (std::size_t k = 0; k < s->rate.size(); ++k) s->sum[k] += wgt * s->rate[k];
     }
   }
-  const double sixth = dt / 6.0;
+  const double sixth = opt_.dt / 6.0;
   double probe = 0.0;  // finite if and only if every new position, velocity and spin is
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : probe)
   for (std::size_t i = 0; i < n; ++i) {
@@ -149,9 +149,9 @@ bool Simulation::rk4_attempt() {
   }
   for (std::size_t k = 0; k < springs.size(); ++k) springs[k] += sixth * W.pairs.sum[k];
   for (std::size_t k = 0; k < wall_springs.size(); ++k) wall_springs[k] += sixth * W.walls.sum[k];
-  move_prescribed(t0, dt, &W.x0);
-  move_walls(t0, dt);
-  time_ = t0 + dt;
+  move_prescribed(t0, opt_.dt, &W.x0);
+  move_walls(t0, opt_.dt);
+  time_ = t0 + opt_.dt;
   ++step_;
   if (!std::isfinite(probe)) stop_non_finite("position, velocity or angular velocity");
   if (needs_rebuild()) {

@@ -16,8 +16,8 @@ namespace demix {
 
 template <bool kProfile>
 DisplacementBounds Simulation::verlet_drift(double& probe) {
-  Particles& P = particles;
-  const double half = 0.5 * dt;
+  Particles& P = particles_;
+  const double half = 0.5 * opt_.dt;
   const double t0 = time_;
   DisplacementBounds moved;  // since the build (rebuild_check.hpp)
   const Vec3* x0 = x_at_build_.data();
@@ -43,9 +43,9 @@ DisplacementBounds Simulation::verlet_drift(double& probe) {
         if (P.is_free(i)) {
           P.vel[i] += (half * P.inv_mass[i]) * P.force[i];
           P.omega[i] += (half * P.inv_inertia[i]) * P.torque[i];
-          P.pos[i] += dt * P.vel[i];
+          P.pos[i] += opt_.dt * P.vel[i];
         } else {
-          move_one(i, t0, dt, P.pos[i]);
+          move_one(i, t0, opt_.dt, P.pos[i]);
         }
         const Vec3 d = P.pos[i] - x0[i];
         moved.add(d);
@@ -68,10 +68,10 @@ DisplacementBounds Simulation::verlet_drift(double& probe) {
 
 void Simulation::step_velocity_verlet() {
   double probe = 0.0;
-  const DisplacementBounds moved = profile ? verlet_drift<true>(probe) : verlet_drift<false>(probe);
+  const DisplacementBounds moved = opt_.profile ? verlet_drift<true>(probe) : verlet_drift<false>(probe);
   note_team();
-  move_walls(time_, dt);
-  time_ += dt;
+  move_walls(time_, opt_.dt);
+  time_ += opt_.dt;
   ++step_;
   // Before the rebuild: a non-finite position must not reach the cell grid's integer casts.
   if (!std::isfinite(probe)) stop_non_finite("position or angular velocity");
@@ -79,8 +79,8 @@ void Simulation::step_velocity_verlet() {
   if (expired) rebuild();
   force_time_ = time_;
   // Ghost refresh (unless rebuilt), forces and the second half kick, in one parallel region.
-  compute_forces(detail::VerletSprings{history_.springs(), history_.touched(), dt},
-                 detail::VerletSprings{wall_list_.springs(), nullptr, dt}, !expired, 0.5 * dt);
+  compute_forces(detail::VerletSprings{history_.springs(), history_.touched(), opt_.dt},
+                 detail::VerletSprings{wall_list_.springs(), nullptr, opt_.dt}, !expired, 0.5 * opt_.dt);
 }
 
 }  // namespace demix

@@ -5,7 +5,7 @@
 namespace demix {
 
 void Simulation::move_prescribed(double t, double h, const std::vector<Vec3>* from) {
-  Particles& P = particles;
+  Particles& P = particles_;
   const std::size_t n = P.n_owned;
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
   for (std::size_t i = 0; i < n; ++i) {
@@ -14,8 +14,8 @@ void Simulation::move_prescribed(double t, double h, const std::vector<Vec3>* fr
 }
 
 void Simulation::move_one(std::size_t i, double t, double h, const Vec3& start) {
-  Particles& P = particles;
-  const Motion& m = motions[static_cast<std::size_t>(P.motion[i])];
+  Particles& P = particles_;
+  const Motion& m = motions_[static_cast<std::size_t>(P.motion[i])];
   P.pos[i] = m.advance_point(start, t, h);
   P.vel[i] = m.velocity_at(P.pos[i], t + h);
   P.omega[i] = m.angular_velocity(t + h);
@@ -23,33 +23,33 @@ void Simulation::move_one(std::size_t i, double t, double h, const Vec3& start) 
 
 void Simulation::save_wall_pose() {
   WallPose& s = wall_start_;
-  s.plane_point.resize(walls.planes.size());
-  s.plane_normal.resize(walls.planes.size());
-  s.cylinder_point.resize(walls.cylinders.size());
-  s.cylinder_dir.resize(walls.cylinders.size());
-  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
-    s.plane_point[w] = walls.planes[w].point;
-    s.plane_normal[w] = walls.planes[w].normal;
+  s.plane_point.resize(walls_.planes.size());
+  s.plane_normal.resize(walls_.planes.size());
+  s.cylinder_point.resize(walls_.cylinders.size());
+  s.cylinder_dir.resize(walls_.cylinders.size());
+  for (std::size_t w = 0; w < walls_.planes.size(); ++w) {
+    s.plane_point[w] = walls_.planes[w].point;
+    s.plane_normal[w] = walls_.planes[w].normal;
   }
-  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
-    s.cylinder_point[w] = walls.cylinders[w].axis_point;
-    s.cylinder_dir[w] = walls.cylinders[w].axis_dir;
+  for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
+    s.cylinder_point[w] = walls_.cylinders[w].axis_point;
+    s.cylinder_dir[w] = walls_.cylinders[w].axis_dir;
   }
 }
 
 void Simulation::move_walls(double t, double h) {
   const WallPose& s = wall_start_;
-  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
-    PlaneWall& pl = walls.planes[w];
+  for (std::size_t w = 0; w < walls_.planes.size(); ++w) {
+    PlaneWall& pl = walls_.planes[w];
     if (pl.motion < 0) continue;
-    const Motion& m = motions[static_cast<std::size_t>(pl.motion)];
+    const Motion& m = motions_[static_cast<std::size_t>(pl.motion)];
     pl.point = m.advance_point(s.plane_point[w], t, h);
     pl.normal = m.advance_direction(s.plane_normal[w], t, h);
   }
-  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
-    CylinderWall& c = walls.cylinders[w];
+  for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
+    CylinderWall& c = walls_.cylinders[w];
     if (c.motion < 0) continue;
-    const Motion& m = motions[static_cast<std::size_t>(c.motion)];
+    const Motion& m = motions_[static_cast<std::size_t>(c.motion)];
     c.axis_point = m.advance_point(s.cylinder_point[w], t, h);
     c.axis_dir = m.advance_direction(s.cylinder_dir[w], t, h);
   }

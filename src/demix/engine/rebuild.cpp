@@ -13,8 +13,8 @@ namespace demix {
 
 bool Simulation::needs_rebuild() const {
   // A reduction over all particles (no early exit: the loop vectorises and splits over threads).
-  const std::size_t n = particles.n_owned;
-  const Vec3* x = particles.pos.data();
+  const std::size_t n = particles_.n_owned;
+  const Vec3* x = particles_.pos.data();
   const Vec3* x0 = x_at_build_.data();
   DisplacementBounds moved;  // rebuild_check.hpp
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(merge_bounds : moved) if (threads_ > 1)
@@ -23,9 +23,9 @@ bool Simulation::needs_rebuild() const {
 }
 
 bool Simulation::lists_expired(const DisplacementBounds& moved) const {
-  return demix::lists_expired(moved, skin_, !domain.has_sector(), [&] {
-    const std::size_t n = particles.n_owned;
-    const Vec3* x = particles.pos.data();
+  return demix::lists_expired(moved, skin_, !domain_.has_sector(), [&] {
+    const std::size_t n = particles_.n_owned;
+    const Vec3* x = particles_.pos.data();
     const Vec3* x0 = x_at_build_.data();
     const Vec3 w = moved.centre();
     double far2 = 0.0;
@@ -44,11 +44,11 @@ void Simulation::refresh_ghost_copies() {
 
 void Simulation::wrap_into_primary_cell(bool have_list) {
   // A rotated particle (sector) carries its own springs along: they are stored in its frame.
-  Particles& P = particles;
+  Particles& P = particles_;
   const std::size_t n = P.n_owned;
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
   for (std::size_t i = 0; i < n; ++i) {
-    const ImageTransform t = domain.wrap(P.pos[i]);
+    const ImageTransform t = domain_.wrap(P.pos[i]);
     if (t.c == 1.0 && t.s == 0.0 && t.shift == Vec3{}) continue;
     P.pos[i] = t.point(P.pos[i]);
     if (t.c != 1.0 || t.s != 0.0) {
@@ -61,20 +61,20 @@ void Simulation::wrap_into_primary_cell(bool have_list) {
 }
 
 void Simulation::rebuild() {
-  Particles& P = particles;
+  Particles& P = particles_;
   const std::size_t n = P.n_owned;
   const int T = threads_;
   const bool have_list = list_.first.size() == n + 1;
-  double mark = profile ? omp_get_wtime() : 0.0;
+  double mark = opt_.profile ? omp_get_wtime() : 0.0;
   auto part_done = [&](StepProfile::RebuildPart part) {
-    if (!profile) return;
+    if (!opt_.profile) return;
     const double now = omp_get_wtime();
     prof_.rebuild[part] += now - mark;
     mark = now;
   };
 
   // 1. Wrap owned particles into the primary cell.
-  if (domain.has_periodicity()) wrap_into_primary_cell(have_list);
+  if (domain_.has_periodicity()) wrap_into_primary_cell(have_list);
   part_done(StepProfile::wrap);
 
   // 2. Keep the loaded springs of both lists for the hand-over.
@@ -84,9 +84,9 @@ void Simulation::rebuild() {
 
   // 3. Reorder in space (locality of the force loop), then ghosts and the new lists.
   P.drop_ghosts();
-  const bool reorder = sort_every > 0 && rebuilds_ % sort_every == 0;
+  const bool reorder = opt_.sort_every > 0 && rebuilds_ % opt_.sort_every == 0;
   if (reorder) {
-    spatial_order(P, cutoff_, order_, list_.scratch, domain.periodic, T);
+    spatial_order(P, cutoff_, order_, list_.scratch, domain_.periodic, T);
     P.permute(order_, T);
   }
   if (have_list) {
@@ -98,12 +98,12 @@ void Simulation::rebuild() {
     for (std::size_t k = 0; k < n; ++k) oi[k] = static_cast<std::uint32_t>(reorder ? order[k] : k);
   }
   part_done(StepProfile::sort);
-  make_ghosts(P, domain, cutoff_, ghosts_);
+  make_ghosts(P, domain_, cutoff_, ghosts_);
   part_done(StepProfile::make_ghosts);
-  build_neighbor_list(P, skin_, list_, T, domain.periodic);
+  build_neighbor_list(P, skin_, list_, T, domain_.periodic);
   part_done(StepProfile::neighbor_list);
   const std::uint32_t* oi = old_index_.data();
-  wall_list_.build(P, walls, skin_, T, [&](std::size_t i, std::size_t w) {
+  wall_list_.build(P, walls_, skin_, T, [&](std::size_t i, std::size_t w) {
     return have_list ? wall_list_.previous_spring(oi[i], w) : Vec3{};
   });
   part_done(StepProfile::wall_list);
@@ -120,7 +120,7 @@ void Simulation::rebuild() {
   }
   ranges_.split(list_, ghosts_, n);
   part_done(StepProfile::hand_over);
-  if (profile) ++prof_.rebuilds;
+  if (opt_.profile) ++prof_.rebuilds;
   ++rebuilds_;
 }
 

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 #include "demix/contact/laws.hpp"
 #include "demix/contact/time_step.hpp"
@@ -30,6 +32,15 @@ std::string describe_if_non_finite(const char* name, const Vec3& v) {
 // ------------------------------------------------------------------------------------------------
 // Set-up and validation
 
+Simulation::Simulation(System system, EngineOptions options)
+    : particles_(std::move(system.particles)),
+      model_(std::move(system.model)),
+      walls_(std::move(system.walls)),
+      motions_(std::move(system.motions)),
+      domain_(std::move(system.domain)),
+      gravity_(system.gravity),
+      opt_(std::move(options)) {}
+
 void Simulation::setup() {
   step_in_progress_ = step_;
   prepare();
@@ -41,22 +52,22 @@ void Simulation::setup() {
 }
 
 void Simulation::prepare() {
-  Particles& p = particles;
+  Particles& p = particles_;
   if (p.size() != p.n_owned) throw InputError("setup() expects owned particles only (no ghosts)");
-  if (!(dt > 0.0)) throw InputError(fmt::format("time step {} s is invalid; allowed: > 0", dt));
-  if (model.n_species() == 0 || model.pair_entry(0, 0).kn <= 0.0) {
+  if (!(opt_.dt > 0.0)) throw InputError(fmt::format("time step {} s is invalid; allowed: > 0", opt_.dt));
+  if (model_.n_species() == 0 || model_.pair_entry(0, 0).kn <= 0.0) {
     throw InputError("the contact model must be built (ContactModel::build) before setup()");
   }
   if (p.n_owned >= (std::size_t{1} << 31)) throw InputError("more than 2^31 particles");
   for (std::size_t i = 0; i < p.n_owned; ++i) {
-    if (p.species[i] < 0 || p.species[i] >= model.n_species()) {
+    if (p.species[i] < 0 || p.species[i] >= model_.n_species()) {
       throw InputError(fmt::format("particle {} has species {}, which does not exist", p.id[i], p.species[i]));
     }
     if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0)) {
       throw InputError(
           fmt::format("particle {} has radius {} m and mass {} kg; both must be > 0", p.id[i], p.radius[i], p.mass[i]));
     }
-    if (p.motion[i] != kFreeParticle && (p.motion[i] < 0 || p.motion[i] >= static_cast<int>(motions.size()))) {
+    if (p.motion[i] != kFreeParticle && (p.motion[i] < 0 || p.motion[i] >= static_cast<int>(motions_.size()))) {
       throw InputError(
           fmt::format("particle {} refers to motion group {}, which does not exist", p.id[i], p.motion[i]));
     }
@@ -65,44 +76,44 @@ void Simulation::prepare() {
     }
   }
   if (const std::string bad = non_finite_report(false); !bad.empty()) throw InputError(bad);
-  if (!(max_overlap_fraction >= 0.0)) {
+  if (!(opt_.max_overlap_fraction >= 0.0)) {
     throw InputError(
-        fmt::format("max_overlap_fraction {} is invalid; allowed: >= 0 (0: no limit)", max_overlap_fraction));
+        fmt::format("max_overlap_fraction {} is invalid; allowed: >= 0 (0: no limit)", opt_.max_overlap_fraction));
   }
   // Pair parameters by (species, prescribed?) of both particles, for the force loop: a pair of
   // two prescribed particles is never listed (its slot holds the free-fixed entry).
-  const std::size_t ns = static_cast<std::size_t>(model.n_species());
+  const std::size_t ns = static_cast<std::size_t>(model_.n_species());
   pair_table_.assign(4 * ns * ns, {});
   for (std::size_t a = 0; a < 2 * ns; ++a) {
     for (std::size_t b = 0; b < 2 * ns; ++b) {
       const int sa = static_cast<int>(a % ns), sb = static_cast<int>(b % ns);
       const bool fixed_a = a >= ns, fixed_b = b >= ns;
       pair_table_[a * 2 * ns + b] =
-          fixed_a && !fixed_b ? model.table_params(sb, sa, true) : model.table_params(sa, sb, fixed_b);
+          fixed_a && !fixed_b ? model_.table_params(sb, sa, true) : model_.table_params(sa, sb, fixed_b);
     }
   }
   wall_slot_.clear();
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    wall_slot_.push_back(model.wall_slot(walls.material(w)));
-    const int m = walls.motion(w);
-    if (m < -1 || m >= static_cast<int>(motions.size())) {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    wall_slot_.push_back(model_.wall_slot(walls_.material(w)));
+    const int m = walls_.motion(w);
+    if (m < -1 || m >= static_cast<int>(motions_.size())) {
       throw InputError(fmt::format("wall {} refers to motion {}, which does not exist", w, m));
     }
   }
 
-  threads_ = threads > 0 ? threads : omp_get_max_threads();
+  threads_ = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
   const double r_max = max_radius(p);
-  skin_ = skin > 0.0 ? skin : 0.2 * r_max;
+  skin_ = opt_.skin > 0.0 ? opt_.skin : 0.2 * r_max;
   cutoff_ = 2.0 * r_max + skin_;
-  domain.validate(cutoff_);
-  if (domain.has_sector()) {
+  domain_.validate(cutoff_);
+  if (domain_.has_sector()) {
     for (std::size_t i = 0; i < p.n_owned; ++i) {
       const double r = std::hypot(p.pos[i].x, p.pos[i].y);
-      if (r < domain.sector_inner_radius) {
+      if (r < domain_.sector_inner_radius) {
         throw InputError(
             fmt::format("particle {} is at r = {:g} m from the sector's axis, inside its inner radius "
                         "{:g} m (Domain::sector_inner_radius)",
-                        p.id[i], r, domain.sector_inner_radius));
+                        p.id[i], r, domain_.sector_inner_radius));
       }
     }
   }
@@ -125,24 +136,26 @@ EngineState Simulation::export_state() const {
   s.step = step_;
   s.rebuilds = rebuilds_;
   s.x_at_build = x_at_build_;
-  history_.export_to(list_, particles, s.spring_keys, s.springs);
-  s.wall_springs = wall_list_.dense(particles.n_owned, walls.size());
-  for (const PlaneWall& w : walls.planes) {
+  history_.export_to(list_, particles_, s.spring_keys, s.springs);
+  s.wall_springs = wall_list_.dense(particles_.n_owned, walls_.size());
+  for (const PlaneWall& w : walls_.planes) {
     s.plane_points.push_back(w.point);
     s.plane_normals.push_back(w.normal);
   }
-  for (const CylinderWall& c : walls.cylinders) {
+  for (const CylinderWall& c : walls_.cylinders) {
     s.cylinder_points.push_back(c.axis_point);
     s.cylinder_axes.push_back(c.axis_dir);
   }
   return s;
 }
 
-void Simulation::resume(const EngineState& s) {
-  Particles& P = particles;
+void Simulation::resume(Particles saved, const EngineState& s) {
+  if (ready_) throw InputError("resume() is for an engine that is not set up yet");
+  particles_ = std::move(saved);
+  Particles& P = particles_;
   const std::size_t n = P.n_owned;
-  if (s.x_at_build.size() != n || s.wall_springs.size() != n * walls.size() ||
-      s.plane_points.size() != walls.planes.size() || s.cylinder_points.size() != walls.cylinders.size()) {
+  if (s.x_at_build.size() != n || s.wall_springs.size() != n * walls_.size() ||
+      s.plane_points.size() != walls_.planes.size() || s.cylinder_points.size() != walls_.cylinders.size()) {
     throw InputError("the saved state does not belong to this system (particle or wall counts differ)");
   }
   prepare();
@@ -156,22 +169,23 @@ void Simulation::resume(const EngineState& s) {
   time_ = s.time;
   step_ = s.step;
   rebuilds_ = s.rebuilds;
-  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
-    walls.planes[w].point = s.plane_points[w];
-    walls.planes[w].normal = s.plane_normals[w];
+  for (std::size_t w = 0; w < walls_.planes.size(); ++w) {
+    walls_.planes[w].point = s.plane_points[w];
+    walls_.planes[w].normal = s.plane_normals[w];
   }
-  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
-    walls.cylinders[w].axis_point = s.cylinder_points[w];
-    walls.cylinders[w].axis_dir = s.cylinder_axes[w];
+  for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
+    walls_.cylinders[w].axis_point = s.cylinder_points[w];
+    walls_.cylinders[w].axis_dir = s.cylinder_axes[w];
   }
   // Rebuild the very list of the last build: ghosts and pairs from the positions it was built
   // from (already wrapped and ordered), then return to the current positions.
   const std::vector<Vec3> now(P.pos.begin(), P.pos.begin() + static_cast<long>(n));
   std::copy(s.x_at_build.begin(), s.x_at_build.end(), P.pos.begin());
-  make_ghosts(P, domain, cutoff_, ghosts_);
-  build_neighbor_list(P, skin_, list_, threads_, domain.periodic);
-  const std::size_t nw = walls.size();
-  wall_list_.build(P, walls, skin_, threads_, [&](std::size_t i, std::size_t w) { return s.wall_springs[i * nw + w]; });
+  make_ghosts(P, domain_, cutoff_, ghosts_);
+  build_neighbor_list(P, skin_, list_, threads_, domain_.periodic);
+  const std::size_t nw = walls_.size();
+  wall_list_.build(P, walls_, skin_, threads_,
+                   [&](std::size_t i, std::size_t w) { return s.wall_springs[i * nw + w]; });
   std::size_t loaded = 0, kept = 0;
   for (const Vec3& v : s.wall_springs) loaded += v == Vec3{} ? 0 : 1;
   for (const Vec3& v : wall_list_.spring_vector()) kept += v == Vec3{} ? 0 : 1;
@@ -185,24 +199,40 @@ void Simulation::resume(const EngineState& s) {
   ready_ = true;  // forces and torques are those saved with the particles
 }
 
+void Simulation::schedule_motion_start(std::size_t k, double t) {
+  if (k >= motions_.size()) {
+    throw InputError(fmt::format("motion {} does not exist ({} motions)", k, motions_.size()));
+  }
+  motions_[k].start_time = t;
+}
+
+void Simulation::edit_particles(const std::function<void(Particles&)>& edit) {
+  const std::size_t rows = particles_.size(), owned = particles_.n_owned;
+  edit(particles_);
+  if (particles_.size() != rows || particles_.n_owned != owned) {
+    throw std::logic_error("Simulation::edit_particles: the edit added or removed particle rows");
+  }
+}
+
 double Simulation::steps_per_shortest_contact(double v) const {
-  return shortest_contact(model, v, species_roles(particles, model.n_species())) / dt;
+  return shortest_contact(model_, v, species_roles(particles_, model_.n_species())) / opt_.dt;
 }
 
 void Simulation::check_time_step() {
   // The shortest contact the size distribution can produce (smallest radii, time_step.hpp).
-  const std::string msg = demix::check_time_step(model, dt, expected_impact_speed, warn_steps_per_contact,
-                                                 min_steps_per_contact, species_roles(particles, model.n_species()));
+  const std::string msg =
+      demix::check_time_step(model_, opt_.dt, opt_.expected_impact_speed, opt_.warn_steps_per_contact,
+                             opt_.min_steps_per_contact, species_roles(particles_, model_.n_species()));
   if (!msg.empty()) say(msg);
 }
 
 double Simulation::overlap_limit() const {
-  return max_overlap_fraction > 0.0 ? max_overlap_fraction : std::numeric_limits<double>::infinity();
+  return opt_.max_overlap_fraction > 0.0 ? opt_.max_overlap_fraction : std::numeric_limits<double>::infinity();
 }
 
 std::string Simulation::non_finite_report(bool with_springs) const {
   // The state first: a non-finite position spreads to its partners' forces within the step.
-  const Particles& P = particles;
+  const Particles& P = particles_;
   for (bool state : {true, false}) {
     for (std::size_t i = 0; i < P.n_owned; ++i) {
       std::string what;
@@ -262,12 +292,12 @@ void Simulation::stop_deep_overlap() const {
   throw SimulationError(fmt::format(
       "the overlap of {} reached {:.3g} of the smaller radius at step {} (t = {:.9g} s; limit {:.3g}); likely "
       "causes: a time step too large for the impact speed, particles created overlapping, or a wall moved into them",
-      with, worst.fraction, step_in_progress_, time_, max_overlap_fraction));
+      with, worst.fraction, step_in_progress_, time_, opt_.max_overlap_fraction));
 }
 
 void Simulation::say(const std::string& message) const {
-  if (warn) {
-    warn(message);
+  if (opt_.warn) {
+    opt_.warn(message);
   } else {
     std::cerr << message << '\n';
   }
@@ -281,14 +311,14 @@ void Simulation::note_team() {
 // Contact parameters
 
 PairParams Simulation::params(std::size_t i, std::size_t j) const {
-  const Particles& p = particles;
-  if (!model.per_contact_radii) {
-    if (p.is_free(i)) return model.table_params(p.species[i], p.species[j], !p.is_free(j));
-    return model.table_params(p.species[j], p.species[i], true);
+  const Particles& p = particles_;
+  if (!model_.per_contact_radii) {
+    if (p.is_free(i)) return model_.table_params(p.species[i], p.species[j], !p.is_free(j));
+    return model_.table_params(p.species[j], p.species[i], true);
   }
   const double r = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
   const double m = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-  return model.pair_entry(p.species[i], p.species[j]).at(r, m);
+  return model_.pair_entry(p.species[i], p.species[j]).at(r, m);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -302,7 +332,7 @@ void Simulation::step() {
   if (!ready_) setup();
   step_in_progress_ = step_ + 1;
   save_wall_pose();
-  if (integrator == Integrator::velocity_verlet) {
+  if (opt_.integrator == Integrator::velocity_verlet) {
     step_velocity_verlet();
   } else {
     step_rk4();
@@ -310,7 +340,7 @@ void Simulation::step() {
 }
 
 std::size_t Simulation::memory_bytes() const {
-  const Particles& P = particles;
+  const Particles& P = particles_;
   std::size_t b = held(P.id) + held(P.species) + held(P.motion) + held(P.radius) + held(P.mass) + held(P.inv_mass) +
                   held(P.inv_inertia) + held(P.pos) + held(P.vel) + held(P.omega) + held(P.force) + held(P.torque) +
                   held(P.scratch.i64) + held(P.scratch.i32) + held(P.scratch.f64) + held(P.scratch.v3);

@@ -1,30 +1,27 @@
 #pragma once
 // The time-step loop: ghosts → neighbour list → contact forces (pairs and walls) → integration.
 //
-// A Simulation owns the system (particles, contact model, walls, prescribed motions, periodic
-// domain, gravity) and the working state that makes the step fast (neighbour and wall lists,
-// ghost links, tangential springs aligned with the lists, per-thread spill lists). Set the public
-// members, call setup(), then step()/run().
+// A Simulation is built from a system description and the engine's options
+// (Simulation(System, EngineOptions), engine/system.hpp), which setup() (or resume()) validates
+// once. From then on the description is private and read-only from outside: the engine owns the
+// particle layout (owned rows, ghost rows after them, spatial reorders at rebuilds), the walls'
+// current pose (prescribed motion moves them), the neighbour and wall lists, ghost links,
+// tangential springs aligned with the lists and per-thread spill lists. What may change during a
+// run from outside is a short list of named methods (see "Changes during a run" below).
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "demix/boundary/motion.hpp"
-#include "demix/boundary/periodic.hpp"
 #include "demix/boundary/wall_list.hpp"
-#include "demix/boundary/walls.hpp"
-#include "demix/contact/contact_model.hpp"
-#include "demix/core/particles.hpp"
 #include "demix/engine/contact_history.hpp"
 #include "demix/engine/rebuild_check.hpp"
 #include "demix/engine/step_profile.hpp"
+#include "demix/engine/system.hpp"
 #include "demix/engine/thread_ranges.hpp"
 #include "demix/neighbor/verlet_list.hpp"
 
 namespace demix {
-
-enum class Integrator { velocity_verlet, rk4 };
 
 /// Everything beyond the particle arrays (which include forces and torques) and the system
 /// description that a run needs to continue bit for bit: the checkpoint's engine part.
@@ -52,43 +49,64 @@ struct ContactRecord {
 
 class Simulation {
  public:
-  // ---- the system: set these, then call setup() ----
-  Particles particles;
-  ContactModel model;  ///< must be built (ContactModel::build)
-  Walls walls;
-  std::vector<Motion> motions;
-  Domain domain;
-  Vec3 gravity;
-  double dt = 1e-5;  ///< s
-  Integrator integrator = Integrator::velocity_verlet;
-  double skin = 0.0;                             ///< m; 0 = 0.1 × the largest diameter
-  int threads = 0;                               ///< 0 = OpenMP's default
-  int sort_every = 1;                            ///< reorder particles in space every this many rebuilds (0: never)
-  double expected_impact_speed = 0.5;            ///< m/s, for the time-step check
-  double warn_steps_per_contact = 20;            ///< fewer steps per shortest contact: warning
-  double min_steps_per_contact = 8;              ///< fewer: refused (InputError), unless 0
-  std::function<void(const std::string&)> warn;  ///< receives warnings (default: stderr)
-  bool profile = false;  ///< time the phases of each velocity-Verlet step per thread (step_profile())
-  /// A force evaluation with an overlap above this fraction of the smaller radius of its pair
-  /// stops the step with SimulationError naming the pair (0: no limit). Every step also checks
-  /// that positions, velocities, spins, forces and torques are finite, and stops naming the
-  /// particle and the quantity when one is not.
-  double max_overlap_fraction = 0.5;
-  /// Keep the force each contact was given at every force evaluation, so that contacts() reports
-  /// the forces the step applied (set it for the steps whose contacts are written; costs a store
-  /// per contact while set).
-  bool record_contact_forces = false;
+  /// An empty engine (no particles, unbuilt model): a place to move a built Simulation into.
+  Simulation() = default;
+  /// Takes the system description and the options; nothing is checked yet (setup() or resume()
+  /// does, once).
+  Simulation(System system, EngineOptions options);
 
-  /// Validates the system, builds ghosts and the neighbour list and computes the initial forces.
+  /// Validates the description and the options (the only validation: nothing can change them
+  /// afterwards), builds ghosts and the neighbour list and computes the initial forces. Called
+  /// by the first step() if not before.
   void setup();
-  /// Instead of setup(): continue from a saved state. The particles (same order, with their
-  /// forces and torques) and the system description must be those of the run that saved it.
-  void resume(const EngineState& state);
+  /// Instead of setup(): continue from a saved state. `saved` (owned rows in the saved order,
+  /// with their forces and torques) replaces the particles given to the constructor; the rest of
+  /// the description and the options must be those of the run that saved it. Validates as
+  /// setup() does.
+  void resume(Particles saved, const EngineState& state);
   /// The engine part of a checkpoint (call between steps).
   EngineState export_state() const;
   void step();
   void run(std::int64_t steps);
 
+  // ---- the description (read-only) ----
+  /// The engine's particle arrays: owned rows [0, n_owned), then (after setup) the ghost rows.
+  /// Owned rows are reordered in space at rebuilds (sort_every); ids identify particles.
+  const Particles& particles() const { return particles_; }
+  const ContactModel& model() const { return model_; }
+  /// The walls at their current pose (prescribed motion moves them).
+  const Walls& walls() const { return walls_; }
+  const std::vector<Motion>& motions() const { return motions_; }
+  const Domain& domain() const { return domain_; }
+  Vec3 gravity() const { return gravity_; }
+  const EngineOptions& options() const { return opt_; }
+  double dt() const { return opt_.dt; }  ///< s
+  Integrator integrator() const { return opt_.integrator; }
+
+  // ---- changes during a run (between steps) ----
+  /// Keep the force each contact was given at every force evaluation, so that contacts() reports
+  /// the forces the step applied (set it for the steps whose contacts are written; costs a store
+  /// per contact while set). No effect on the results.
+  void record_contact_forces(bool on) { record_contact_forces_ = on; }
+  bool recording_contact_forces() const { return record_contact_forces_; }
+  /// Replaces EngineOptions::warn (empty: stderr).
+  void set_warning_sink(std::function<void(const std::string&)> sink) { opt_.warn = std::move(sink); }
+  /// Turns the per-thread phase timing on or off (EngineOptions::profile); timing only.
+  void set_profile(bool on) { opt_.profile = on; }
+  /// Motion k starts at time t (s; infinity: held at rest). A settling fill holds its motions
+  /// until it has settled and then starts them (scenario/filling.hpp); the motion's law and the
+  /// bodies it moves stay those of the description.
+  void schedule_motion_start(std::size_t k, double t);
+  /// Applies `edit` to the particle arrays (owned and ghost rows; it must not add or remove
+  /// rows): for tests that turn particles around or inject a broken state for the health checks.
+  /// The engine does nothing at once: the next step checks the lists against the positions at
+  /// the last build (a moved particle triggers a rebuild when the lists may miss a contact),
+  /// refreshes the ghost rows from their owners, and starts from the forces of the last force
+  /// evaluation (as if the edit had happened within the step). No validation: the step's
+  /// finiteness and overlap checks see what the edit did.
+  void edit_particles(const std::function<void(Particles&)>& edit);
+
+  // ---- counters and working state ----
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   std::int64_t rebuild_count() const { return rebuilds_; }
@@ -100,7 +118,7 @@ class Simulation {
   /// Bytes held by the particle arrays and the engine's working arrays (capacities, scratch
   /// included): the engine's own memory, without code and libraries.
   std::size_t memory_bytes() const;
-  /// Per-thread phase times since setup() or the last reset_profile() (with `profile` set).
+  /// Per-thread phase times since setup() or the last reset_profile() (with profile on).
   const StepProfile& step_profile() const { return prof_; }
   void reset_profile() { prof_.reset(threads_); }
 
@@ -116,7 +134,7 @@ class Simulation {
   double max_overlap() const;  ///< largest overlap over all contacts, m
   /// Every contact from the view of each owned particle that lists it: a pair through a periodic
   /// image appears twice, once from each owner. The forces are those the last step applied when
-  /// record_contact_forces was set for it (velocity Verlet), else the contact law evaluated on the
+  /// record_contact_forces(true) was set for it (velocity Verlet), else the contact law evaluated on the
   /// current state.
   std::vector<ContactRecord> contacts() const;
   /// Tangential spring stored for the directed pair (id_a, id_b) from a's view; 0 if none.
@@ -163,7 +181,7 @@ class Simulation {
   void refresh_ghost_copies();  ///< refresh_ghosts on the engine's threads
   /// Ghost g takes its owner's position, velocity and spin through its image transform.
   void refresh_ghost(std::size_t g) {
-    Particles& P = particles;
+    Particles& P = particles_;
     const GhostLink& l = ghosts_[g];
     const std::size_t copy = P.n_owned + g;
     P.pos[copy] = l.transform.point(P.pos[l.owner]);
@@ -182,7 +200,18 @@ class Simulation {
   [[noreturn]] void stop_non_finite(const char* where) const;
   [[noreturn]] void stop_deep_overlap() const;
   void note_team();
-  void say(const std::string& message) const;  ///< to `warn`, or stderr
+  void say(const std::string& message) const;  ///< to the warning sink, or stderr
+
+  // The description (immutable from outside once set up) and the engine's own copy of what moves:
+  // particles_ becomes the working arrays (ghost rows, reorders), walls_ the current pose.
+  Particles particles_;
+  ContactModel model_;
+  Walls walls_;
+  std::vector<Motion> motions_;
+  Domain domain_;
+  Vec3 gravity_;
+  EngineOptions opt_;
+  bool record_contact_forces_ = false;
 
   // Counters (the checkpoint's) and the step's geometry.
   double time_ = 0.0;

@@ -4,6 +4,7 @@
 #include <hdf5.h>
 #include <filesystem>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "demix/core/atomic_file.hpp"
@@ -128,7 +129,7 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
   try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
     if (f.id() < 0) throw FileError(fmt::format("cannot create checkpoint '{}'", tmp));
-    const Particles& p = sim.particles;
+    const Particles& p = sim.particles();
     const std::size_t n = p.n_owned;
     const EngineState s = sim.export_state();
     put(f.id(), "version", H5T_NATIVE_INT, std::vector<int>{kVersion});
@@ -192,8 +193,8 @@ CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
                         force.size(), torque.size()}) {
     if (k != n) throw InputError(fmt::format("checkpoint '{}': particle arrays of different lengths", path));
   }
-  Particles& p = sim.particles;
-  if (p.size() != 0) throw InputError("read_checkpoint expects a simulation without particles");
+  if (sim.particles().size() != 0) throw InputError("read_checkpoint expects a simulation without particles");
+  Particles p;
   for (std::size_t i = 0; i < n; ++i) {
     p.add(id[i], species[i], radius[i], mass[i], pos[i], vel[i], omega[i], motion[i]);
     p.force[i] = force[i];
@@ -216,7 +217,7 @@ CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   if (s.springs.size() != s.spring_keys.size())
     throw InputError(fmt::format("checkpoint '{}': springs and keys differ in length", path));
   CheckpointMeta meta = get_meta(f.id(), path);
-  sim.resume(s);
+  sim.resume(std::move(p), s);
   return meta;
 }
 

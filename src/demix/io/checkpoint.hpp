@@ -19,8 +19,9 @@ struct CheckpointMeta {
 
 void write_checkpoint(const Simulation& sim, const std::string& path, const CheckpointMeta& meta = {});
 
-/// Loads a checkpoint into `sim`, whose system description (model, walls, motions, domain,
-/// settings) must be the one that wrote it and which holds no particles yet; then resumes.
+/// Loads a checkpoint into `sim`, built (not set up) from the system description (model, walls,
+/// motions, domain) and options that wrote it, with no particles; resumes it with the saved
+/// particle rows (Simulation::resume).
 /// Throws InputError naming the file if it is missing, damaged or from another system.
 /// Returns the driver's metadata.
 CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path);

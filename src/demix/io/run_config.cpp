@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 #include "demix/contact/presets.hpp"
 #include "demix/core/error.hpp"
@@ -96,7 +97,7 @@ const FillSpec& RunConfig::fill() const {
   return experiment.fill;
 }
 
-void build_system(const RunConfig& c, Simulation& sim) {
+void build_system(const RunConfig& c, System& sys, EngineOptions& opt) {
   Preset preset = make_preset(c.preset, c.clamp_normal, c.per_contact);
   ContactModel& m = preset.model;
   if (!c.mixture.diameters.empty()) {
@@ -118,18 +119,25 @@ void build_system(const RunConfig& c, Simulation& sim) {
   }
   for (auto& s : m.species) s.polydispersity = c.mixture.polydispersity;
   m.build();
-  sim.model = m;
-  sim.dt = c.dt;
-  sim.integrator = c.integrator;
-  sim.threads = c.threads;
-  sim.skin = c.skin;
-  sim.expected_impact_speed = c.expected_impact_speed;
-  sim.warn_steps_per_contact = c.warn_steps;
-  sim.min_steps_per_contact = c.min_steps;
-  if (c.scenario == "chute") build_chute(c.chute, sim, preset.wall_material);
-  if (c.scenario == "parallel_split_bottom") build_parallel_split_bottom(c.parallel, sim, preset.wall_material);
-  if (c.scenario == "circular_split_bottom") build_circular_split_bottom(c.circular, sim, preset.wall_material);
-  if (c.scenario == "experiment_cell") build_experiment_cell(c.experiment, sim, preset.wall_material);
+  sys.model = m;
+  opt.dt = c.dt;
+  opt.integrator = c.integrator;
+  opt.threads = c.threads;
+  opt.skin = c.skin;
+  opt.expected_impact_speed = c.expected_impact_speed;
+  opt.warn_steps_per_contact = c.warn_steps;
+  opt.min_steps_per_contact = c.min_steps;
+  if (c.scenario == "chute") build_chute(c.chute, sys, preset.wall_material);
+  if (c.scenario == "parallel_split_bottom") build_parallel_split_bottom(c.parallel, sys, preset.wall_material);
+  if (c.scenario == "circular_split_bottom") build_circular_split_bottom(c.circular, sys, preset.wall_material);
+  if (c.scenario == "experiment_cell") build_experiment_cell(c.experiment, sys, preset.wall_material);
+}
+
+Simulation build_simulation(const RunConfig& c) {
+  System sys;
+  EngineOptions opt;
+  build_system(c, sys, opt);
+  return Simulation(std::move(sys), std::move(opt));
 }
 
 RunConfig load_run_config(const std::string& path) {
@@ -314,8 +322,9 @@ RunConfig load_run_config(const std::string& path) {
     RunConfig dry = c;
     dry.parallel.place_particles = dry.circular.place_particles = dry.experiment.place_particles = false;
     try {
-      Simulation sim;
-      build_system(dry, sim);
+      System sys;
+      EngineOptions opt;
+      build_system(dry, sys, opt);
     } catch (const InputError& e) {
       if (std::string(e.what()).starts_with(path)) throw;
       throw InputError(fmt::format("{}: {}", table_at, e.what()));

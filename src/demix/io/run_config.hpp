@@ -87,9 +87,13 @@ RunConfig load_run_config(const std::string& path);
 /// The fully resolved configuration (every default filled in) as TOML text.
 std::string resolved_toml(const RunConfig& c);
 
-/// Builds the system described by `c` into `sim` (not yet set up): the contact preset, the
-/// mixture's species and the scenario's geometry and particles. load_run_config builds it
-/// without particles to validate the geometry. Throws InputError.
-void build_system(const RunConfig& c, Simulation& sim);
+/// Builds the system described by `c` into `sys` (the contact preset, the mixture's species and
+/// the scenario's geometry and particles) and the engine's options of its [run] table into
+/// `opt`. load_run_config builds it without particles to validate the geometry. Throws
+/// InputError.
+void build_system(const RunConfig& c, System& sys, EngineOptions& opt);
+
+/// A Simulation (not yet set up) of the system and options build_system makes of `c`.
+Simulation build_simulation(const RunConfig& c);
 
 }  // namespace demix

@@ -195,13 +195,13 @@ void SnapshotWriter::write(const Particles& p, double time, long long step) {
 }
 
 void SnapshotWriter::write(const Simulation& sim, bool with_contacts) {
-  write(sim.particles, sim.time(), sim.step_count());
+  write(sim.particles(), sim.time(), sim.step_count());
   if (!with_contacts) return;
   // A pair through a periodic image is listed by both owners: keep the record with id_i < id_j.
   std::vector<std::int64_t> id_i, id_j;
   std::vector<Vec3> force, branch, point;
   for (const ContactRecord& c : sim.contacts()) {
-    if (c.id_j >= 0 && c.j >= sim.particles.n_owned && c.id_i > c.id_j) continue;
+    if (c.id_j >= 0 && c.j >= sim.particles().n_owned && c.id_i > c.id_j) continue;
     id_i.push_back(c.id_i);
     id_j.push_back(c.id_j);
     force.push_back(c.force);

@@ -11,7 +11,7 @@ namespace demix {
 
 Thermo measure(const Simulation& sim) {
   Thermo t{sim.kinetic_energy(), sim.rotational_energy(), {}, 0, 0.0, 0.0};
-  const Particles& p = sim.particles;
+  const Particles& p = sim.particles();
   double mass = 0.0;
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     if (!p.is_free(i)) continue;
@@ -35,14 +35,14 @@ namespace {
   throw SimulationError(fmt::format(
       "particle {} left the domain at t = {:.6g} s ({}); likely cause: it passed through a wall because the "
       "time step is too large for its speed",
-      sim.particles.id[i], sim.time(), where));
+      sim.particles().id[i], sim.time(), where));
 }
 
 }  // namespace
 
 void check_health(const Simulation& sim, const Thermo& th, double max_fraction) {
-  const Particles& p = sim.particles;
-  const Domain& d = sim.domain;
+  const Particles& p = sim.particles();
+  const Domain& d = sim.domain();
   // A periodic sector about z: the box (the annulus's bounding square) gives the outer radius.
   const double r_max = std::max({std::abs(d.lo.x), std::abs(d.hi.x), std::abs(d.lo.y), std::abs(d.hi.y)});
   for (std::size_t i = 0; i < p.n_owned; ++i) {

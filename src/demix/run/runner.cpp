@@ -8,8 +8,10 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "demix/contact/presets.hpp"
 #include "demix/contact/time_step.hpp"
@@ -30,9 +32,9 @@ namespace demix {
 namespace fs = std::filesystem;
 
 SpeciesRoles run_species_roles(const RunConfig& c, const Simulation& sim) {
-  const int n = sim.model.n_species();
-  SpeciesRoles roles = species_roles(sim.particles, n);
-  if (sim.particles.n_owned == 0) {
+  const int n = sim.model().n_species();
+  SpeciesRoles roles = species_roles(sim.particles(), n);
+  if (sim.particles().n_owned == 0) {
     // The scenario builders append their prescribed species to the mixture's.
     const int n_mix = c.mixture.diameters.empty() ? make_preset(c.preset).model.n_species()
                                                   : static_cast<int>(c.mixture.diameters.size());
@@ -49,7 +51,7 @@ std::string check_run_time_step(const RunConfig& c, const Simulation& sim) {
   const std::string why = fmt::format(" (impact speed {:.3g} m/s: {}{})", c.expected_impact_speed, c.impact_speed_basis,
                                       from_file ? "" : "; [run] expected_impact_speed sets it");
   try {
-    const std::string w = check_time_step(sim.model, c.dt, c.expected_impact_speed, c.warn_steps, c.min_steps, roles);
+    const std::string w = check_time_step(sim.model(), c.dt, c.expected_impact_speed, c.warn_steps, c.min_steps, roles);
     return w.empty() ? w : w + why;
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}{}", c.file, e.what(), why));
@@ -98,7 +100,7 @@ constexpr const char* kThermoHeader =
 
 std::vector<std::string> species_names(const Simulation& sim) {
   std::vector<std::string> names;
-  for (const auto& s : sim.model.species) names.push_back(s.name);
+  for (const auto& s : sim.model().species) names.push_back(s.name);
   return names;
 }
 
@@ -126,12 +128,18 @@ class RunSession {
 
   /// A new run: everything that can be refused is checked before the run directory exists.
   void start_new() {
-    build_system(c_, sim_);
-    attach_warnings();
-    // The time-step rule, with the origin of the impact speed in its messages; not again in setup.
+    System sys;
+    EngineOptions opt;
+    build_system(c_, sys, opt);
+    opt.warn = warning_sink();
+    opt.max_overlap_fraction = o_.max_overlap_fraction;  // checked by the engine at every step
+    // The time-step rule is checked here, with the origin of the impact speed in its messages:
+    // the engine's own check (in setup) is switched off.
+    opt.warn_steps_per_contact = opt.min_steps_per_contact = 0.0;
+    sim_ = Simulation(std::move(sys), std::move(opt));
     const std::string w = check_run_time_step(c_, sim_);
-    if (!w.empty()) sim_.warn(w);
-    sim_.warn_steps_per_contact = sim_.min_steps_per_contact = 0.0;
+    if (!w.empty()) warning_sink()(w);
+    sim_.record_contact_forces(c_.output.contacts);  // the first frame's (set-up)
     sim_.setup();
     if (fs::exists(dir_) && !fs::is_empty(dir_)) {
       throw InputError(fmt::format("run directory '{}' exists and is not empty; choose another --out", dir_.string()));
@@ -139,7 +147,7 @@ class RunSession {
     fs::create_directories(dir_ / "checkpoints");
     write_file_atomically(dir_ / "config.toml", resolved_toml(c_));
     snaps_.emplace(dir_.string(), species_names(sim_));
-    if (c_.output.lammps_dump) dump_.emplace(dir_.string(), sim_.domain);
+    if (c_.output.lammps_dump) dump_.emplace(dir_.string(), sim_.domain());
     thermo_.emplace((dir_ / "thermo.csv").string(), kThermoHeader);
     derive_intervals();
     announce("run");
@@ -164,13 +172,16 @@ class RunSession {
     std::string why;
     std::vector<fs::path> unreadable;
     for (const fs::path& path : candidates) {
-      Simulation sim;
       RunConfig dry = c_;
       dry.chute.place_particles = dry.parallel.place_particles = dry.circular.place_particles =
           dry.experiment.place_particles = false;
-      build_system(dry, sim);
-      sim.particles = Particles{};
-      sim.warn = [](const std::string&) {};  // said when the run started
+      System sys;
+      EngineOptions opt;
+      build_system(dry, sys, opt);
+      sys.particles = Particles{};           // the checkpoint's rows replace them
+      opt.warn = [](const std::string&) {};  // said when the run started
+      opt.max_overlap_fraction = o_.max_overlap_fraction;
+      Simulation sim(std::move(sys), std::move(opt));
       try {
         meta_ = read_checkpoint(sim, path.string());
       } catch (const InputError& e) {
@@ -196,7 +207,8 @@ class RunSession {
       throw InputError(fmt::format("{}: no valid checkpoint to resume from{}; start the run again with demix run",
                                    (dir_ / "checkpoints").string(), why.empty() ? " (there are none)" : why));
     }
-    attach_warnings();
+    sim_.set_warning_sink(warning_sink());
+    sim_.record_contact_forces(c_.output.contacts);
     // Outputs after the checkpoint are dropped; the run writes them again, identically.
     auto count = [&](const char* key) {
       const auto it = meta_.ints.find(key);
@@ -212,7 +224,7 @@ class RunSession {
                                           static_cast<int>(count("snapshot_segments")),
                                           static_cast<int>(count("snapshot_frames"))));
     if (c_.output.lammps_dump) {
-      dump_.emplace(LammpsDumpWriter::resume(dir_.string(), sim_.domain, static_cast<int>(count("dump_segments"))));
+      dump_.emplace(LammpsDumpWriter::resume(dir_.string(), sim_.domain(), static_cast<int>(count("dump_segments"))));
     }
     thermo_.emplace(ThermoLog::resume((dir_ / "thermo.csv").string(), kThermoHeader, count("thermo_rows")));
     for (const auto& e : fs::directory_iterator(dir_)) {
@@ -272,7 +284,7 @@ class RunSession {
         }
         // Contacts written with a frame carry the forces their step applied (recorded by the
         // engine); a settled fill's frame may come at any settling step.
-        sim_.record_contact_forces = c_.output.contacts && (phase_ == Phase::settling || next_step_writes_frame());
+        sim_.record_contact_forces(c_.output.contacts && (phase_ == Phase::settling || next_step_writes_frame()));
         sim_.step();
         if (phase_ == Phase::settling) {
           after_settling_step();
@@ -302,12 +314,11 @@ class RunSession {
   }
 
  private:
-  void attach_warnings() {
-    sim_.warn = [quiet = o_.quiet](const std::string& msg) {
+  /// The engine's warnings, on stderr unless quiet.
+  std::function<void(const std::string&)> warning_sink() const {
+    return [quiet = o_.quiet](const std::string& msg) {
       if (!quiet) std::fprintf(stderr, "demix: %s\n", msg.c_str());
     };
-    sim_.max_overlap_fraction = o_.max_overlap_fraction;  // checked by the engine at every step
-    sim_.record_contact_forces = c_.output.contacts;      // the first frame's (set-up)
   }
 
   void derive_intervals() {
@@ -317,14 +328,14 @@ class RunSession {
     checkpoint_every_ =
         c_.output.checkpoint_interval > 0 ? std::max(1L, std::lround(c_.output.checkpoint_interval / c_.dt)) : 0;
     flowing_ = 0;
-    for (std::size_t i = 0; i < sim_.particles.n_owned; ++i) flowing_ += sim_.particles.is_free(i);
+    for (std::size_t i = 0; i < sim_.particles().n_owned; ++i) flowing_ += sim_.particles().is_free(i);
     tty_ = isatty(STDERR_FILENO);
   }
 
   void announce(const char* verb) {
     if (o_.quiet) return;
     std::fprintf(stderr, "demix %s: %s scenario, %zu particles (%zu flowing), %ld steps of %g s, %d thread(s)\n", verb,
-                 c_.scenario.c_str(), sim_.particles.n_owned, flowing_, total_, c_.dt, sim_.thread_count());
+                 c_.scenario.c_str(), sim_.particles().n_owned, flowing_, total_, c_.dt, sim_.thread_count());
   }
 
   std::int64_t sheared_steps() const { return sim_.step_count() - phase_start_; }
@@ -426,7 +437,7 @@ class RunSession {
   /// Publishes the outputs, then writes the checkpoint that matches them; keeps the newest few.
   void write_frame() {
     snaps_->write(sim_, c_.output.contacts);
-    if (dump_) dump_->write(sim_.particles, sim_.step_count());
+    if (dump_) dump_->write(sim_.particles(), sim_.step_count());
   }
 
   void checkpoint() {

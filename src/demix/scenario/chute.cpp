@@ -137,8 +137,8 @@ std::vector<long> chute_flowing_counts(const ChuteSpec& spec, const ContactModel
   return counts;
 }
 
-ChuteInfo build_chute(const ChuteSpec& spec, Simulation& sim, int wall_material) {
-  ContactModel& model = sim.model;
+ChuteInfo build_chute(const ChuteSpec& spec, System& sys, int wall_material) {
+  ContactModel& model = sys.model;
   const int n_flow_species = model.n_species();
   check_mixture_and_fraction(spec, n_flow_species);
   const double half = spec.free_half_width();
@@ -153,18 +153,18 @@ ChuteInfo build_chute(const ChuteSpec& spec, Simulation& sim, int wall_material)
   model.build();
   info.rough_species = model.n_species() - 1;
 
-  Particles& p = sim.particles;
+  Particles& p = sys.particles;
   const double y_wall = 0.5 * spec.width_y;
-  Domain& d = sim.domain;
+  Domain& d = sys.domain;
   d.periodic = {true, false, true};
   d.lo = {0.0, -y_wall, 0.0};
   d.hi = {spec.depth_x, y_wall, spec.length_z};
-  sim.walls.planes.push_back({{0, -y_wall, 0}, {0, 1, 0}, wall_material, -1, "wall y-"});
-  sim.walls.planes.push_back({{0, y_wall, 0}, {0, -1, 0}, wall_material, -1, "wall y+"});
-  sim.gravity = {0, 0, -spec.gravity};
-  sim.motions.push_back(Motion::at_rest());
-  sim.motions.back().name = "rough walls";
-  const int fixed = static_cast<int>(sim.motions.size() - 1);
+  sys.walls.planes.push_back({{0, -y_wall, 0}, {0, 1, 0}, wall_material, -1, "wall y-"});
+  sys.walls.planes.push_back({{0, y_wall, 0}, {0, -1, 0}, wall_material, -1, "wall y+"});
+  sys.gravity = {0, 0, -spec.gravity};
+  sys.motions.push_back(Motion::at_rest());
+  sys.motions.back().name = "rough walls";
+  const int fixed = static_cast<int>(sys.motions.size() - 1);
   if (!spec.place_particles) return info;
 
   std::mt19937_64 rng(spec.seed);

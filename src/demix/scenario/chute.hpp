@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "demix/engine/simulation.hpp"
+#include "demix/engine/system.hpp"
 
 namespace demix {
 
@@ -78,9 +78,9 @@ struct ChuteInfo {
   int relax_iterations = 0;
 };
 
-/// Builds the chute into `sim` (particles, walls, domain, motion for the fixed layer, gravity).
+/// Builds the chute into `sys` (particles, walls, domain, motion for the fixed layer, gravity).
 /// The model must be set and built; a species "rough" is added for the wall spheres.
 /// `wall_material` is the material of the walls and rough spheres. Throws InputError.
-ChuteInfo build_chute(const ChuteSpec& spec, Simulation& sim, int wall_material);
+ChuteInfo build_chute(const ChuteSpec& spec, System& sys, int wall_material);
 
 }  // namespace demix

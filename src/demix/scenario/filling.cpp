@@ -12,7 +12,8 @@ namespace demix {
 
 double kinetic_energy_per_particle(const Simulation& sim) {
   std::size_t n = 0;
-  for (std::size_t i = 0; i < sim.particles.n_owned; ++i) n += sim.particles.is_free(i);
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.n_owned; ++i) n += p.is_free(i);
   return n > 0 ? sim.kinetic_energy() / static_cast<double>(n) : 0.0;
 }
 
@@ -30,10 +31,10 @@ Settler::Settler(const SettleSpec& spec, double start_time, std::int64_t start_s
 }
 
 void Settler::hold(Simulation& sim) {
-  configured_start_.resize(sim.motions.size());
-  for (std::size_t k = 0; k < sim.motions.size(); ++k) {
-    configured_start_[k] = sim.motions[k].start_time;
-    sim.motions[k].start_time = std::numeric_limits<double>::infinity();
+  configured_start_.resize(sim.motions().size());
+  for (std::size_t k = 0; k < sim.motions().size(); ++k) {
+    configured_start_[k] = sim.motions()[k].start_time;
+    sim.schedule_motion_start(k, std::numeric_limits<double>::infinity());
   }
 }
 
@@ -59,13 +60,13 @@ bool Settler::settled(const Simulation& sim, SettleResult& r) const {
 }
 
 void Settler::release(Simulation& sim, double settle_time) const {
-  for (std::size_t k = 0; k < sim.motions.size() && k < configured_start_.size(); ++k) {
-    sim.motions[k].start_time = settle_time + configured_start_[k];
+  for (std::size_t k = 0; k < sim.motions().size() && k < configured_start_.size(); ++k) {
+    sim.schedule_motion_start(k, settle_time + configured_start_[k]);
   }
 }
 
 SettleResult settle(Simulation& sim, const SettleSpec& spec, const std::function<void(const Simulation&)>& on_check) {
-  Settler settler(spec, sim.time(), sim.step_count(), sim.dt);
+  Settler settler(spec, sim.time(), sim.step_count(), sim.dt());
   settler.hold(sim);
   SettleResult r;
   for (;;) {

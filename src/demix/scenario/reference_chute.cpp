@@ -15,10 +15,10 @@
 
 namespace demix {
 
-ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed, bool place) {
+ReferenceChute build_reference_chute(System& sys, EngineOptions& opt, long flowing, std::uint64_t seed, bool place) {
   Preset preset = make_preset("glass-soft");
-  sim.model = preset.model;
-  sim.dt = 1e-5;
+  sys.model = preset.model;
+  opt.dt = 1e-5;
   ChuteSpec spec;
   spec.seed = seed;
   const double standard = 8080.0;
@@ -27,16 +27,16 @@ ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_
   if (flowing != 8080) spec.particle_count = flowing;
   spec.place_particles = place;
   ReferenceChute r;
-  r.info = build_chute(spec, sim, preset.wall_material);
+  r.info = build_chute(spec, sys, preset.wall_material);
   return r;
 }
 
 void write_lammps_workload(const Simulation& sim, int rough_species, const std::string& dir, long steps, double skin) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
-  const Particles& p = sim.particles;
-  const Domain& d = sim.domain;
-  const Material& glass_m = sim.model.materials.at(0);
+  const Particles& p = sim.particles();
+  const Domain& d = sim.domain();
+  const Material& glass_m = sim.model().materials.at(0);
   {
     auto out = fmt::output_file((fs::path(dir) / "chute.data").string());
     out.print("demix reference chute: {} particles\n\n{} atoms\n3 atom types\n\n", p.n_owned, p.n_owned);
@@ -72,7 +72,7 @@ void write_lammps_workload(const Simulation& sim, int rough_species, const std::
       "fix integ flowing nve/sphere\n"
       "compute vz flowing reduce ave vz\n"
       "timestep {:.6g}\nthermo_style custom step atoms ke c_vz\nthermo {}\nrun {}\n",
-      model, skin, model, d.lo.y, d.hi.y, sim.dt, std::max(1L, steps / 4), steps);
+      model, skin, model, d.lo.y, d.hi.y, sim.dt(), std::max(1L, steps / 4), steps);
 }
 
 void replicate_along_x(Particles& p, double length_x, int copies) {

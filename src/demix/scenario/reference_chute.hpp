@@ -15,8 +15,10 @@ struct ReferenceChute {
 };
 
 /// Builds the workload with about `flowing` flowing particles (8080 for the standard box).
-/// place = false: model, walls and domain only (particles come from a saved state).
-ReferenceChute build_reference_chute(Simulation& sim, long flowing, std::uint64_t seed = 1, bool place = true);
+/// place = false: model, walls and domain only (particles come from a saved state). Sets the
+/// workload's time step in `opt`.
+ReferenceChute build_reference_chute(System& sys, EngineOptions& opt, long flowing, std::uint64_t seed = 1,
+                                     bool place = true);
 
 /// Writes the current state as a LAMMPS data file plus an input script that runs `steps` steps
 /// of the same model (pair_style granular: hertz/material, damping tsuji, tangential mindlin;

@@ -178,7 +178,7 @@ double split_clearance(const GluedLayerSpec& g, double r, double grain_radius) {
 /// the strip along the split (split_clearance), relaxed to no overlap among themselves; each
 /// bead joins the motion group of its half. The area fraction is that of the base outside the
 /// groove (the strip of a mean bead's clearance), so the beaded part is as dense as asked.
-void place_glued(Simulation& sim, const GluedLayerSpec& g, const BaseShape& shape, int species, int wall_material,
+void place_glued(System& sys, const GluedLayerSpec& g, const BaseShape& shape, int species, int wall_material,
                  double grain_radius, std::mt19937_64& rng, SplitBottomInfo& info) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double beaded =
@@ -209,9 +209,9 @@ void place_glued(Simulation& sim, const GluedLayerSpec& g, const BaseShape& shap
     shape.keep_off_split(x, split_clearance(g, r, grain_radius));
     x.z = r;
   };
-  relax_overlaps(layer, sim.domain, on_base, 1e-6, 50000);
-  Particles& p = sim.particles;
-  const double rho = sim.model.materials.at(static_cast<std::size_t>(wall_material)).density;
+  relax_overlaps(layer, sys.domain, on_base, 1e-6, 50000);
+  Particles& p = sys.particles;
+  const double rho = sys.model.materials.at(static_cast<std::size_t>(wall_material)).density;
   std::int64_t next_id = static_cast<std::int64_t>(p.n_owned);
   for (std::size_t k = 0; k < layer.n_owned; ++k) {
     const int group = shape.glued_group(layer.pos[k]);
@@ -224,16 +224,16 @@ void place_glued(Simulation& sim, const GluedLayerSpec& g, const BaseShape& shap
       throw InputError(
           fmt::format("{}: the half '{}' got no glued beads: it has no room for them outside the groove "
                       "along the split; allowed: a wider half, smaller beads, or glued_split_groove = false",
-                      shape.who, sim.motions[m].name));
+                      shape.who, sys.motions[m].name));
     }
   }
 }
 
 /// Places the flowing particles of the fill (its initial condition) in the loose pour volume
 /// above the glued layer and relaxes them to no overlap.
-void place_fill(Simulation& sim, const FillSpec& f, const BaseShape& shape, int n_flow, std::mt19937_64& rng,
+void place_fill(System& sys, const FillSpec& f, const BaseShape& shape, int n_flow, std::mt19937_64& rng,
                 SplitBottomInfo& info) {
-  const ContactModel& m = sim.model;
+  const ContactModel& m = sys.model;
   // Layers in settled coordinates, each with its composition by mass.
   struct Layer {
     double z0, z1;
@@ -272,7 +272,7 @@ void place_fill(Simulation& sim, const FillSpec& f, const BaseShape& shape, int 
 
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  Particles& p = sim.particles;
+  Particles& p = sys.particles;
   std::int64_t next_id = static_cast<std::int64_t>(p.n_owned);
   info.per_species.assign(static_cast<std::size_t>(n_flow), 0);
   double placed_volume = 0.0;
@@ -302,34 +302,34 @@ void place_fill(Simulation& sim, const FillSpec& f, const BaseShape& shape, int 
     shape.confine(x, r);
     x.z = std::clamp(x.z, g + r, top - r);
   };
-  info.relax_iterations = relax_overlaps(p, sim.domain, in_pour, 1e-6, 50000).iterations;
-  sim.domain.hi.z = top;
+  info.relax_iterations = relax_overlaps(p, sys.domain, in_pour, 1e-6, 50000).iterations;
+  sys.domain.hi.z = top;
 }
 
 /// The common part of all cells once the shape, walls and motions are set.
-SplitBottomInfo fill_cell(Simulation& sim, const GluedLayerSpec& glued, const FillSpec& fill, const BaseShape& shape,
+SplitBottomInfo fill_cell(System& sys, const GluedLayerSpec& glued, const FillSpec& fill, const BaseShape& shape,
                           int n_flow, int wall_material, bool place) {
   SplitBottomInfo info;
-  info.glued_species = sim.model.n_species() - 1;
+  info.glued_species = sys.model.n_species() - 1;
   info.base_area = shape.area;
   info.glued_top = glued.diameter_max;
-  info.glued_per_motion.assign(sim.motions.size(), 0);
+  info.glued_per_motion.assign(sys.motions.size(), 0);
   info.pour_top = info.glued_top + (fill.height - info.glued_top) * fill.solids_fraction / fill.pour_solids_fraction;
-  sim.domain.hi.z = info.pour_top;
-  sim.gravity = {0, 0, -fill.gravity};
+  sys.domain.hi.z = info.pour_top;
+  sys.gravity = {0, 0, -fill.gravity};
   if (!place) return info;
   std::mt19937_64 rng(fill.seed);
-  place_glued(sim, glued, shape, info.glued_species, wall_material, largest_flowing_radius(sim.model, n_flow), rng,
+  place_glued(sys, glued, shape, info.glued_species, wall_material, largest_flowing_radius(sys.model, n_flow), rng,
               info);
-  place_fill(sim, fill, shape, n_flow, rng, info);
+  place_fill(sys, fill, shape, n_flow, rng, info);
   return info;
 }
 
 }  // namespace
 
-SplitBottomInfo build_parallel_split_bottom(const ParallelSplitBottomSpec& spec, Simulation& sim, int wall_material) {
+SplitBottomInfo build_parallel_split_bottom(const ParallelSplitBottomSpec& spec, System& sys, int wall_material) {
   const char* who = "parallel_split_bottom";
-  ContactModel& model = sim.model;
+  ContactModel& model = sys.model;
   const int n_flow = model.n_species();
   check_glued(spec.glued, who);
   check_fill(spec.fill, model, n_flow, spec.glued.diameter_max, who);
@@ -341,21 +341,21 @@ SplitBottomInfo build_parallel_split_bottom(const ParallelSplitBottomSpec& spec,
   add_glued_species(model, spec.glued, wall_material);
 
   const double half = 0.5 * spec.width_y;
-  Domain& d = sim.domain;
+  Domain& d = sys.domain;
   d.periodic = {true, false, false};
   d.lo = {0.0, -half, 0.0};
   d.hi = {spec.length_x, half, spec.fill.height};
-  sim.motions.push_back(Motion::translating({-spec.speed, 0, 0}));
-  sim.motions.back().name = "half y<0";
-  sim.motions.push_back(Motion::translating({spec.speed, 0, 0}));
-  sim.motions.back().name = "half y>0";
-  const int minus = static_cast<int>(sim.motions.size()) - 2, plus = minus + 1;
+  sys.motions.push_back(Motion::translating({-spec.speed, 0, 0}));
+  sys.motions.back().name = "half y<0";
+  sys.motions.push_back(Motion::translating({spec.speed, 0, 0}));
+  sys.motions.back().name = "half y>0";
+  const int minus = static_cast<int>(sys.motions.size()) - 2, plus = minus + 1;
   const Vec3 ey{0, 1, 0};
-  sim.walls.planes.push_back(
+  sys.walls.planes.push_back(
       {{0, 0, 0}, {0, 0, 1}, wall_material, minus, "base y<0", PlaneRegion::band(ey, -kInf, 0.0)});
-  sim.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, wall_material, plus, "base y>0", PlaneRegion::band(ey, 0.0, kInf)});
-  sim.walls.planes.push_back({{0, -half, 0}, {0, 1, 0}, wall_material, minus, "wall y-", PlaneRegion::everywhere()});
-  sim.walls.planes.push_back({{0, half, 0}, {0, -1, 0}, wall_material, plus, "wall y+", PlaneRegion::everywhere()});
+  sys.walls.planes.push_back({{0, 0, 0}, {0, 0, 1}, wall_material, plus, "base y>0", PlaneRegion::band(ey, 0.0, kInf)});
+  sys.walls.planes.push_back({{0, -half, 0}, {0, 1, 0}, wall_material, minus, "wall y-", PlaneRegion::everywhere()});
+  sys.walls.planes.push_back({{0, half, 0}, {0, -1, 0}, wall_material, plus, "wall y+", PlaneRegion::everywhere()});
 
   BaseShape shape;
   shape.who = who;
@@ -370,12 +370,12 @@ SplitBottomInfo build_parallel_split_bottom(const ParallelSplitBottomSpec& spec,
   shape.strip_area = [&spec, half](double c) { return 2.0 * std::min(c, half) * spec.length_x; };
   shape.keep_off_split = [](Vec3& x, double c) { x.y = x.y < 0.0 ? std::min(x.y, -c) : std::max(x.y, c); };
   shape.glued_group = [minus, plus](const Vec3& x) { return x.y < 0.0 ? minus : plus; };
-  return fill_cell(sim, spec.glued, spec.fill, shape, n_flow, wall_material, spec.place_particles);
+  return fill_cell(sys, spec.glued, spec.fill, shape, n_flow, wall_material, spec.place_particles);
 }
 
-SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec, Simulation& sim, int wall_material) {
+SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec, System& sys, int wall_material) {
   const char* who = spec.sector_angle > 0.0 ? "circular_split_bottom" : "experiment_cell";
-  ContactModel& model = sim.model;
+  ContactModel& model = sys.model;
   const int n_flow = model.n_species();
   check_glued(spec.glued, who);
   check_fill(spec.fill, model, n_flow, spec.glued.diameter_max, who);
@@ -405,25 +405,25 @@ SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec,
   }
   add_glued_species(model, spec.glued, wall_material);
 
-  Domain& d = sim.domain;
+  Domain& d = sys.domain;
   d.periodic = {false, false, false};
   d.sector_angle = sector ? spec.sector_angle : 0.0;
   d.sector_inner_radius = sector ? spec.r_inner : 0.0;
   d.lo = {-spec.r_outer, -spec.r_outer, 0.0};
   d.hi = {spec.r_outer, spec.r_outer, spec.fill.height};
-  sim.motions.push_back(Motion::rotating(spec.omega, {0, 0, 0}, {0, 0, 1}));
-  sim.motions.back().name = "inner base";
-  sim.motions.push_back(Motion::at_rest());
-  sim.motions.back().name = "outer base";
-  const int inner = static_cast<int>(sim.motions.size()) - 2, outer = inner + 1;
-  sim.walls.planes.push_back(
+  sys.motions.push_back(Motion::rotating(spec.omega, {0, 0, 0}, {0, 0, 1}));
+  sys.motions.back().name = "inner base";
+  sys.motions.push_back(Motion::at_rest());
+  sys.motions.back().name = "outer base";
+  const int inner = static_cast<int>(sys.motions.size()) - 2, outer = inner + 1;
+  sys.walls.planes.push_back(
       {{0, 0, 0}, {0, 0, 1}, wall_material, inner, "base r<R_s", PlaneRegion::annulus(0.0, spec.r_split)});
-  sim.walls.planes.push_back(
+  sys.walls.planes.push_back(
       {{0, 0, 0}, {0, 0, 1}, wall_material, -1, "base r>=R_s", PlaneRegion::annulus(spec.r_split, kInf)});
   if (spec.r_inner > 0.0) {
-    sim.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, spec.r_inner, false, wall_material, inner, "inner wall"});
+    sys.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, spec.r_inner, false, wall_material, inner, "inner wall"});
   }
-  sim.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, spec.r_outer, true, wall_material, -1, "outer wall"});
+  sys.walls.cylinders.push_back({{0, 0, 0}, {0, 0, 1}, spec.r_outer, true, wall_material, -1, "outer wall"});
 
   BaseShape shape;
   shape.who = who;
@@ -461,10 +461,10 @@ SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec,
   shape.glued_group = [&spec, inner, outer](const Vec3& x) {
     return std::hypot(x.x, x.y) < spec.r_split ? inner : outer;
   };
-  return fill_cell(sim, spec.glued, spec.fill, shape, n_flow, wall_material, spec.place_particles);
+  return fill_cell(sys, spec.glued, spec.fill, shape, n_flow, wall_material, spec.place_particles);
 }
 
-SplitBottomInfo build_experiment_cell(const ExperimentCellSpec& spec, Simulation& sim, int wall_material) {
+SplitBottomInfo build_experiment_cell(const ExperimentCellSpec& spec, System& sys, int wall_material) {
   CircularSplitBottomSpec c;
   c.r_inner = 0.0;
   c.r_outer = spec.r_outer;
@@ -474,7 +474,7 @@ SplitBottomInfo build_experiment_cell(const ExperimentCellSpec& spec, Simulation
   c.glued = spec.glued;
   c.fill = spec.fill;
   c.place_particles = spec.place_particles;
-  return build_circular_split_bottom(c, sim, wall_material);
+  return build_circular_split_bottom(c, sys, wall_material);
 }
 
 }  // namespace demix

@@ -23,7 +23,7 @@
 #include <numbers>
 #include <vector>
 
-#include "demix/engine/simulation.hpp"
+#include "demix/engine/system.hpp"
 
 namespace demix {
 
@@ -105,11 +105,11 @@ struct SplitBottomInfo {
   int relax_iterations = 0;
 };
 
-/// Builds the cells into `sim` (particles, walls, domain, motions, gravity). The model must be
+/// Builds the cells into `sys` (particles, walls, domain, motions, gravity). The model must be
 /// set and built with the flowing species; a species "glued" is added. `wall_material` is the
 /// material of the walls and glued beads. Throws InputError.
-SplitBottomInfo build_parallel_split_bottom(const ParallelSplitBottomSpec& spec, Simulation& sim, int wall_material);
-SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec, Simulation& sim, int wall_material);
-SplitBottomInfo build_experiment_cell(const ExperimentCellSpec& spec, Simulation& sim, int wall_material);
+SplitBottomInfo build_parallel_split_bottom(const ParallelSplitBottomSpec& spec, System& sys, int wall_material);
+SplitBottomInfo build_circular_split_bottom(const CircularSplitBottomSpec& spec, System& sys, int wall_material);
+SplitBottomInfo build_experiment_cell(const ExperimentCellSpec& spec, System& sys, int wall_material);
 
 }  // namespace demix
