@@ -6,6 +6,8 @@ demix_test(test_contact_history SOURCES test_contact_history.cpp LABELS unit)
 # The contact history alone: hand-over through reorders, half-list sides, sector faces.
 demix_test(test_history_handover SOURCES test_history_handover.cpp LABELS unit)
 demix_test(test_rebuild_check SOURCES test_rebuild_check.cpp LABELS unit)
+# The engine's interface: description read-only after setup, the named changes between steps.
+demix_test(test_engine_api SOURCES test_engine_api.cpp LABELS unit)
 # The shared least-squares solver and verdict of every fit (src/demix/fit).
 demix_test(test_fit_verdict SOURCES test_fit_verdict.cpp LABELS unit LIBS demix_fit)
 # Rotations rounded product by product (core/vec3.hpp).

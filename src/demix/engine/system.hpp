@@ -23,8 +23,8 @@ struct System {
   /// (m), velocities (m/s), spins (rad/s) and motion groups (kFreeParticle or an index into
   /// `motions`).
   Particles particles;
-  ContactModel model;  ///< materials, species and pair parameters; must be built (ContactModel::build)
-  Walls walls;         ///< planes and cylinders at their initial pose (m), with material and motion index
+  ContactModel model;           ///< materials, species and pair parameters; must be built (ContactModel::build)
+  Walls walls;                  ///< planes and cylinders at their initial pose (m), with material and motion index
   std::vector<Motion> motions;  ///< prescribed motions of particle groups and walls (SI units)
   Domain domain;                ///< box (m), periodic directions, optional sector
   Vec3 gravity;                 ///< m/s²
