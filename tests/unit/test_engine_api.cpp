@@ -16,10 +16,10 @@ using namespace demix;
 
 namespace {
 
-constexpr double kDt = 2e-6;  // s: 42 steps per shortest contact, no warning
-constexpr double kSpeed = 0.1;     // m/s, of motion group 0
-constexpr double kDrift = 0.2;     // m/s, of the free sphere
-constexpr double kRadius = 1e-3;   // m
+constexpr double kDt = 2e-6;      // s: 42 steps per shortest contact, no warning
+constexpr double kSpeed = 0.1;    // m/s, of motion group 0
+constexpr double kDrift = 0.2;    // m/s, of the free sphere
+constexpr double kRadius = 1e-3;  // m
 
 /// A free sphere in free flight along y (no gravity), a prescribed sphere of motion group 0
 /// translating at kSpeed along x from `start_time`, and a floor moving with the same motion; all
@@ -87,7 +87,7 @@ TEST(EngineApi, AScheduledMotionHoldsUntilItsStartThenMovesParticlesAndWalls) {
   sim.run(100);
   const double moved = kSpeed * (sim.time() - t0);  // 1e-4 m
   EXPECT_NEAR(prescribed().x, 0.05 + moved, 1e-15);
-  EXPECT_NEAR(sim.walls().planes[0].point.x, moved, 1e-15);  // walls() is the current pose
+  EXPECT_NEAR(sim.walls().planes[0].point.x, moved, 1e-15);     // walls() is the current pose
   EXPECT_THROW(sim.schedule_motion_start(1, 0.0), InputError);  // only one motion
 }
 
