@@ -124,10 +124,12 @@ inline void expect_readable_run_dir(const fs::path& dir) {
       if (e.path().extension() == ".tmp") continue;
       RunConfig dry = c;
       dry.without_particles();
-      Simulation sim;
-      build_system(dry, sim);
-      sim.particles = Particles{};
-      sim.warn = [](const std::string&) {};
+      System sys;
+      EngineOptions opt;
+      build_system(dry, sys, opt);
+      sys.particles = Particles{};
+      opt.warn = [](const std::string&) {};
+      Simulation sim(std::move(sys), opt);
       ASSERT_NO_THROW((void)read_checkpoint(sim, e.path().string())) << e.path();
     }
   }

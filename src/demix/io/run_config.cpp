@@ -175,15 +175,15 @@ ImpactSpeed impact_speed(const RotatingCell& s) {
                 {std::fabs(s.omega) * s.r_split, "the boundaries' relative speed at the split, |Omega| R_s"});
 }
 
-void build_scenario(const ChuteSpec& s, Simulation& sim, int wall_material) { build_chute(s, sim, wall_material); }
-void build_scenario(const ParallelSplitBottomSpec& s, Simulation& sim, int wall_material) {
-  build_parallel_split_bottom(s, sim, wall_material);
+void build_scenario(const ChuteSpec& s, System& sys, int wall_material) { build_chute(s, sys, wall_material); }
+void build_scenario(const ParallelSplitBottomSpec& s, System& sys, int wall_material) {
+  build_parallel_split_bottom(s, sys, wall_material);
 }
-void build_scenario(const CircularSplitBottomSpec& s, Simulation& sim, int wall_material) {
-  build_circular_split_bottom(s, sim, wall_material);
+void build_scenario(const CircularSplitBottomSpec& s, System& sys, int wall_material) {
+  build_circular_split_bottom(s, sys, wall_material);
 }
-void build_scenario(const ExperimentCellSpec& s, Simulation& sim, int wall_material) {
-  build_experiment_cell(s, sim, wall_material);
+void build_scenario(const ExperimentCellSpec& s, System& sys, int wall_material) {
+  build_experiment_cell(s, sys, wall_material);
 }
 
 template <std::size_t... I>
@@ -236,7 +236,7 @@ void RunConfig::without_particles() {
   std::visit([](auto& s) { s.place_particles = false; }, scenario);
 }
 
-void build_system(const RunConfig& c, Simulation& sim) {
+void build_system(const RunConfig& c, System& sys, EngineOptions& opt) {
   Preset preset = make_preset(c.preset, c.clamp_normal, c.per_contact);
   ContactModel& m = preset.model;
   if (!c.mixture.diameters.empty()) {
@@ -258,15 +258,22 @@ void build_system(const RunConfig& c, Simulation& sim) {
   }
   for (auto& s : m.species) s.polydispersity = c.mixture.polydispersity;
   m.build();
-  sim.model = m;
-  sim.dt = c.dt;
-  sim.integrator = c.integrator;
-  sim.threads = c.threads;
-  sim.skin = c.skin;
-  sim.expected_impact_speed = c.expected_impact_speed;
-  sim.warn_steps_per_contact = c.warn_steps;
-  sim.min_steps_per_contact = c.min_steps;
-  std::visit([&](const auto& spec) { build_scenario(spec, sim, preset.wall_material); }, c.scenario);
+  sys.model = m;
+  opt.dt = c.dt;
+  opt.integrator = c.integrator;
+  opt.threads = c.threads;
+  opt.skin = c.skin;
+  opt.expected_impact_speed = c.expected_impact_speed;
+  opt.warn_steps_per_contact = c.warn_steps;
+  opt.min_steps_per_contact = c.min_steps;
+  std::visit([&](const auto& spec) { build_scenario(spec, sys, preset.wall_material); }, c.scenario);
+}
+
+Simulation build_simulation(const RunConfig& c) {
+  System sys;
+  EngineOptions opt;
+  build_system(c, sys, opt);
+  return Simulation(std::move(sys), std::move(opt));
 }
 
 RunConfig load_run_config(const std::string& path) {
@@ -388,8 +395,9 @@ RunConfig load_run_config(const std::string& path) {
     RunConfig dry = c;
     dry.without_particles();
     try {
-      Simulation sim;
-      build_system(dry, sim);
+      System sys;
+      EngineOptions opt;
+      build_system(dry, sys, opt);
     } catch (const InputError& e) {
       if (std::string(e.what()).starts_with(path)) throw;
       throw InputError(fmt::format("{}: {}", table_at, e.what()));
