@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 
+#include "../support/temp_path.hpp"
 #include "demix/continuum/fit.hpp"
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/csv.hpp"
@@ -73,7 +74,7 @@ TEST(ContinuumFit, RecoversQAndDWithinReportedUncertainty) {
 
 TEST(ContinuumFit, ReadsTheSolverMapFormatBack) {
   const dc::ConcentrationMap m = synthetic(4.5e-3, 1e-5, 0.0, 1, 8, 3, 2.0);
-  const std::string path = (std::filesystem::temp_directory_path() / "demix_continuum_map_test.csv").string();
+  const std::string path = demix::test_support::unique_temp_path("demix_continuum_map_test").string() + ".csv";
   demix::write_file_atomically(path, dc::map_csv(m));
   const dc::ConcentrationMap back = dc::read_map(path);
   std::filesystem::remove(path);

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <random>
 
+#include "../support/temp_path.hpp"
 #include "demix/continuum/fit2d.hpp"
 #include "synthetic_map.hpp"
 
@@ -175,7 +176,7 @@ TEST(ContinuumFit2D, GravityFitOfAMapWithoutSignalIsNotAResult) {
 TEST(ContinuumFit2D, ShearRateOfAGridMap) {
   // u_θ = Ω r (rigid rotation) has no shear; u_θ = c r² (ω = c r) has γ̇ = r ∂ω/∂r = c r, exact
   // for central differences of a linear ω; ω varying along z adds r ∂ω/∂z in quadrature.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "demix_continuum_fit2d_test";
+  const std::filesystem::path dir = demix::test_support::unique_temp_path("demix_continuum_fit2d_test");
   std::filesystem::create_directories(dir);
   const double c = 40.0, omega = 1.0, a = 3.0;
   for (int kind = 0; kind < 3; ++kind) {

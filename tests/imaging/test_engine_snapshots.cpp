@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "../support/systems.hpp"
+#include "../support/temp_path.hpp"
 #include "demix/imaging/render.hpp"
 #include "demix/io/snapshot_writer.hpp"
 
@@ -23,7 +24,7 @@ TEST(EngineSnapshots, RendererReadsWhatTheRunWrites) {
   opt.threads = 1;
   Simulation sim(std::move(sys), opt);
   sim.setup();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "demix-test-engine-snapshots";
+  const std::filesystem::path dir = demix::test_support::unique_temp_path("demix-test-engine-snapshots");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::vector<Particles> states;

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/temp_path.hpp"
 #include "demix/contact/time_step.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/run_config.hpp"
@@ -40,7 +41,7 @@ Simulation build_dry(RunConfig c) {
 
 /// A run file from `text` in a scratch directory.
 RunConfig config(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "demix-test-examples";
+  const fs::path dir = demix::test_support::unique_temp_path("demix-test-examples");
   fs::create_directories(dir);
   std::ofstream(dir / name) << text;
   return load_run_config((dir / name).string());

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "../support/systems.hpp"
+#include "../support/temp_path.hpp"
 #include "demix/analysis/readers.hpp"
 #include "demix/io/lammps_dump_writer.hpp"
 
@@ -22,7 +23,7 @@ TEST(LammpsDump, RoundTripThroughTheAnalysisReader) {
   opt.threads = 1;
   Simulation sim(std::move(sys), opt);
   sim.setup();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "demix-test-dump";
+  const std::filesystem::path dir = demix::test_support::unique_temp_path("demix-test-dump");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::vector<Particles> states;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "../support/cli.hpp"
+#include "../support/temp_path.hpp"
 #include "demix/analysis/readers.hpp"
 #include "demix/io/phases.hpp"
 #include "demix/io/run_config.hpp"
@@ -101,7 +102,7 @@ int frames_in(const std::string& err) {
 }  // namespace
 
 TEST(Phases, SplitBottomRecordsTheSettleTimeAsShearStartAndAnalysisSkipsThePour) {
-  const fs::path dir = fs::temp_directory_path() / "demix-test-phases-cell";
+  const fs::path dir = demix::test_support::unique_temp_path("demix-test-phases-cell");
   const RunConfig c = config(dir, kCell);
   ASSERT_EQ(run(c, dir / "out"), 0);
 
@@ -184,7 +185,7 @@ TEST(Phases, SplitBottomRecordsTheSettleTimeAsShearStartAndAnalysisSkipsThePour)
 }
 
 TEST(Phases, ResumeKeepsTheRecordConsistent) {
-  const fs::path dir = fs::temp_directory_path() / "demix-test-phases-resume";
+  const fs::path dir = demix::test_support::unique_temp_path("demix-test-phases-resume");
   const RunConfig c = config(dir, kCell);
   ASSERT_EQ(run(c, dir / "straight"), 0);
   const std::string straight = slurp(dir / "straight/phases.json");
@@ -215,7 +216,7 @@ TEST(Phases, ResumeKeepsTheRecordConsistent) {
 }
 
 TEST(Phases, ChuteShearsFromTimeZero) {
-  const fs::path dir = fs::temp_directory_path() / "demix-test-phases-chute";
+  const fs::path dir = demix::test_support::unique_temp_path("demix-test-phases-chute");
   const RunConfig c = config(dir, kChute);
   ASSERT_EQ(run(c, dir / "out"), 0);
   const RunPhases p = *read_phases((dir / "out").string());

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../support/temp_path.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/run_config.hpp"
 #include "demix/run/runner.hpp"
@@ -61,7 +62,8 @@ class RestartRuns : public ::testing::TestWithParam<Case> {};
 TEST_P(RestartRuns, StopAndResumeEqualsOneRun) {
   const Case k = GetParam();
   const RunConfig c = small_case(k.scenario, k.threads);
-  const fs::path root = fs::temp_directory_path() / ("demix_restart_" + k.scenario + std::to_string(k.threads));
+  const fs::path root =
+      demix::test_support::unique_temp_path("demix_restart_" + k.scenario + std::to_string(k.threads));
   fs::remove_all(root);
   RunOptions o;
   o.quiet = true;
@@ -95,7 +97,7 @@ INSTANTIATE_TEST_SUITE_P(EveryScenario, RestartRuns,
 
 TEST(RestartRuns, FinishedRunIsExtendedByResume) {
   RunConfig c = small_case("chute", 1);
-  const fs::path root = fs::temp_directory_path() / "demix_restart_extend";
+  const fs::path root = demix::test_support::unique_temp_path("demix_restart_extend");
   fs::remove_all(root);
   RunOptions o;
   o.quiet = true;
@@ -120,7 +122,7 @@ TEST(RestartRuns, FinishedRunIsExtendedByResume) {
 }
 
 TEST(RestartRuns, NothingToResumeIsAClearError) {
-  const fs::path root = fs::temp_directory_path() / "demix_restart_none";
+  const fs::path root = demix::test_support::unique_temp_path("demix_restart_none");
   fs::remove_all(root);
   RunOptions o;
   o.quiet = true;

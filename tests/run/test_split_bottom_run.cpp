@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/temp_path.hpp"
 #include "demix/io/run_config.hpp"
 #include "demix/run/runner.hpp"
 
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 using namespace demix;
 
 TEST(SplitBottomRun, SettlesThenShearsForTheDuration) {
-  const fs::path dir = fs::temp_directory_path() / "demix-test-split-run";
+  const fs::path dir = demix::test_support::unique_temp_path("demix-test-split-run");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path cfg = dir / "cell.toml";

@@ -10,6 +10,7 @@
 #include <functional>
 
 #include "../support/systems.hpp"
+#include "../support/temp_path.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/checkpoint.hpp"
 
@@ -130,7 +131,7 @@ TEST(Restart, CheckpointFileRoundTripIsBitExact) {
   Simulation first = configure(true);
   first.setup();
   first.run(500);
-  const std::string path = (std::filesystem::temp_directory_path() / "demix-test-checkpoint.h5").string();
+  const std::string path = demix::test_support::unique_temp_path("demix-test-checkpoint").string() + ".h5";
   write_checkpoint(first, path);
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path())) {
     const std::string name = e.path().filename().string();

@@ -40,4 +40,41 @@ WallContact wall_contact(const CylinderWall& w, const Vec3& x, double r) {
   return {r - gap, -out, x - gap * out};
 }
 
+void take_pose(const Walls& walls, WallPose& p) {
+  p.plane_points.resize(walls.planes.size());
+  p.plane_normals.resize(walls.planes.size());
+  p.cylinder_points.resize(walls.cylinders.size());
+  p.cylinder_axes.resize(walls.cylinders.size());
+  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
+    p.plane_points[w] = walls.planes[w].point;
+    p.plane_normals[w] = walls.planes[w].normal;
+  }
+  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
+    p.cylinder_points[w] = walls.cylinders[w].axis_point;
+    p.cylinder_axes[w] = walls.cylinders[w].axis_dir;
+  }
+}
+
+WallPose pose_of(const Walls& walls) {
+  WallPose p;
+  take_pose(walls, p);
+  return p;
+}
+
+void set_pose(Walls& walls, const WallPose& pose) {
+  for (std::size_t w = 0; w < walls.planes.size(); ++w) {
+    walls.planes[w].point = pose.plane_points[w];
+    walls.planes[w].normal = pose.plane_normals[w];
+  }
+  for (std::size_t w = 0; w < walls.cylinders.size(); ++w) {
+    walls.cylinders[w].axis_point = pose.cylinder_points[w];
+    walls.cylinders[w].axis_dir = pose.cylinder_axes[w];
+  }
+}
+
+bool fits(const WallPose& pose, const Walls& walls) {
+  return pose.plane_points.size() == walls.planes.size() && pose.plane_normals.size() == walls.planes.size() &&
+         pose.cylinder_points.size() == walls.cylinders.size() && pose.cylinder_axes.size() == walls.cylinders.size();
+}
+
 }  // namespace demix

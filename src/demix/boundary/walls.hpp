@@ -75,4 +75,21 @@ struct Walls {
   }
 };
 
+/// Where the walls are: what prescribed motion changes (the plane points and normals, the cylinder
+/// axis points and directions), in the order of Walls. Saved at the start of a step (motion moves
+/// the walls from it; an RK4 step that starts again returns to it) and in checkpoints.
+struct WallPose {
+  std::vector<Vec3> plane_points, plane_normals, cylinder_points, cylinder_axes;
+};
+
+/// The pose of `walls`.
+WallPose pose_of(const Walls& walls);
+/// The pose of `walls` into `pose`, reusing its storage (no allocation once it has the counts:
+/// the engine saves the pose at every step).
+void take_pose(const Walls& walls, WallPose& pose);
+/// Puts `walls` in `pose`, which must have been taken of walls of the same counts.
+void set_pose(Walls& walls, const WallPose& pose);
+/// Whether `pose` has as many planes and cylinders as `walls`.
+bool fits(const WallPose& pose, const Walls& walls);
+
 }  // namespace demix

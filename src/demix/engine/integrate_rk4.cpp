@@ -37,14 +37,7 @@ void Simulation::restore_step_start() {
   std::copy(rk4_.w0.begin(), rk4_.w0.end(), P.omega.begin());
   std::copy(rk4_.spring0.begin(), rk4_.spring0.end(), history_.spring_vector().begin());
   std::copy(rk4_.wall_spring0.begin(), rk4_.wall_spring0.end(), wall_list_.spring_vector().begin());
-  for (std::size_t w = 0; w < walls_.planes.size(); ++w) {
-    walls_.planes[w].point = wall_start_.plane_point[w];
-    walls_.planes[w].normal = wall_start_.plane_normal[w];
-  }
-  for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
-    walls_.cylinders[w].axis_point = wall_start_.cylinder_point[w];
-    walls_.cylinders[w].axis_dir = wall_start_.cylinder_dir[w];
-  }
+  set_pose(walls_, wall_start_);
 }
 
 bool Simulation::rk4_attempt() {

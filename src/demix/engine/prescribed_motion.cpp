@@ -21,21 +21,7 @@ void Simulation::move_one(std::size_t i, double t, double h, const Vec3& start) 
   P.omega[i] = m.angular_velocity(t + h);
 }
 
-void Simulation::save_wall_pose() {
-  WallPose& s = wall_start_;
-  s.plane_point.resize(walls_.planes.size());
-  s.plane_normal.resize(walls_.planes.size());
-  s.cylinder_point.resize(walls_.cylinders.size());
-  s.cylinder_dir.resize(walls_.cylinders.size());
-  for (std::size_t w = 0; w < walls_.planes.size(); ++w) {
-    s.plane_point[w] = walls_.planes[w].point;
-    s.plane_normal[w] = walls_.planes[w].normal;
-  }
-  for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
-    s.cylinder_point[w] = walls_.cylinders[w].axis_point;
-    s.cylinder_dir[w] = walls_.cylinders[w].axis_dir;
-  }
-}
+void Simulation::save_wall_pose() { take_pose(walls_, wall_start_); }
 
 void Simulation::move_walls(double t, double h) {
   const WallPose& s = wall_start_;
@@ -43,15 +29,15 @@ void Simulation::move_walls(double t, double h) {
     PlaneWall& pl = walls_.planes[w];
     if (pl.motion < 0) continue;
     const Motion& m = motions_[static_cast<std::size_t>(pl.motion)];
-    pl.point = m.advance_point(s.plane_point[w], t, h);
-    pl.normal = m.advance_direction(s.plane_normal[w], t, h);
+    pl.point = m.advance_point(s.plane_points[w], t, h);
+    pl.normal = m.advance_direction(s.plane_normals[w], t, h);
   }
   for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
     CylinderWall& c = walls_.cylinders[w];
     if (c.motion < 0) continue;
     const Motion& m = motions_[static_cast<std::size_t>(c.motion)];
-    c.axis_point = m.advance_point(s.cylinder_point[w], t, h);
-    c.axis_dir = m.advance_direction(s.cylinder_dir[w], t, h);
+    c.axis_point = m.advance_point(s.cylinder_points[w], t, h);
+    c.axis_dir = m.advance_direction(s.cylinder_axes[w], t, h);
   }
 }
 

@@ -138,14 +138,7 @@ EngineState Simulation::export_state() const {
   s.x_at_build = x_at_build_;
   history_.export_to(list_, particles_, s.spring_keys, s.springs);
   s.wall_springs = wall_list_.dense(particles_.n_owned, walls_.size());
-  for (const PlaneWall& w : walls_.planes) {
-    s.plane_points.push_back(w.point);
-    s.plane_normals.push_back(w.normal);
-  }
-  for (const CylinderWall& c : walls_.cylinders) {
-    s.cylinder_points.push_back(c.axis_point);
-    s.cylinder_axes.push_back(c.axis_dir);
-  }
+  s.walls = pose_of(walls_);
   return s;
 }
 
@@ -154,8 +147,7 @@ void Simulation::resume(Particles saved, const EngineState& s) {
   particles_ = std::move(saved);
   Particles& P = particles_;
   const std::size_t n = P.n_owned;
-  if (s.x_at_build.size() != n || s.wall_springs.size() != n * walls_.size() ||
-      s.plane_points.size() != walls_.planes.size() || s.cylinder_points.size() != walls_.cylinders.size()) {
+  if (s.x_at_build.size() != n || s.wall_springs.size() != n * walls_.size() || !fits(s.walls, walls_)) {
     throw InputError("the saved state does not belong to this system (particle or wall counts differ)");
   }
   prepare();
@@ -169,14 +161,7 @@ void Simulation::resume(Particles saved, const EngineState& s) {
   time_ = s.time;
   step_ = s.step;
   rebuilds_ = s.rebuilds;
-  for (std::size_t w = 0; w < walls_.planes.size(); ++w) {
-    walls_.planes[w].point = s.plane_points[w];
-    walls_.planes[w].normal = s.plane_normals[w];
-  }
-  for (std::size_t w = 0; w < walls_.cylinders.size(); ++w) {
-    walls_.cylinders[w].axis_point = s.cylinder_points[w];
-    walls_.cylinders[w].axis_dir = s.cylinder_axes[w];
-  }
+  set_pose(walls_, s.walls);
   // Rebuild the very list of the last build: ghosts and pairs from the positions it was built
   // from (already wrapped and ordered), then return to the current positions.
   const std::vector<Vec3> now(P.pos.begin(), P.pos.begin() + static_cast<long>(n));

@@ -32,7 +32,7 @@ struct EngineState {
   std::vector<std::uint64_t> spring_keys;  ///< (id_i << 32 | id_j) of each list entry
   std::vector<Vec3> springs;               ///< tangential spring of each list entry
   std::vector<Vec3> wall_springs;          ///< n_owned × walls
-  std::vector<Vec3> plane_points, plane_normals, cylinder_points, cylinder_axes;
+  WallPose walls;                          ///< the walls' pose (prescribed motion moves them)
 };
 
 /// One contact as seen from particle i (for diagnostics, analysis and tests).
@@ -249,9 +249,7 @@ class Simulation {
     std::size_t memory_bytes() const;
   } rk4_;
   /// The walls' pose at the start of the step (prescribed motion moves them from it).
-  struct WallPose {
-    std::vector<Vec3> plane_point, plane_normal, cylinder_point, cylinder_dir;
-  } wall_start_;
+  WallPose wall_start_;
 
   // Profile and health of the step.
   StepProfile prof_;

@@ -135,10 +135,10 @@ void write_checkpoint(const Simulation& sim, const std::string& path, const Chec
     put(f.id(), "spring_keys", H5T_NATIVE_UINT64, s.spring_keys);
     put_vec3(f.id(), "springs", s.springs);
     put_vec3(f.id(), "wall_springs", s.wall_springs);
-    put_vec3(f.id(), "plane_points", s.plane_points);
-    put_vec3(f.id(), "plane_normals", s.plane_normals);
-    put_vec3(f.id(), "cylinder_points", s.cylinder_points);
-    put_vec3(f.id(), "cylinder_axes", s.cylinder_axes);
+    put_vec3(f.id(), "plane_points", s.walls.plane_points);
+    put_vec3(f.id(), "plane_normals", s.walls.plane_normals);
+    put_vec3(f.id(), "cylinder_points", s.walls.cylinder_points);
+    put_vec3(f.id(), "cylinder_axes", s.walls.cylinder_axes);
     put_meta(f.id(), meta);
     if (H5Fflush(f.id(), H5F_SCOPE_GLOBAL) < 0) throw SimulationError("checkpoint: flush failed");
     if (!f.close()) throw SimulationError(fmt::format("checkpoint: closing {} failed", tmp));
@@ -192,10 +192,10 @@ CheckpointMeta read_checkpoint(Simulation& sim, const std::string& path) {
   s.spring_keys = get<std::uint64_t>(f.id(), path, "spring_keys", H5T_NATIVE_UINT64);
   s.springs = get_vec3(f.id(), path, "springs");
   s.wall_springs = get_vec3(f.id(), path, "wall_springs");
-  s.plane_points = get_vec3(f.id(), path, "plane_points");
-  s.plane_normals = get_vec3(f.id(), path, "plane_normals");
-  s.cylinder_points = get_vec3(f.id(), path, "cylinder_points");
-  s.cylinder_axes = get_vec3(f.id(), path, "cylinder_axes");
+  s.walls.plane_points = get_vec3(f.id(), path, "plane_points");
+  s.walls.plane_normals = get_vec3(f.id(), path, "plane_normals");
+  s.walls.cylinder_points = get_vec3(f.id(), path, "cylinder_points");
+  s.walls.cylinder_axes = get_vec3(f.id(), path, "cylinder_axes");
   if (s.springs.size() != s.spring_keys.size())
     throw InputError(fmt::format("checkpoint '{}': springs and keys differ in length", path));
   CheckpointMeta meta = get_meta(f.id(), path);

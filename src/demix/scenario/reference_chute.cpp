@@ -1,11 +1,11 @@
 #include "demix/scenario/reference_chute.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -37,29 +37,29 @@ void write_lammps_workload(const Simulation& sim, int rough_species, const std::
   const Particles& p = sim.particles();
   const Domain& d = sim.domain();
   const Material& glass_m = sim.model().materials.at(0);
-  {
-    auto out = fmt::output_file((fs::path(dir) / "chute.data").string());
-    out.print("demix reference chute: {} particles\n\n{} atoms\n3 atom types\n\n", p.n_owned, p.n_owned);
-    out.print("{:.17g} {:.17g} xlo xhi\n{:.17g} {:.17g} ylo yhi\n{:.17g} {:.17g} zlo zhi\n\n", d.lo.x, d.hi.x, d.lo.y,
-              d.hi.y, d.lo.z, d.hi.z);
-    out.print("Atoms # sphere\n\n");
-    for (std::size_t i = 0; i < p.n_owned; ++i) {
-      const int type = p.species[i] == rough_species ? 3 : p.species[i] + 1;
-      const double vol = 4.0 / 3.0 * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
-      out.print("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, type, 2 * p.radius[i], p.mass[i] / vol,
-                p.pos[i].x, p.pos[i].y, p.pos[i].z);
-    }
-    out.print("\nVelocities\n\n");
-    for (std::size_t i = 0; i < p.n_owned; ++i) {
-      out.print("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, p.vel[i].x, p.vel[i].y, p.vel[i].z,
-                p.omega[i].x, p.omega[i].y, p.omega[i].z);
-    }
+  // Both files are written whole or not at all (a killed benchmark leaves no half deck).
+  fmt::memory_buffer out;
+  auto put = std::back_inserter(out);
+  fmt::format_to(put, "demix reference chute: {} particles\n\n{} atoms\n3 atom types\n\n", p.n_owned, p.n_owned);
+  fmt::format_to(put, "{:.17g} {:.17g} xlo xhi\n{:.17g} {:.17g} ylo yhi\n{:.17g} {:.17g} zlo zhi\n\n", d.lo.x, d.hi.x,
+                 d.lo.y, d.hi.y, d.lo.z, d.hi.z);
+  fmt::format_to(put, "Atoms # sphere\n\n");
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    const int type = p.species[i] == rough_species ? 3 : p.species[i] + 1;
+    const double vol = 4.0 / 3.0 * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
+    fmt::format_to(put, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, type, 2 * p.radius[i],
+                   p.mass[i] / vol, p.pos[i].x, p.pos[i].y, p.pos[i].z);
   }
+  fmt::format_to(put, "\nVelocities\n\n");
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    fmt::format_to(put, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i] + 1, p.vel[i].x, p.vel[i].y,
+                   p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z);
+  }
+  write_file_atomically((fs::path(dir) / "chute.data").string(), fmt::to_string(out));
   const double E = glass_m.youngs_modulus, nu = glass_m.poisson_ratio, e = glass_m.restitution, mu = glass_m.friction;
   const std::string model =
       fmt::format("hertz/material {:.6g} {:.6g} {:.6g} tangential mindlin NULL 1.0 {:.6g} damping tsuji", E, e, nu, mu);
-  auto in = fmt::output_file((fs::path(dir) / "in.chute").string());
-  in.print(
+  const std::string deck = fmt::format(
       "# Reference chute workload (shared/bench/WORKLOAD.md), written by demix.\n"
       "units si\natom_style sphere\natom_modify map array\nboundary p f p\ncomm_modify vel yes\n"
       "newton off\nread_data chute.data\n"
@@ -73,6 +73,7 @@ void write_lammps_workload(const Simulation& sim, int rough_species, const std::
       "compute vz flowing reduce ave vz\n"
       "timestep {:.6g}\nthermo_style custom step atoms ke c_vz\nthermo {}\nrun {}\n",
       model, skin, model, d.lo.y, d.hi.y, sim.dt(), std::max(1L, steps / 4), steps);
+  write_file_atomically((fs::path(dir) / "in.chute").string(), deck);
 }
 
 void replicate_along_x(Particles& p, double length_x, int copies) {
