@@ -38,7 +38,7 @@ struct RangeOutput {
 /// The state of the touching pairs of a batch (gather), from the particle arrays and the table of
 /// pair parameters.
 template <class Springs, class Params>
-void gather(detail::PairBatch& batch, const Particles& P, const Springs& ps, const Params& params_of) {
+[[gnu::always_inline]] inline void gather(detail::PairBatch& batch, const Particles& P, const Springs& ps, const Params& params_of) {
   const Vec3* pos = P.pos.data();
   const Vec3* vel = P.vel.data();
   const Vec3* omg = P.omega.data();
@@ -63,21 +63,27 @@ void gather(detail::PairBatch& batch, const Particles& P, const Springs& ps, con
 /// the range gets its reaction directly, one of another range through the spill list, a ghost none
 /// (its owner gets the pair through its own list entry).
 template <class Springs>
-void scatter(const detail::PairBatch& batch, const Springs& ps, const RangeOutput& out) {
-  if (out.applied != nullptr) {
-    for (int c = 0; c < batch.count; ++c) out.applied[batch.k[c]] = {batch.fx[c], batch.fy[c], batch.fz[c]};
+[[gnu::always_inline]] inline void scatter(const detail::PairBatch& batch, const Springs& ps, const RangeOutput& out) {
+  // The range's pointers and bounds in locals: kept in registers across the stores below (read
+  // through `out` they were reloaded, and the function was not inlined: the pair phase of the
+  // chute took 9 % longer than with the loop written in place).
+  Vec3* const F = out.F;
+  Vec3* const M = out.M;
+  const std::size_t n = out.n, b = out.b, e = out.e;
+  if (Vec3* const applied = out.applied; applied != nullptr) {
+    for (int c = 0; c < batch.count; ++c) applied[batch.k[c]] = {batch.fx[c], batch.fy[c], batch.fz[c]};
   }
   for (int c = 0; c < batch.count; ++c) {
     const std::size_t i = batch.i[c], j = batch.j[c];
     ps.store(batch.k[c], {batch.nsx[c], batch.nsy[c], batch.nsz[c]}, {batch.vtx[c], batch.vty[c], batch.vtz[c]});
     const Vec3 f{batch.fx[c], batch.fy[c], batch.fz[c]};
-    out.F[i] += f;
-    out.M[i] += Vec3{batch.tix[c], batch.tiy[c], batch.tiz[c]};
-    if (j >= out.n) continue;
+    F[i] += f;
+    M[i] += Vec3{batch.tix[c], batch.tiy[c], batch.tiz[c]};
+    if (j >= n) continue;
     const Vec3 mj{batch.tjx[c], batch.tjy[c], batch.tjz[c]};
-    if (j >= out.b && j < out.e) {
-      out.F[j] -= f;
-      out.M[j] += mj;
+    if (j >= b && j < e) {
+      F[j] -= f;
+      M[j] += mj;
     } else {
       out.spill->push_back({j, -1.0 * f, mj});
     }
