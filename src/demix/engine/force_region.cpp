@@ -38,7 +38,8 @@ struct RangeOutput {
 /// The state of the touching pairs of a batch (gather), from the particle arrays and the table of
 /// pair parameters.
 template <class Springs, class Params>
-[[gnu::always_inline]] inline void gather(detail::PairBatch& batch, const Particles& P, const Springs& ps, const Params& params_of) {
+[[gnu::always_inline]] inline void gather(detail::PairBatch& batch, const Particles& P, const Springs& ps,
+                                          const Params& params_of) {
   const Vec3* pos = P.pos.data();
   const Vec3* vel = P.vel.data();
   const Vec3* omg = P.omega.data();
