@@ -40,7 +40,7 @@ int run_analyze(const AnalyzeOptions& given) {
   if (o.input.empty()) {
     throw InputError(
         "analyze: INPUT is required (a run directory, its snapshots.h5, or a LAMMPS/LIGGGHTS dump), "
-        "or a subcommand: clusters, index, erf, kinetic, profile-fit");
+        "or a subcommand: clusters, index, erf, kinetic, regions, profile-fit");
   }
   if (o.out.empty()) throw InputError("analyze: --out FILE is required (the profiles CSV to write)");
   if (o.range.empty()) throw InputError("analyze: --range LO HI is required");

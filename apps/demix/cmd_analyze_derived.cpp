@@ -76,6 +76,10 @@ struct IndexCmdOptions {
   InputOptions in;
   analysis::IndexArgs a;
 };
+struct RegionsOptions {
+  InputOptions in;
+  analysis::RegionsArgs a;
+};
 struct ErfOptions {
   InputOptions in;
   analysis::ErfArgs a;
@@ -154,6 +158,21 @@ void add_analyze_derived_commands(CLI::App& analyze, Action& action) {
         ->expected(2);
     c->callback([o, &action] {
       action = [o] { return run_derived(o->in, o->a, analysis::check_kinetic_args, analysis::kinetic_command); };
+    });
+  }
+  {
+    auto o = std::make_shared<RegionsOptions>();
+    CLI::App* c = analyze.add_subcommand(
+        "regions", "Solids fraction, concentration and relative flux of each species in named regions over time");
+    add_input_options(c, o->in);
+    c->add_option("--axis", o->a.axis, "x | y | z (slabs) or r (shells about --center), default y");
+    c->add_option("--center", o->a.center, "CX CY of the r axis (default 0 0)")->expected(2);
+    c->add_option("--z-range", o->a.z_range, "LO HI: only the height layer LO < z < HI, m")->expected(2);
+    c->add_option("--region", o->a.regions, "NAME=LO,HI: a region LO < s < HI of the axis, m (repeat for several)");
+    c->add_option("--difference", o->a.differences, "A-B: also region A minus region B (repeatable)");
+    c->add_option("--window", o->a.window, "time window, s (default: one window over the whole span)");
+    c->callback([o, &action] {
+      action = [o] { return run_derived(o->in, o->a, analysis::check_regions_args, analysis::regions_command); };
     });
   }
   {

@@ -43,3 +43,5 @@ demix_test(test_analysis_profile_fits SOURCES test_profile_fits.cpp LABELS unit
   LIBS demix_analysis demix_test_cli nlohmann_json::nlohmann_json)
 target_compile_definitions(test_analysis_profile_fits PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_analysis_profile_fits demix)
+# Regions and fluxes (SPEC §3.3; Figs 4.8, 4.17, 5.7): `analyze regions` on a lattice of known fluxes.
+demix_test(test_analysis_regions SOURCES test_regions.cpp LABELS unit LIBS demix_analysis)

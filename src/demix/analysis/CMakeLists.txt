@@ -20,6 +20,7 @@ add_library(demix_analysis
   index_command.cpp
   erf_command.cpp
   kinetic_command.cpp
+  regions_command.cpp
 )
 target_include_directories(demix_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(demix_analysis PUBLIC demix_core demix_options demix_fit nlohmann_json::nlohmann_json PRIVATE demix_hdf5 fmt::fmt Eigen3::Eigen)

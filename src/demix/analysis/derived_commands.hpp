@@ -46,7 +46,20 @@ struct KineticArgs {
   double density = 2520.0, restitution = 0.9;
 };
 
+/// `analyze regions`: named stretches of one axis, followed over time windows.
+struct RegionsArgs {
+  std::string axis = "y";
+  std::vector<double> center{0.0, 0.0};  ///< CX CY of the r axis
+  std::vector<double> z_range;           ///< LO HI: the regions restricted to this height layer
+  /// NAME=LO,HI: a region LO < s < HI of the axis (m); at least one.
+  std::vector<std::string> regions;
+  /// A-B: also the differences region A − region B of the concentrations and fluxes.
+  std::vector<std::string> differences;
+  double window = 0.0;  ///< s; 0: one window over the whole time span
+};
+
 /// The checks of the options that need no particles (made before the input is read).
+void check_regions_args(const RegionsArgs& a);
 void check_index_args(const IndexArgs& a);
 void check_erf_args(const ErfArgs& a);
 void check_kinetic_args(const KineticArgs& a);
@@ -59,5 +72,8 @@ std::string index_command(const Dataset& d, const DerivedOutput& o, const IndexA
 std::string erf_command(const Dataset& d, const DerivedOutput& o, const ErfArgs& a);
 /// Kinetic-theory v_s - v_l [4.1]-[4.14] beside the measured one.
 std::string kinetic_command(const Dataset& d, const DerivedOutput& o, const KineticArgs& a);
+/// Time series of the solids fraction, concentration and relative flux [3.16], [3.22] of every
+/// species in named regions, and the differences between regions (SPEC §3.3, Figs 4.8, 4.17, 5.7).
+std::string regions_command(const Dataset& d, const DerivedOutput& o, const RegionsArgs& a);
 
 }  // namespace demix::analysis
