@@ -14,6 +14,7 @@
 #include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/analysis.hpp"
+#include "demix/imaging/field_map.hpp"
 #include "demix/imaging/frames.hpp"
 #include "demix/imaging/render.hpp"
 #include "demix/imaging/synthetic.hpp"
@@ -189,6 +190,8 @@ struct RenderCmdOptions {
   double px_per_mm = 0.0, background = 0.0, ambient = 0.35, sector = 0.0;
   bool shading = false, hide_prescribed = false, json = false;
   int every = 1;
+  std::string view = "top";
+  double at = 0.0, thickness = 0.0;
 };
 
 std::array<int, 3> parse_colour(const std::string& s) {
@@ -230,6 +233,12 @@ int run_render(const RenderCmdOptions& o) {
   if (o.sector < 0 || o.sector > 360) throw InputError("--sector must lie in (0, 360] degrees");
   ro.sector_deg = o.sector;
   ro.hide_prescribed = o.hide_prescribed;
+  ro.view = parse_name(kViewNames, "--view", o.view);
+  if ((o.at != 0.0 || o.thickness != 0.0) && ro.view == View::top)
+    throw InputError("--at and --thickness are for the sections (--view x, y or theta)");
+  if (!(o.thickness >= 0.0)) throw InputError("--thickness must be >= 0 mm (0: a cut through the plane)");
+  ro.section_at = o.at;
+  ro.thickness_mm = o.thickness;
   const int n = render_run(o.run_dir, o.out_dir, ro, o.every);
   if (o.json) {
     std::cout << nlohmann::json{{"frames_written", n},
@@ -240,6 +249,41 @@ int run_render(const RenderCmdOptions& o) {
   } else {
     std::cout << "wrote " << n << " frames to " << o.out_dir << " (times in "
               << (fs::path(o.out_dir) / "frames.txt").string() << ")\n";
+  }
+  return 0;
+}
+
+struct FieldCmdOptions {
+  std::string csv, out;
+  FieldMapOptions map;
+  std::vector<double> range;
+  bool json = false;
+};
+
+int run_field(const FieldCmdOptions& o) {
+  if (o.out.empty()) throw InputError("--out FILE.png is required");
+  FieldMapOptions mo = o.map;
+  if (!o.range.empty()) {
+    if (o.range.size() != 2 || !(o.range[1] > o.range[0])) throw InputError("--range LO HI: needs LO < HI");
+    mo.value_lo = o.range[0];
+    mo.value_hi = o.range[1];
+  }
+  const FieldMap m = draw_field_map(o.csv, mo);
+  write_image_atomic(o.out, m.image);
+  const nlohmann::json j{{"out", o.out},
+                         {"cells", {m.nx, m.ny}},
+                         {"value", mo.value},
+                         {"black", m.value_lo},
+                         {"white", m.value_hi},
+                         {"arrow_px_per_unit", m.arrow_px_per_unit},
+                         {"largest_vector", m.largest_vector}};
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::cout << "wrote " << o.out << ": " << m.nx << " x " << m.ny << " cells, " << mo.value << " from " << m.value_lo
+              << " (black) to " << m.value_hi << " (white)";
+    if (m.arrow_px_per_unit > 0) std::cout << ", arrows " << m.arrow_px_per_unit << " px per unit";
+    std::cout << '\n';
   }
   return 0;
 }
@@ -307,7 +351,7 @@ void add_image_command(CLI::App& app, Action& action) {
   sn->callback([sy, &action] { action = [sy] { return run_synth(*sy); }; });
 
   auto r = std::make_shared<RenderCmdOptions>();
-  CLI::App* re = img->add_subcommand("render", "Top views of RUN_DIR/snapshots.h5 as PNG frames");
+  CLI::App* re = img->add_subcommand("render", "Top views or vertical sections of RUN_DIR/snapshots.h5 as PNG frames");
   re->add_option("run_dir", r->run_dir, "Run folder holding snapshots.h5")->required();
   re->add_option("--out", r->out_dir, "Output folder for frame_NNNNNN.png, frames.txt, camera.json")->required();
   re->add_option("--camera", r->camera_file, "Camera JSON (as written by `image analyze --out`)");
@@ -323,8 +367,30 @@ void add_image_command(CLI::App& app, Action& action) {
   re->add_option("--sector", r->sector, "The run is a periodic sector of this angle, degrees: fill the circle");
   re->add_flag("--hide-prescribed", r->hide_prescribed, "Leave out glued and wall particles");
   re->add_option("--every", r->every, "Render every N-th snapshot (default 1)");
+  re->add_option("--view", r->view,
+                 "top (default) | x: the plane x = AT (y right, z up) | y: the plane y = AT (x right, z up) | "
+                 "theta: the half-plane at AT degrees about the axis (r right, z up)");
+  re->add_option("--at", r->at, "Sections: X0 or Y0 in mm, or theta0 in degrees (default 0)");
+  re->add_option("--thickness", r->thickness,
+                 "Sections: 0 (default) cuts the plane; > 0 draws whole the spheres within half of it, mm");
   re->add_flag("--json", r->json, "Print JSON");
   re->callback([r, &action] { action = [r] { return run_render(*r); }; });
+
+  auto fm = std::make_shared<FieldCmdOptions>();
+  CLI::App* fi = img->add_subcommand(
+      "field", "Map of an analyze --grid table: a scalar as grey cells, a vector as arrows (e.g. the r-z roll)");
+  fi->add_option("csv", fm->csv, "a table written by demix analyze --grid")->required();
+  fi->add_option("--out", fm->out, "PNG to write")->required();
+  fi->add_option("--x", fm->map.x, "column of the cell centres to the right (default r_center)");
+  fi->add_option("--y", fm->map.y, "column of the cell centres upward (default z_center)");
+  fi->add_option("--value", fm->map.value, "scalar column shown as grey, e.g. phi_3mm");
+  fi->add_option("--u", fm->map.u, "vector component along x, e.g. v_mix (u_r)");
+  fi->add_option("--v", fm->map.v, "vector component along y, e.g. w_mix (u_z)");
+  fi->add_option("--range", fm->range, "values shown black and white (default: the column's range)")->expected(2);
+  fi->add_option("--cell-px", fm->map.cell_px, "pixels per cell (default 24)");
+  fi->add_option("--arrow-scale", fm->map.arrow_px_per_unit, "arrow px per unit of the vector (default: automatic)");
+  fi->add_flag("--json", fm->json, "Print JSON");
+  fi->callback([fm, &action] { action = [fm] { return run_field(*fm); }; });
 }
 
 }  // namespace demix::app

@@ -12,6 +12,7 @@
 
 #include "demix/core/error.hpp"
 #include "demix/imaging/analysis.hpp"
+#include "demix/imaging/field_map.hpp"
 #include "demix/imaging/render.hpp"
 #include "support.hpp"
 
@@ -214,4 +215,110 @@ TEST(Render, RenderedRunGivesTheSameAnalysisAsPhotographs) {
   EXPECT_NEAR(fit.t0 / t0, 1.0, 0.15);
   EXPECT_NEAR(fit.td, 100.0 + td, 1.0);
   EXPECT_NEAR(r.band_center_mm, rc, 0.5);
+}
+
+// Sections (Figs 4.5, 4.6, 4.13, 5.1e–h, 6.2a,b): a cut through x = X0 shows each sphere as the disc
+// of radius sqrt(R² − d²) at its (y, z), spheres farther than R from the plane not at all; the
+// half-plane θ = θ0 puts a sphere at r = |x − axis| to the right; a slab draws the spheres within
+// its half-thickness whole, the nearest to the viewer in front; a sector's copies are cut too.
+TEST(Render, SectionsCutThePlaneAndPlaceTheSpheresAtTheirInPlaneCoordinates) {
+  SnapFrame f;
+  f.species = {0, 1, 1};
+  f.radius = {2e-3, 1e-3, 1e-3};
+  // A: 1.2 mm in front of the plane x = 5 mm (cut disc radius 1.6 mm) at (y, z) = (3, 4) mm;
+  // B: on the plane at (y, z) = (−6, 2) mm; C: 1.5 mm behind it (beyond its radius).
+  f.position = {{6.2e-3, 3e-3, 4e-3}, {5e-3, -6e-3, 2e-3}, {3.5e-3, 8e-3, 8e-3}};
+  RenderOptions o;
+  o.view = View::section_x;
+  o.section_at = 5.0;
+  o.camera = Camera{100.0, 100.0, 10.0, 201, 201};
+  o.grey = {0.2, 0.9};
+  const cv::Mat cut = render_section(to_snapshot(f), o, 2);
+  const int dark = 51, bright = 230;
+  const double r_cut_px = std::sqrt(2.0 * 2.0 - 1.2 * 1.2) * 10.0;  // 16 px
+  EXPECT_NEAR(count_level(cut, dark), kPi * r_cut_px * r_cut_px, 0.02 * kPi * r_cut_px * r_cut_px);
+  EXPECT_NEAR(count_level(cut, bright), kPi * 10.0 * 10.0, 0.03 * kPi * 100.0);  // B only: C is not cut
+  EXPECT_EQ(cut.at<unsigned char>(100 - 40, 100 + 30), dark);                    // A at y = 3, z = 4 mm
+  EXPECT_EQ(cut.at<unsigned char>(100 - 20, 100 - 60), bright);                  // B at y = −6, z = 2 mm
+  EXPECT_EQ(cut.at<unsigned char>(100 - 80, 100 + 80), 0);                       // C's place: nothing
+  // A slab of 4 mm about the plane: A and C (|d| ≤ 2 mm) whole, B too.
+  o.thickness_mm = 4.0;
+  const cv::Mat slab = render_section(to_snapshot(f), o, 2);
+  EXPECT_NEAR(count_level(slab, dark), kPi * 20.0 * 20.0, 0.02 * kPi * 400.0);
+  EXPECT_EQ(slab.at<unsigned char>(100 - 80, 100 + 80), bright);  // C now
+  // The y section: x to the right.
+  o.view = View::section_y;
+  o.section_at = -6.0;
+  o.thickness_mm = 0.0;
+  const cv::Mat ycut = render_section(to_snapshot(f), o, 2);
+  EXPECT_EQ(ycut.at<unsigned char>(100 - 20, 100 + 50), bright);  // B at x = 5, z = 2 mm
+  EXPECT_EQ(count_level(ycut, dark), 0);
+
+  // θ section of a sector run: one sphere at r = 50 mm, θ = 10° in a 90° sector, cut at θ0 = 100°:
+  // the copy turned by 90° lies on that half-plane, at r = 50 mm to the right.
+  SnapFrame g;
+  g.species = {0};
+  g.radius = {2e-3};
+  g.position = {{50e-3 * std::cos(10 * kPi / 180), 50e-3 * std::sin(10 * kPi / 180), 3e-3}};
+  RenderOptions t;
+  t.view = View::section_theta;
+  t.section_at = 100.0;
+  t.camera = Camera{10.0, 60.0, 2.0, 141, 81};
+  t.grey = {1.0};
+  EXPECT_EQ(count_level(render_section(to_snapshot(g), t, 1), 255), 0);  // no sector: nothing there
+  t.sector_deg = 90.0;
+  const cv::Mat rz = render_section(to_snapshot(g), t, 1);
+  EXPECT_EQ(rz.at<unsigned char>(60 - 6, 10 + 100), 255);   // r = 50 mm, z = 3 mm
+  EXPECT_NEAR(count_level(rz, 255), kPi * 4.0 * 4.0, 6.0);  // the whole disc (on the plane), R = 4 px
+  EXPECT_THROW(render_section(to_snapshot(g), RenderOptions{}, 1), std::logic_error);
+}
+
+// The field map of an r–z grid table (Figs 4.5, 4.13): each cell's grey level is its value on the
+// column's range (nan mid-grey), each cell has a red arrow along its (u, v) with the longest 0.9
+// cells long, y up; a table that is not a full grid is named.
+TEST(FieldMap, CellsShowTheValueAndArrowsTheVector) {
+  const TempDir dir("field_map");
+  const std::filesystem::path csv = dir.path() / "grid.csv";
+  {
+    std::ofstream o(csv);
+    o << "r_center,z_center,phi_l,v_mix,w_mix\n";
+    // 3 radii × 2 heights; phi from 0 to 1; a roll: up at r = 0.11, out at the top, nan at one cell.
+    o << "0.11,0.005,0.0,0,1\n0.12,0.005,0.5,1,0\n0.13,0.005,nan,0,-1\n";
+    o << "0.11,0.015,0.25,0,0.5\n0.12,0.015,0.75,0,0\n0.13,0.015,1.0,-1,0\n";
+  }
+  FieldMapOptions fo;
+  fo.value = "phi_l";
+  fo.u = "v_mix";
+  fo.v = "w_mix";
+  fo.x = "r_center";
+  fo.y = "z_center";
+  fo.cell_px = 40;
+  const FieldMap m = draw_field_map(csv, fo);
+  ASSERT_EQ(m.nx, 3);
+  ASSERT_EQ(m.ny, 2);
+  EXPECT_EQ(m.image.cols, 120);
+  EXPECT_EQ(m.image.rows, 80);
+  EXPECT_DOUBLE_EQ(m.value_lo, 0.0);
+  EXPECT_DOUBLE_EQ(m.value_hi, 1.0);
+  EXPECT_NEAR(m.arrow_px_per_unit, 0.9 * 40 / 1.0, 1e-12);
+  auto grey = [&](int i, int j) { return static_cast<int>(m.image.at<cv::Vec3b>(j * 40 + 3, i * 40 + 3)[1]); };
+  EXPECT_EQ(grey(0, 1), 0);    // bottom left: phi 0 → black (image rows count down)
+  EXPECT_EQ(grey(1, 1), 128);  // 0.5
+  EXPECT_EQ(grey(2, 1), 128);  // nan: mid-grey
+  EXPECT_EQ(grey(0, 0), 64);   // top left: 0.25
+  EXPECT_EQ(grey(2, 0), 255);  // 1
+  // The arrow of the bottom-middle cell points to the right: red at its right part, not above.
+  const cv::Vec3b right = m.image.at<cv::Vec3b>(60, 60 + 12), above = m.image.at<cv::Vec3b>(60 - 12, 60);
+  EXPECT_GT(right[2], 200);
+  EXPECT_LT(right[1], 80);
+  EXPECT_EQ(above[2], above[1]);  // grey there
+  // The bottom-left arrow points up: red above the cell centre.
+  EXPECT_GT(m.image.at<cv::Vec3b>(60 - 12, 20)[2], 200);
+  {
+    std::ofstream o(csv, std::ios::app);
+    o << "0.14,0.015,1.0,0,0\n";  // a seventh cell: no longer a full grid
+  }
+  EXPECT_THROW(draw_field_map(csv, fo), demix::InputError);
+  fo.value.clear();
+  EXPECT_THROW(draw_field_map(csv, fo), demix::InputError);
 }

@@ -44,9 +44,10 @@ Region parse_region(const std::string& text) {
     ok = ok && !hi.empty() && *end == '\0' && std::isfinite(r.lo) && std::isfinite(r.hi) && r.hi > r.lo;
   }
   if (!ok || r.name.find_first_of(" ,=-") != std::string::npos) {
-    throw InputError(fmt::format("--region '{}': expected NAME=LO,HI with LO < HI (m) and a NAME without spaces, "
-                                 "commas, '=' or '-', e.g. walls=0,0.025",
-                                 text));
+    throw InputError(
+        fmt::format("--region '{}': expected NAME=LO,HI with LO < HI (m) and a NAME without spaces, "
+                    "commas, '=' or '-', e.g. walls=0,0.025",
+                    text));
   }
   return r;
 }

@@ -7,6 +7,7 @@ add_library(demix_imaging
   purging_fit.cpp
   analysis.cpp
   render.cpp
+  field_map.cpp
   synthetic.cpp
 )
 target_include_directories(demix_imaging PUBLIC ${PROJECT_SOURCE_DIR}/src)

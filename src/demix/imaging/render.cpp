@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 
 #include "demix/core/atomic_file.hpp"
@@ -136,14 +137,70 @@ double species_grey(const RenderOptions& o, int s, int n_species) {
   return 0.25 + 0.6 * s / (n_species - 1);
 }
 
+namespace {
+
+/// Pixel (x, y) in the species' colour (or grey level) times the shade.
+void paint(cv::Mat& out, int x, int y, bool colour, const std::array<int, 3>& bgr, double level, double shade) {
+  if (colour) {
+    cv::Vec3b& v = out.at<cv::Vec3b>(y, x);
+    for (int ch = 0; ch < 3; ++ch) {
+      v[ch] = static_cast<unsigned char>(std::clamp(std::lround(bgr[static_cast<std::size_t>(ch)] * shade), 0L, 255L));
+    }
+  } else {
+    out.at<unsigned char>(y, x) = static_cast<unsigned char>(std::clamp(std::lround(level * shade * 255.0), 0L, 255L));
+  }
+}
+
+/// An empty frame of the camera's size in the background level.
+cv::Mat blank(const RenderOptions& o) {
+  const double b = std::clamp(o.background, 0.0, 1.0) * 255.0;
+  return o.colours.empty() ? cv::Mat(o.camera.height, o.camera.width, CV_8UC1, cv::Scalar(b))
+                           : cv::Mat(o.camera.height, o.camera.width, CV_8UC3, cv::Scalar::all(b));
+}
+
+/// The colour of species sp (white when the list has none for it).
+std::array<int, 3> species_colour(const RenderOptions& o, int sp) {
+  if (o.colours.empty()) return {0, 0, 0};
+  return sp >= 0 && static_cast<std::size_t>(sp) < o.colours.size() ? o.colours[static_cast<std::size_t>(sp)]
+                                                                    : std::array<int, 3>{255, 255, 255};
+}
+
+/// Where a sphere centre lies for a section: (h, v) in the image plane and its signed distance d
+/// from the plane, mm; false when it is behind the θ half-plane's axis (cos(θ − θ0) ≤ 0).
+bool in_plane(const RenderOptions& o, double x_mm, double y_mm, double z_mm, double& h, double& v, double& d) {
+  v = z_mm;
+  switch (o.view) {
+    case View::section_x:
+      h = y_mm - o.axis_y_mm;
+      d = x_mm - o.section_at;
+      return true;
+    case View::section_y:
+      h = x_mm - o.axis_x_mm;
+      d = y_mm - o.section_at;
+      return true;
+    case View::section_theta: {
+      const double xr = x_mm - o.axis_x_mm, yr = y_mm - o.axis_y_mm, t0 = o.section_at * std::numbers::pi / 180.0;
+      // In the frame turned by θ0: the half-plane is x' > 0, y' = 0.
+      const double xp = std::cos(t0) * xr + std::sin(t0) * yr, yp = -std::sin(t0) * xr + std::cos(t0) * yr;
+      h = xp;
+      d = yp;
+      return xp > 0.0;
+    }
+    case View::top:
+      break;
+  }
+  return false;
+}
+
+}  // namespace
+
 cv::Mat render_top_view(const Snapshot& snap, const RenderOptions& o, int n_species) {
   const Camera& cam = o.camera;
   check_camera(cam);
   const bool colour = !o.colours.empty();
   const int w = cam.width, h = cam.height;
   cv::Mat height(h, w, CV_64F, cv::Scalar(-std::numeric_limits<double>::infinity()));
-  cv::Mat out = colour ? cv::Mat(h, w, CV_8UC3, cv::Scalar::all(std::clamp(o.background, 0.0, 1.0) * 255.0))
-                       : cv::Mat(h, w, CV_8UC1, cv::Scalar(std::clamp(o.background, 0.0, 1.0) * 255.0));
+  cv::Mat out = blank(o);
   const int copies = o.sector_deg > 0 ? std::max(1, static_cast<int>(std::lround(360.0 / o.sector_deg))) : 1;
   const double s = cam.px_per_mm;
   for (std::size_t k = 0; k < snap.species.size(); ++k) {
@@ -153,11 +210,7 @@ cv::Mat render_top_view(const Snapshot& snap, const RenderOptions& o, int n_spec
     const double z_mm = snap.position[k][2] * 1e3;
     const double x0 = snap.position[k][0] * 1e3 - o.axis_x_mm, y0 = snap.position[k][1] * 1e3 - o.axis_y_mm;
     const double level = species_grey(o, sp, n_species);
-    std::array<int, 3> bgr{0, 0, 0};
-    if (colour) {
-      bgr = sp >= 0 && static_cast<std::size_t>(sp) < o.colours.size() ? o.colours[static_cast<std::size_t>(sp)]
-                                                                       : std::array<int, 3>{255, 255, 255};
-    }
+    const std::array<int, 3> bgr = species_colour(o, sp);
     for (int c = 0; c < copies; ++c) {
       const double a = c * o.sector_deg * std::numbers::pi / 180.0;
       const double xm = std::cos(a) * x0 - std::sin(a) * y0, ym = std::sin(a) * x0 + std::cos(a) * y0;
@@ -175,22 +228,70 @@ cv::Mat render_top_view(const Snapshot& snap, const RenderOptions& o, int n_spec
           const double top = z_mm + r_mm * nz;
           if (top <= hrow[x]) continue;
           hrow[x] = top;
-          const double shade = o.shading ? o.ambient + (1.0 - o.ambient) * nz : 1.0;
-          if (colour) {
-            cv::Vec3b& v = out.at<cv::Vec3b>(y, x);
-            for (int ch = 0; ch < 3; ++ch) {
-              v[ch] = static_cast<unsigned char>(
-                  std::clamp(std::lround(bgr[static_cast<std::size_t>(ch)] * shade), 0L, 255L));
-            }
-          } else {
-            out.at<unsigned char>(y, x) =
-                static_cast<unsigned char>(std::clamp(std::lround(level * shade * 255.0), 0L, 255L));
-          }
+          paint(out, x, y, colour, bgr, level, o.shading ? o.ambient + (1.0 - o.ambient) * nz : 1.0);
         }
       }
     }
   }
   return out;
+}
+
+cv::Mat render_section(const Snapshot& snap, const RenderOptions& o, int n_species) {
+  if (o.view == View::top) throw std::logic_error("render_section: a top view is render_top_view");
+  const Camera& cam = o.camera;
+  check_camera(cam);
+  if (!(o.thickness_mm >= 0.0)) throw InputError("--thickness must be >= 0 mm");
+  const bool colour = !o.colours.empty(), cut = o.thickness_mm == 0.0;
+  const int w = cam.width, hgt = cam.height;
+  // Per pixel the key of what is drawn there, smallest in front: |d| for a cut (the sphere whose
+  // centre is nearest the plane), the depth of the front surface d − R n for a slab.
+  cv::Mat front(hgt, w, CV_64F, cv::Scalar(std::numeric_limits<double>::infinity()));
+  cv::Mat out = blank(o);
+  // A θ section of a periodic sector also meets the copies of the particles in the other sectors.
+  const int copies = o.view == View::section_theta && o.sector_deg > 0
+                         ? std::max(1, static_cast<int>(std::lround(360.0 / o.sector_deg)))
+                         : 1;
+  const double s = cam.px_per_mm;
+  for (std::size_t k = 0; k < snap.species.size(); ++k) {
+    if (o.hide_prescribed && !snap.motion.empty() && snap.motion[k] >= 0) continue;
+    const int sp = snap.species[k];
+    const double r_mm = snap.radius[k] * 1e3;
+    const double level = species_grey(o, sp, n_species);
+    const std::array<int, 3> bgr = species_colour(o, sp);
+    const double x0 = snap.position[k][0] * 1e3 - o.axis_x_mm, y0 = snap.position[k][1] * 1e3 - o.axis_y_mm;
+    for (int c = 0; c < copies; ++c) {
+      const double a = c * o.sector_deg * std::numbers::pi / 180.0;
+      const double xm = std::cos(a) * x0 - std::sin(a) * y0 + o.axis_x_mm,
+                   ym = std::sin(a) * x0 + std::cos(a) * y0 + o.axis_y_mm;
+      double hc = 0.0, vc = 0.0, d = 0.0;
+      if (!in_plane(o, xm, ym, snap.position[k][2] * 1e3, hc, vc, d)) continue;
+      if (cut ? !(std::fabs(d) < r_mm) : !(std::fabs(d) <= 0.5 * o.thickness_mm)) continue;
+      const double rr_mm = cut ? std::sqrt(r_mm * r_mm - d * d) : r_mm, rr_px = rr_mm * s;
+      const double px = cam.cx + hc * s, py = cam.cy - vc * s;  // image y points down
+      const int xa = std::max(0, static_cast<int>(std::ceil(px - rr_px))),
+                xb = std::min(w - 1, static_cast<int>(std::floor(px + rr_px)));
+      const int ya = std::max(0, static_cast<int>(std::ceil(py - rr_px))),
+                yb = std::min(hgt - 1, static_cast<int>(std::floor(py + rr_px)));
+      for (int y = ya; y <= yb; ++y) {
+        double* frow = front.ptr<double>(y);
+        for (int x = xa; x <= xb; ++x) {
+          const double q2 = ((x - px) * (x - px) + (y - py) * (y - py)) / (rr_px * rr_px);
+          if (q2 > 1.0) continue;
+          const double nz = std::sqrt(1.0 - q2);  // toward the viewer (slab)
+          const double key = cut ? std::fabs(d) : d - r_mm * nz;
+          if (key >= frow[x]) continue;
+          frow[x] = key;
+          const double shade = !cut && o.shading ? o.ambient + (1.0 - o.ambient) * nz : 1.0;
+          paint(out, x, y, colour, bgr, level, shade);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+cv::Mat render_view(const Snapshot& s, const RenderOptions& o, int n_species) {
+  return o.view == View::top ? render_top_view(s, o, n_species) : render_section(s, o, n_species);
 }
 
 int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOptions& o, int every) {
@@ -211,7 +312,7 @@ int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOpt
     for (int sp : s.species) ns = std::max(ns, sp + 1);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06d.png", written);
-    write_image_atomic(out_dir / name, render_top_view(s, o, ns));
+    write_image_atomic(out_dir / name, render_view(s, o, ns));
     list_text << name << ' ' << s.time << '\n';
     ++written;
   }

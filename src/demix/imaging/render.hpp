@@ -1,11 +1,16 @@
 #pragma once
-// Top views of simulation snapshots (docs/file-formats.md, `snapshots.h5`), drawn as a camera
-// above the cell would see them: orthographic from +z, x to the right, y up in the image.
+// Views of simulation snapshots (docs/file-formats.md, `snapshots.h5`): the top view a camera
+// above the cell would see (orthographic from +z, x to the right, y up in the image), and vertical
+// sections — a cut through a plane x = X0 or y = Y0 (y–z or x–z: the chute and the parallel cell)
+// or through the half-plane θ = θ0 about the cell axis (r–z: the circular cells), showing the
+// discs in which the spheres meet the plane, or a slab about it seen from its −side.
 #include <array>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include "demix/core/enum_names.hpp"
 
 namespace demix::imaging {
 
@@ -51,7 +56,26 @@ class SnapshotFile {
   std::vector<std::string> species_;
 };
 
+/// What a frame shows.
+enum class View {
+  top,            ///< from +z: image right = x, up = y (minus the axis)
+  section_x,      ///< the plane x = section_at: image right = y, up = z
+  section_y,      ///< the plane y = section_at: image right = x, up = z
+  section_theta,  ///< the half-plane θ = section_at (degrees) about the axis: right = r, up = z
+};
+
+/// The names of the views on the command line (`image render --view`).
+inline constexpr std::array<NamedValue<View>, 4> kViewNames{
+    {{"top", View::top}, {"x", View::section_x}, {"y", View::section_y}, {"theta", View::section_theta}}};
+
 struct RenderOptions {
+  View view = View::top;
+  /// Sections: X0 or Y0 in mm (section_x, section_y) or θ0 in degrees (section_theta).
+  double section_at = 0.0;
+  /// Sections: 0 cuts the plane (each sphere a disc of radius sqrt(R² − d²), d its distance from
+  /// the plane); > 0 draws the spheres whose centres lie within thickness/2 of it whole, the
+  /// nearest to the viewer (on the plane's −side) in front, mm.
+  double thickness_mm = 0.0;
   Camera camera;
   /// Grey level (0–1) per species index; missing entries: evenly spaced from 0.25 to 0.85.
   std::vector<double> grey;
@@ -73,6 +97,14 @@ double species_grey(const RenderOptions& o, int s, int n_species);
 /// z + sqrt(r² − d²)), a pixel being covered when its centre lies within the particle's disc.
 /// Returns CV_8UC1 (grey) or CV_8UC3 (colours).
 cv::Mat render_top_view(const Snapshot& s, const RenderOptions& o, int n_species);
+
+/// Draws the section of o.view (not top) of one snapshot: the camera's centre pixel is where the
+/// in-plane coordinate (y, x or r) and z are 0. Periodic-sector copies (sector_deg) count for a
+/// θ section. Returns CV_8UC1 (grey) or CV_8UC3 (colours).
+cv::Mat render_section(const Snapshot& s, const RenderOptions& o, int n_species);
+
+/// render_top_view or render_section, as o.view says.
+cv::Mat render_view(const Snapshot& s, const RenderOptions& o, int n_species);
 
 /// Renders every `every`-th frame of run_dir/snapshots.h5 into out_dir as frame_NNNNNN.png
 /// (written atomically), plus frames.txt ("NAME TIME" per line, the list `image analyze --list`
