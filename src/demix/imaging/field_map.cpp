@@ -63,7 +63,8 @@ FieldMap draw_field_map(const std::filesystem::path& csv, const FieldMapOptions&
   m.image = cv::Mat(m.ny * c, m.nx * c, CV_8UC3, cv::Scalar::all(128));
   double longest = 0.0;
   for (std::size_t k = 0; k < t.rows(); ++k) {
-    if (u && std::isfinite((*u)[k]) && std::isfinite((*v)[k])) longest = std::max(longest, std::hypot((*u)[k], (*v)[k]));
+    if (u && std::isfinite((*u)[k]) && std::isfinite((*v)[k]))
+      longest = std::max(longest, std::hypot((*u)[k], (*v)[k]));
   }
   m.largest_vector = longest;
   if (u) m.arrow_px_per_unit = o.arrow_px_per_unit > 0 ? o.arrow_px_per_unit : (longest > 0 ? 0.9 * c / longest : 0.0);
