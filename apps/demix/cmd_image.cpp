@@ -11,12 +11,14 @@
 
 #include "commands.hpp"
 #include "demix/core/atomic_file.hpp"
+#include "demix/core/csv.hpp"
 #include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/analysis.hpp"
 #include "demix/imaging/field_map.hpp"
 #include "demix/imaging/frames.hpp"
 #include "demix/imaging/render.hpp"
+#include "demix/imaging/surface_flow.hpp"
 #include "demix/imaging/synthetic.hpp"
 #include "fit_report.hpp"
 
@@ -288,6 +290,77 @@ int run_field(const FieldCmdOptions& o) {
   return 0;
 }
 
+struct FlowCmdOptions {
+  std::string frames_dir, list_file, camera_file, out_dir;
+  double fps = 0.0;
+  std::vector<double> center;
+  SurfaceFlowOptions flow;
+  bool json = false;
+};
+
+int run_flow(const FlowCmdOptions& o) {
+  SurfaceFlowOptions so = o.flow;
+  if (!o.camera_file.empty()) {
+    const Camera c = load_camera(o.camera_file);
+    so.cx = c.cx;
+    so.cy = c.cy;
+    so.px_per_mm = c.px_per_mm;
+  } else {
+    if (o.center.size() != 2 || !(so.px_per_mm > 0))
+      throw InputError(
+          "give the calibration: --camera FILE (camera.json of image analyze), or --center CX CY --px-per-mm S");
+    so.cx = o.center[0];
+    so.cy = o.center[1];
+  }
+  std::vector<FrameRef> refs;
+  if (!o.list_file.empty()) {
+    refs = read_frame_list(o.list_file);
+  } else {
+    if (o.frames_dir.empty()) throw InputError("give the frames: --frames DIR --fps F, or --list FILE");
+    refs = list_frames(o.frames_dir, o.fps);
+  }
+  std::vector<cv::Mat> frames;
+  std::vector<double> times;
+  for (const FrameRef& r : refs) {
+    frames.push_back(read_grey(r.path));
+    times.push_back(r.time);
+  }
+  const SurfaceFlow s = measure_surface_flow(frames, times, so);
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const nlohmann::json j{
+      {"pairs", s.pairs},          {"omega", num(so.omega)},
+      {"R_c_mm", num(s.Rc_mm)},    {"R_c_err_mm", num(s.Rc_err_mm)},
+      {"W_mm", num(s.W_mm)},       {"W_err_mm", num(s.W_err_mm)},
+      {"converged", s.converged},  {"reason", s.reason},
+      {"window_px", so.window_px}, {"calibration", {{"center", {so.cx, so.cy}}, {"px_per_mm", so.px_per_mm}}}};
+  if (!o.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.out_dir, ec);
+    if (!fs::is_directory(o.out_dir, ec)) throw InputError("cannot create output folder '" + o.out_dir + "'");
+    demix::NumericTable t;
+    t.head = {"r_mm", "omega", "omega_err", "omega_over_Omega", "u_theta_mm_s"};
+    for (std::size_t b = 0; b < s.r_mm.size(); ++b) {
+      t.rows.push_back({s.r_mm[b], s.omega[b], s.omega_err[b],
+                        std::isfinite(so.omega) ? s.omega[b] / so.omega : std::nan(""), s.u_theta[b]});
+    }
+    write_file_atomically((fs::path(o.out_dir) / "surface_flow.csv").string(), demix::table_csv_text(t));
+    write_file_atomically((fs::path(o.out_dir) / "surface_flow.json").string(), j.dump(2) + "\n");
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::cout << "surface flow over " << s.pairs << " frame pairs";
+    if (s.converged) {
+      std::cout << ": R_c = " << s.Rc_mm << " ± " << s.Rc_err_mm << " mm, W = " << s.W_mm << " ± " << s.W_err_mm
+                << " mm";
+    } else {
+      std::cout << " (erf fit: not a result: " << s.reason << ")";
+    }
+    std::cout << '\n';
+  }
+  return 0;
+}
+
 struct SynthOptions {
   std::string out_dir;
   SyntheticCell cell;
@@ -375,6 +448,24 @@ void add_image_command(CLI::App& app, Action& action) {
                  "Sections: 0 (default) cuts the plane; > 0 draws whole the spheres within half of it, mm");
   re->add_flag("--json", r->json, "Print JSON");
   re->callback([r, &action] { action = [r] { return run_render(*r); }; });
+
+  auto fl = std::make_shared<FlowCmdOptions>();
+  CLI::App* fw = img->add_subcommand(
+      "flow", "Free-surface angular velocity from consecutive photographs (optical flow) and its erf fit [2.1]");
+  fw->add_option("--frames", fl->frames_dir, "Folder of frames, time order = sorted names");
+  fw->add_option("--fps", fl->fps, "Frame rate, frames per second");
+  fw->add_option("--list", fl->list_file, "List file of 'PATH TIME' lines instead of --frames/--fps");
+  fw->add_option("--camera", fl->camera_file, "Calibration JSON (camera.json of image analyze --out)");
+  fw->add_option("--center", fl->center, "Cell axis in the image, px")->expected(2);
+  fw->add_option("--px-per-mm", fl->flow.px_per_mm, "Scale, px/mm");
+  fw->add_option("--r-in", fl->flow.r_in_mm, "Inner radius of the analysed annulus, mm")->required();
+  fw->add_option("--r-out", fl->flow.r_out_mm, "Outer radius of the analysed annulus, mm")->required();
+  fw->add_option("--bins", fl->flow.bins, "Annuli (default 20)");
+  fw->add_option("--omega", fl->flow.omega, "Omega of the rotating disk, rad/s: omega/Omega and the erf fit");
+  fw->add_option("--window-px", fl->flow.window_px, "Optical-flow averaging window, px (odd, default 11)");
+  fw->add_option("--out", fl->out_dir, "Write surface_flow.csv and surface_flow.json here");
+  fw->add_flag("--json", fl->json, "Print JSON");
+  fw->callback([fl, &action] { action = [fl] { return run_flow(*fl); }; });
 
   auto fm = std::make_shared<FieldCmdOptions>();
   CLI::App* fi = img->add_subcommand(

@@ -5,6 +5,9 @@ target_link_libraries(demix_imaging_test_support PUBLIC demix_imaging PRIVATE de
 
 demix_test(test_imaging_analysis SOURCES test_imaging_analysis.cpp LABELS unit LIBS demix_imaging_test_support)
 demix_test(test_imaging_render SOURCES test_imaging_render.cpp LABELS unit LIBS demix_imaging_test_support)
+demix_test(test_imaging_surface_flow SOURCES test_surface_flow.cpp LABELS unit LIBS demix_imaging demix_test_cli)
+target_compile_definitions(test_imaging_surface_flow PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
+add_dependencies(test_imaging_surface_flow demix)
 # Runs the `demix` binary too (exit codes, JSON).
 demix_test(test_imaging_errors SOURCES test_imaging_errors.cpp LABELS unit
   LIBS demix_imaging_test_support nlohmann_json::nlohmann_json)
