@@ -37,8 +37,8 @@ SurfaceFlow measure_surface_flow(const std::vector<cv::Mat>& frames, const std::
   const int w = frames[0].cols, h = frames[0].rows;
   const double r_out_px = o.r_out_mm * o.px_per_mm;
   if (o.cx - r_out_px < 0 || o.cy - r_out_px < 0 || o.cx + r_out_px > w - 1 || o.cy + r_out_px > h - 1) {
-    throw InputError(fmt::format("the annulus out to {} mm ({} px) about ({}, {}) px leaves the {} x {} image", o.r_out_mm,
-                                 r_out_px, o.cx, o.cy, w, h));
+    throw InputError(fmt::format("the annulus out to {} mm ({} px) about ({}, {}) px leaves the {} x {} image",
+                                 o.r_out_mm, r_out_px, o.cx, o.cy, w, h));
   }
   for (std::size_t k = 1; k < frames.size(); ++k) {
     if (frames[k].cols != w || frames[k].rows != h) throw InputError(fmt::format("frame {} has another size", k));
