@@ -15,6 +15,7 @@
 #include "demix/core/enum_names.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/analysis.hpp"
+#include "demix/imaging/band_overlay.hpp"
 #include "demix/imaging/field_map.hpp"
 #include "demix/imaging/frames.hpp"
 #include "demix/imaging/render.hpp"
@@ -361,6 +362,46 @@ int run_flow(const FlowCmdOptions& o) {
   return 0;
 }
 
+struct OverlayCmdOptions {
+  std::string photo, camera_file, out, colour = "ff0000";
+  std::vector<double> center;
+  double px_per_mm = 0.0, fill_height = 0.0, split = 0.0, height = 0.0;
+  int thickness = 2;
+  bool json = false;
+};
+
+int run_overlay(const OverlayCmdOptions& o) {
+  Camera cam;
+  if (!o.camera_file.empty()) {
+    cam = load_camera(o.camera_file);
+  } else {
+    if (o.center.size() != 2 || !(o.px_per_mm > 0))
+      throw InputError(
+          "give the calibration: --camera FILE (camera.json of image analyze), or --center CX CY --px-per-mm S");
+    cam.cx = o.center[0];
+    cam.cy = o.center[1];
+    cam.px_per_mm = o.px_per_mm;
+  }
+  const cv::Mat photo = read_grey(o.photo);
+  cam.width = photo.cols;
+  cam.height = photo.rows;
+  const double rc = predicted_band_radius_mm(o.height, o.fill_height, o.split);
+  const std::array<int, 3> bgr = parse_colour(o.colour);
+  write_image_atomic(o.out, overlay_circle(photo, cam, rc, cv::Scalar(bgr[0], bgr[1], bgr[2]), o.thickness));
+  if (o.json) {
+    std::cout << nlohmann::json{{"R_c_mm", rc},
+                                {"height_mm", o.height},
+                                {"fill_height_mm", o.fill_height},
+                                {"split_mm", o.split},
+                                {"out", o.out}}
+                     .dump(2)
+              << '\n';
+  } else {
+    std::cout << "[2.2] at " << o.height << " mm above the base: R_c = " << rc << " mm, drawn on " << o.out << '\n';
+  }
+  return 0;
+}
+
 struct SynthOptions {
   std::string out_dir;
   SyntheticCell cell;
@@ -466,6 +507,22 @@ void add_image_command(CLI::App& app, Action& action) {
   fw->add_option("--out", fl->out_dir, "Write surface_flow.csv and surface_flow.json here");
   fw->add_flag("--json", fl->json, "Print JSON");
   fw->callback([fl, &action] { action = [fl] { return run_flow(*fl); }; });
+
+  auto ov = std::make_shared<OverlayCmdOptions>();
+  CLI::App* ol = img->add_subcommand(
+      "overlay", "The band centre R_c(z) of [2.2] drawn over a photograph of a surface excavated to height z");
+  ol->add_option("photo", ov->photo, "the photograph (top view)")->required();
+  ol->add_option("--out", ov->out, "PNG to write")->required();
+  ol->add_option("--camera", ov->camera_file, "Calibration JSON (camera.json of image analyze --out)");
+  ol->add_option("--center", ov->center, "Cell axis in the image, px")->expected(2);
+  ol->add_option("--px-per-mm", ov->px_per_mm, "Scale, px/mm");
+  ol->add_option("--fill-height", ov->fill_height, "Fill height H, mm")->required();
+  ol->add_option("--split", ov->split, "Split radius R_s, mm")->required();
+  ol->add_option("--height", ov->height, "Height of the excavated surface above the base, mm")->required();
+  ol->add_option("--colour", ov->colour, "RRGGBB of the circle (default ff0000)");
+  ol->add_option("--thickness", ov->thickness, "Line width, px (default 2)");
+  ol->add_flag("--json", ov->json, "Print JSON");
+  ol->callback([ov, &action] { action = [ov] { return run_overlay(*ov); }; });
 
   auto fm = std::make_shared<FieldCmdOptions>();
   CLI::App* fi = img->add_subcommand(

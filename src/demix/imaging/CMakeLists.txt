@@ -9,6 +9,7 @@ add_library(demix_imaging
   render.cpp
   field_map.cpp
   surface_flow.cpp
+  band_overlay.cpp
   synthetic.cpp
 )
 target_include_directories(demix_imaging PUBLIC ${PROJECT_SOURCE_DIR}/src)
