@@ -3,6 +3,7 @@ add_executable(demix
   cmd_params.cpp
   cmd_collide.cpp
   cmd_image.cpp
+  cmd_image_views.cpp
   cmd_bench.cpp
   cmd_run.cpp
   cmd_continuum.cpp

@@ -12,6 +12,8 @@ using Action = std::function<int()>;
 void add_params_command(CLI::App& app, Action& action);
 void add_collide_command(CLI::App& app, Action& action);
 void add_image_command(CLI::App& app, Action& action);
+/// `image render|field|flow|overlay` under the `image` command (cmd_image_views.cpp).
+void add_image_view_commands(CLI::App* image, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);
 void add_continuum_command(CLI::App& app, Action& action);

@@ -339,25 +339,36 @@ TEST_F(AnalyzeDerived, ErfOfAnUndevelopedFlowIsNotAResult) {
   }
 }
 
-// Two species in a box, both at rest on average with a velocity spread that differs by species
-// and grows with y: the prediction columns are there and defined, the temperatures are the known
-// ones, and the measured relative velocity is 0.
-TEST_F(AnalyzeDerived, Kinetic) {
-  std::vector<std::pair<long, std::vector<Atom>>> frames;
-  for (int f = 0; f < 3; ++f) {
+namespace {
+
+/// A cubic lattice of spacing 0.1 (10 × 10 × 10) over `frames` frames: type 1 (r = 0.02) and
+/// type 2 (r = 0.03) alternate; velocities ±s(y, z) in x so that every bin's mean is 0 exactly,
+/// s = (0.2 for type 1, 0.1 for type 2) (1 + y), times `upper` above z = 0.4.
+std::vector<std::pair<long, std::vector<Atom>>> kinetic_lattice(int frames, double upper) {
+  std::vector<std::pair<long, std::vector<Atom>>> out;
+  for (int f = 0; f < frames; ++f) {
     std::vector<Atom> atoms;
     int id = 1;
-    // A cubic lattice of spacing 0.1 (10 × 10 × 10): type 1 (r = 0.02) and type 2 (r = 0.03)
-    // alternate; velocities ±s(y) in x so that every bin's mean is 0 exactly.
     for (int i = 0; i < 10; ++i)
       for (int j = 0; j < 10; ++j)
         for (int k = 0; k < 10; ++k) {
           const int type = (i + j + k) % 2 ? 2 : 1;
-          const double y = 0.1 * j + 0.05, s = (type == 1 ? 0.2 : 0.1) * (1 + y), sign = (i + f) % 2 ? 1.0 : -1.0;
-          atoms.push_back({id++, type, type == 1 ? 0.02 : 0.03, 0.1 * i + 0.05, y, 0.1 * k + 0.05, sign * s, 0, 0});
+          const double y = 0.1 * j + 0.05, z = 0.1 * k + 0.05, layer = z > 0.4 ? upper : 1.0;
+          const double s = layer * (type == 1 ? 0.2 : 0.1) * (1 + y), sign = (i + f) % 2 ? 1.0 : -1.0;
+          atoms.push_back({id++, type, type == 1 ? 0.02 : 0.03, 0.1 * i + 0.05, y, z, sign * s, 0, 0});
         }
-    frames.push_back({f, atoms});
+    out.push_back({f, atoms});
   }
+  return out;
+}
+
+}  // namespace
+
+// Two species in a box, both at rest on average with a velocity spread that differs by species
+// and grows with y: the prediction columns are there and defined, the temperatures are the known
+// ones, and the measured relative velocity is 0.
+TEST_F(AnalyzeDerived, Kinetic) {
+  const auto frames = kinetic_lattice(3, 1.0);
   write_dump(kDir / "a.dump", frames, 0, 1);
   std::string err;
   const fs::path out = kDir / "kt.csv";
@@ -395,20 +406,7 @@ TEST_F(AnalyzeDerived, Kinetic) {
 // layer's temperatures (the parallel cell's kinetic-theory test at several heights, Figs
 // 4.18-4.20), the whole height their mean, and a layer without room is bad input.
 TEST_F(AnalyzeDerived, KineticInHeightLayers) {
-  std::vector<std::pair<long, std::vector<Atom>>> frames;
-  for (int f = 0; f < 2; ++f) {
-    std::vector<Atom> atoms;
-    int id = 1;
-    for (int i = 0; i < 10; ++i)
-      for (int j = 0; j < 10; ++j)
-        for (int k = 0; k < 10; ++k) {
-          const int type = (i + j + k) % 2 ? 2 : 1;
-          const double y = 0.1 * j + 0.05, z = 0.1 * k + 0.05, layer = z > 0.4 ? 2.0 : 1.0;
-          const double s = layer * (type == 1 ? 0.2 : 0.1) * (1 + y), sign = (i + f) % 2 ? 1.0 : -1.0;
-          atoms.push_back({id++, type, type == 1 ? 0.02 : 0.03, 0.1 * i + 0.05, y, z, sign * s, 0, 0});
-        }
-    frames.push_back({f, atoms});
-  }
+  const auto frames = kinetic_lattice(2, 2.0);
   write_dump(kDir / "layers.dump", frames, 0, 1);
   const std::string base = "kinetic " + shell_quote(kDir / "layers.dump") +
                            " --type-names 1=small,2=large --axis y --bins 10 --range 0 1 --out ";

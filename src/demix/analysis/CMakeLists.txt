@@ -8,6 +8,7 @@ add_library(demix_analysis
   read_lammps.cpp
   bins.cpp
   profiles.cpp
+  momentum_balance.cpp
   profile_table.cpp
   profile_fits.cpp
   curve_fit.cpp

@@ -7,19 +7,11 @@
 #include <limits>
 #include <numbers>
 
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <Eigen/Dense>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-
 #include "demix/analysis/fit_json.hpp"
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/csv.hpp"
 #include "demix/core/error.hpp"
+#include "demix/fit/least_squares.hpp"  // Eigen, included as the fits include it
 #include "demix/fit/report.hpp"
 
 namespace demix::analysis {
