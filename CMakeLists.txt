@@ -16,6 +16,18 @@ option(DEMIX_WERROR "Treat compiler warnings as errors" OFF)
 option(DEMIX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DEMIX_NATIVE "Tune for the build machine (-march=native)" ON)
 option(DEMIX_BUILD_TESTS "Build the test suite" ON)
+# The Python module links the static libraries into a shared object: they are compiled as
+# position-independent code, without semantic interposition so that calls inside the libraries
+# inline and bind locally as in the executable. Not with the sanitizers (an instrumented module
+# cannot be loaded into an uninstrumented Python).
+option(DEMIX_PYTHON "Build the demix Python module (pybind11)" ON)
+if(DEMIX_SANITIZE)
+  set(DEMIX_PYTHON OFF)
+endif()
+if(DEMIX_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 include(cmake/warnings.cmake)
 
@@ -30,6 +42,9 @@ set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian's Python, which ha
 
 add_subdirectory(src/demix)
 add_subdirectory(apps/demix)
+if(DEMIX_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DEMIX_BUILD_TESTS)
   enable_testing()

@@ -10,7 +10,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libeigen3-dev libceres-dev
   libopencv-dev
-  python3 python3-numpy python3-h5py python3-matplotlib python3-pytest pybind11-dev
+  python3 python3-dev python3-numpy python3-h5py python3-matplotlib python3-pytest pybind11-dev
+  chromium
   lammps liggghts openmpi-bin
 )
 

@@ -10,12 +10,20 @@
 #include "commands.hpp"
 #include "demix/continuum/commands_1d.hpp"
 #include "demix/continuum/commands_2d.hpp"
+#include "demix/core/atomic_file.hpp"
 
 namespace demix::app {
 
 namespace {
 
 namespace dc = demix::continuum;
+
+/// A fit's JSON on stdout, and in `file` too when given (written atomically).
+void print_fit(const nlohmann::json& fit, const std::string& file) {
+  const std::string text = fit.dump(2) + '\n';
+  std::cout << text;
+  if (!file.empty()) write_file_atomically(file, text);
+}
 
 /// Option `name` of `cmd`, also the key of a --config file (dc::OptionFile).
 template <typename T>
@@ -135,11 +143,13 @@ void add_continuum_command(CLI::App& app, Action& action) {
                         "Bootstrap block length in frames (default 0: automatic from the residuals' lag-1 "
                         "autocorrelation)",
                         "Seed of the bootstrap's block draws (default 1)");
-  fit->callback([fo, &action] {
-    action = [fo] {
+  auto fit_json = std::make_shared<std::string>();
+  fit->add_option("--json", *fit_json, "Also write the fit's JSON (as printed) to this file");
+  fit->callback([fo, fit_json, &action] {
+    action = [fo, fit_json] {
       fo->keys.apply(fo->config);
       return fo->keys.run([&] {
-        std::cout << dc::fit_command(*fo).dump(2) << '\n';
+        print_fit(dc::fit_command(*fo), *fit_json);
         return 0;
       });
     };
@@ -191,11 +201,13 @@ void add_continuum_command(CLI::App& app, Action& action) {
         "Write the residual map CSV (t, x, z, phi_l_data, phi_l_model, residual)");
   add_bootstrap_options(fit2d, f2k, f2->boot, "Moving-block bootstrap replicates over time (default 50; 0: off)",
                         "Bootstrap block length in frames (default 0: automatic)", "Seed of the bootstrap (default 1)");
-  fit2d->callback([f2, &action] {
-    action = [f2] {
+  auto fit2d_json = std::make_shared<std::string>();
+  fit2d->add_option("--json", *fit2d_json, "Also write the fit's JSON (as printed) to this file");
+  fit2d->callback([f2, fit2d_json, &action] {
+    action = [f2, fit2d_json] {
       f2->keys.apply(f2->config);
       return f2->keys.run([&] {
-        std::cout << dc::fit2d_command(*f2).dump(2) << '\n';
+        print_fit(dc::fit2d_command(*f2), *fit2d_json);
         return 0;
       });
     };

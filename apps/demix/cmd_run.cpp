@@ -9,7 +9,7 @@ namespace demix::app {
 namespace {
 struct RunCommandOptions {
   std::string config, out;
-  bool quiet = false;
+  bool quiet = false, report = false;
   long long stop_at_step = -1;
   double duration = 0.0;
 };
@@ -27,6 +27,7 @@ void add_run_command(CLI::App& app, Action& action) {
   cmd->add_option("config", o->config, "Run file (docs/input.md)")->required();
   cmd->add_option("--out", o->out, "Run directory to create")->required();
   add_common(cmd, *o);
+  cmd->add_flag("--report", o->report, "At the end of the run, write its report to DIR/report (demix report)");
   cmd->callback([o, &action] {
     action = [o] {
       const RunConfig c = load_run_config(o->config);
@@ -34,7 +35,8 @@ void add_run_command(CLI::App& app, Action& action) {
       ro.out_dir = o->out;
       ro.quiet = o->quiet;
       ro.stop_at_step = o->stop_at_step;
-      return execute_run(c, ro);
+      const int code = execute_run(c, ro);
+      return code == 0 && o->report ? write_report(o->out, "", o->quiet) : code;
     };
   });
 
@@ -45,13 +47,15 @@ void add_run_command(CLI::App& app, Action& action) {
   res->add_option("--duration", r->duration, "New duration of the run, s (extends a finished run)")
       ->check(CLI::PositiveNumber);
   add_common(res, *r);
+  res->add_flag("--report", r->report, "At the end of the run, write its report to DIR/report (demix report)");
   res->callback([r, &action] {
     action = [r] {
       RunOptions ro;
       ro.out_dir = r->out;
       ro.quiet = r->quiet;
       ro.stop_at_step = r->stop_at_step;
-      return resume_run(ro, r->duration);
+      const int code = resume_run(ro, r->duration);
+      return code == 0 && r->report ? write_report(r->out, "", r->quiet) : code;
     };
   });
 }

@@ -30,16 +30,8 @@ void prefer_sleeping_openmp_waits(int argc, char** argv) {
 int main(int argc, char** argv) {
   prefer_sleeping_openmp_waits(argc, argv);
   CLI::App app{"demix: soft-sphere DEM and analysis of shear-induced segregation"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "demix 0.1.0");
   demix::app::Action action;
-  demix::app::add_params_command(app, action);
-  demix::app::add_collide_command(app, action);
-  demix::app::add_image_command(app, action);
-  demix::app::add_run_command(app, action);
-  demix::app::add_bench_command(app, action);
-  demix::app::add_continuum_command(app, action);
-  demix::app::add_analyze_command(app, action);
+  demix::app::add_all_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -276,8 +276,20 @@ Simulation build_simulation(const RunConfig& c) {
   return Simulation(std::move(sys), std::move(opt));
 }
 
-RunConfig load_run_config(const std::string& path) {
-  const toml::table doc = parse_toml_file(path);
+namespace {
+RunConfig run_config_from_toml(const toml::table& doc, const std::string& path);
+}  // namespace
+
+RunConfig load_run_config(const std::string& path) { return run_config_from_toml(parse_toml_file(path), path); }
+
+RunConfig parse_run_config(const std::string& text, const std::string& name) {
+  return run_config_from_toml(parse_toml_text(text, name), name);
+}
+
+namespace {
+
+/// The run file's tables, read and validated; `path` names it in messages.
+RunConfig run_config_from_toml(const toml::table& doc, const std::string& path) {
   TomlTable root(doc, path, "");
   RunConfig c;
   c.file = path;
@@ -417,6 +429,8 @@ RunConfig load_run_config(const std::string& path) {
   root.reject_unknown();
   return c;
 }
+
+}  // namespace
 
 std::string resolved_toml(const RunConfig& c) {
   toml::table t;

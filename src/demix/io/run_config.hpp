@@ -107,6 +107,10 @@ ImpactSpeed scenario_impact_speed(const RunConfig& c);
 /// Reads and validates a run file. Throws InputError "FILE:LINE: …; allowed: …".
 RunConfig load_run_config(const std::string& path);
 
+/// Reads and validates run-file text; messages name `name` in place of a file. Relative paths
+/// in the text are taken from the working directory.
+RunConfig parse_run_config(const std::string& text, const std::string& name);
+
 /// The fully resolved configuration (every default filled in) as TOML text.
 std::string resolved_toml(const RunConfig& c);
 

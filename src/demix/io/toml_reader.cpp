@@ -33,6 +33,15 @@ toml::table parse_toml_file(const std::string& path) {
   }
 }
 
+toml::table parse_toml_text(const std::string& text, const std::string& name) {
+  try {
+    return toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(fmt::format("{}:{}:{}: {}", name, b.line, b.column, e.description()));
+  }
+}
+
 namespace {
 const char* type_name(const toml::node& n) {
   if (n.is_string()) return "a string";

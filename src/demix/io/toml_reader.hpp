@@ -42,5 +42,7 @@ class TomlTable {
 /// Parses a TOML file; syntax errors become InputError with file:line:column, and a file that
 /// cannot be read "cannot open configuration file 'FILE': REASON".
 toml::table parse_toml_file(const std::string& path);
+/// Parses TOML text; errors name `name` (e.g. "<dict>" or a file it came from) with line and column.
+toml::table parse_toml_text(const std::string& text, const std::string& name);
 
 }  // namespace demix

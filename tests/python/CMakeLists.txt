@@ -1,0 +1,7 @@
+# The Python package against the command line (pytest under Debian's /usr/bin/python3).
+if(DEMIX_PYTHON)
+  add_test(NAME python_module
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(python_module PROPERTIES LABELS unit
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DEMIX_BIN=$<TARGET_FILE:demix>;OMP_WAIT_POLICY=passive")
+endif()
