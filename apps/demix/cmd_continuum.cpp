@@ -18,11 +18,14 @@ namespace {
 
 namespace dc = demix::continuum;
 
-/// A fit's JSON on stdout, and in `file` too when given (written atomically).
+/// A fit's JSON on stdout, or in `file` when given (written atomically).
 void print_fit(const nlohmann::json& fit, const std::string& file) {
   const std::string text = fit.dump(2) + '\n';
-  std::cout << text;
-  if (!file.empty()) write_file_atomically(file, text);
+  if (file.empty()) {
+    std::cout << text;
+  } else {
+    write_file_atomically(file, text);
+  }
 }
 
 /// Option `name` of `cmd`, also the key of a --config file (dc::OptionFile).
@@ -144,7 +147,7 @@ void add_continuum_command(CLI::App& app, Action& action) {
                         "autocorrelation)",
                         "Seed of the bootstrap's block draws (default 1)");
   auto fit_json = std::make_shared<std::string>();
-  fit->add_option("--json", *fit_json, "Also write the fit's JSON (as printed) to this file");
+  fit->add_option("--json", *fit_json, "Write the fit's JSON to this file instead of stdout");
   fit->callback([fo, fit_json, &action] {
     action = [fo, fit_json] {
       fo->keys.apply(fo->config);
@@ -202,7 +205,7 @@ void add_continuum_command(CLI::App& app, Action& action) {
   add_bootstrap_options(fit2d, f2k, f2->boot, "Moving-block bootstrap replicates over time (default 50; 0: off)",
                         "Bootstrap block length in frames (default 0: automatic)", "Seed of the bootstrap (default 1)");
   auto fit2d_json = std::make_shared<std::string>();
-  fit2d->add_option("--json", *fit2d_json, "Also write the fit's JSON (as printed) to this file");
+  fit2d->add_option("--json", *fit2d_json, "Write the fit's JSON to this file instead of stdout");
   fit2d->callback([f2, fit2d_json, &action] {
     action = [f2, fit2d_json] {
       f2->keys.apply(f2->config);

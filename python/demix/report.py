@@ -67,6 +67,12 @@ def _log(progress, text):
         print(f"demix report: {text}", file=sys.stderr, flush=True)
 
 
+def read_config(run_dir: str) -> dict:
+    """The run's resolved config.toml."""
+    with open(os.path.join(run_dir, "config.toml"), "rb") as f:
+        return tomllib.load(f)
+
+
 def flowing_species(run: demix.Run, cfg: dict) -> tuple[list[str], str, str]:
     """The mixture's species (the first len(diameters) species of the run) and the small and
     large ones (by diameter)."""
@@ -167,7 +173,7 @@ def write_csv(table: dict, path: str) -> None:
 
 def collect(run_dir: str, progress: bool = True) -> tuple[Plan, dict, dict]:
     """Reads the run and computes every table of the report: (plan, tables, fits)."""
-    cfg = tomllib.load(open(os.path.join(run_dir, "config.toml"), "rb"))
+    cfg = read_config(run_dir)
     run = demix.open(run_dir)
     plan = make_plan(run, cfg)
     bins = dict(axis=plan.axis, bins=plan.bins, range=plan.range)
@@ -224,7 +230,10 @@ def collect(run_dir: str, progress: bool = True) -> tuple[Plan, dict, dict]:
         if plan.scenario == "chute" and "sigma_k_yy" in tables["profiles"]:
             path = os.path.join(d, "profiles.csv")
             write_csv(tables["profiles"], path)
-            fits["sigma_k"] = demix.profile_fit(path, y="sigma_k_yy", model="exp", center=0.0)
+            # Fig 6.5: the bulk between the wall layers (two large diameters from each wall).
+            d_max = float(max(cfg.get("mixture", {}).get("diameters", [0.003])))
+            inner = (plan.range[0] + 2 * d_max, plan.range[1] - 2 * d_max)
+            fits["sigma_k"] = demix.profile_fit(path, y="sigma_k_yy", model="exp", center=0.0, range=inner)
             fits["sigma_k"]["curve"] = dict(fits["sigma_k"]["curve"])
     if plan.erf:
         step("shear band")
@@ -276,7 +285,8 @@ def make_figures(plan: Plan, tables: dict, fits: dict) -> list[Figure]:
         add("clusters", "Largest contact cluster", "N_cm/N over time (SPEC §3.3).", figs.clusters(tables["clusters"]),
             ["clusters"])
     if "kinetic" in tables:
-        add("kinetic", "Kinetic theory", "Predicted v_s − v_l [4.1]–[4.14] beside the measured one (§3.4).",
+        add("kinetic", "Kinetic theory", "Predicted v_s − v_l [4.1]–[4.14] beside the measured one (§3.4); the "
+            "axes span the inner bins (the predictions in the bins at the walls may lie beyond).",
             figs.kinetic(tables["kinetic"], xl), ["kinetic"])
     cont = fits.get("continuum", {})
     if plan.scenario == "chute":
@@ -323,7 +333,7 @@ def _param(fit: dict | None, key: str):
 
 def key_numbers(run_dir: str, plan: Plan, tables: dict, fits: dict) -> list[dict]:
     """The table of the page: run parameters, steady velocities, fitted constants."""
-    cfg = tomllib.load(open(os.path.join(run_dir, "config.toml"), "rb"))
+    cfg = read_config(run_dir)
     rows = []
 
     def row(group, name, value, unit="", error=None, converged=None, note=""):

@@ -47,7 +47,7 @@ def thermo(t: dict):
           "linear", title="kinetic energy")
     a.legend(fontsize=8)
     for k, comp in enumerate(("mean_vx", "mean_vy", "mean_vz")):
-        b.plot(t["time"], t[comp], label=comp.replace("mean_", "⟨") + "⟩", **style(k, 0))
+        b.plot(t["time"], t[comp], label=comp.replace("mean_", "mean "), **style(k, 0))
     b.set(xlabel="t (s)", ylabel="mean velocity (m/s)", title="mean velocity of the flowing particles")
     b.legend(fontsize=8)
     c.plot(t["time"], t["contacts"], **style(0, 0))
@@ -169,6 +169,14 @@ def kinetic(kt: dict, coord_label: str):
     a.plot(_mm(kt["bin_center"]), kt["v_rel_meas"], label="measured v̄_s − v̄_l", **style(1))
     a.axhline(0.0, color="0.6", lw=0.8)
     a.set(xlabel=coord_label, ylabel="v_s − v_l (m/s)", title="relative velocity: prediction and DEM (§3.4)")
+    # The bins at the walls (a fraction of a layer, T → 0) can give predictions orders of
+    # magnitude off the scale of the bulk: the axes span the inner bins, marked points beyond.
+    inner = np.concatenate([np.asarray(kt["v_rel_pred"])[1:-1], np.asarray(kt["v_rel_meas"])[1:-1]])
+    inner = inner[np.isfinite(inner)]
+    if len(inner):
+        lo, hi = float(np.min(inner)), float(np.max(inner))
+        pad = 0.15 * max(hi - lo, 1e-12)
+        a.set_ylim(lo - pad, hi + pad)
     a.legend(fontsize=8)
     return fig
 
