@@ -90,8 +90,7 @@ void default_window_to_shear(AnalysisInput& in) {
 
 }  // namespace
 
-analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* annulus) {
-  using namespace analysis;
+std::string resolve_input_format(AnalysisInput& in) {
   if (fs::is_directory(in.input)) {
     const fs::path h5 = fs::path(in.input) / "snapshots.h5";
     if (!fs::exists(h5)) {
@@ -102,28 +101,42 @@ analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* an
     }
     in.input = h5.string();
   }
-  if (!(in.to >= in.from)) throw InputError(fmt::format("--from {} --to {}: empty time window", in.from, in.to));
-  if (in.dt < 0) throw InputError(fmt::format("--dt {}: must be >= 0", in.dt));
   std::string format = in.format;
   if (format.empty()) format = fs::path(in.input).extension() == ".h5" ? "ours" : "lammps";
-  if (format == "ours") default_window_to_shear(in);
-  Dataset d;
+  if (format != "ours" && format != "lammps" && format != "liggghts") {
+    throw InputError(
+        fmt::format("{}: --format '{}' is not a format; allowed: ours, lammps, liggghts", in.input, format));
+  }
   if (format == "ours") {
     if (!in.contacts.empty()) {
-      throw InputError("--contacts is for LAMMPS/LIGGGHTS dumps; our snapshots hold their contacts");
+      throw InputError(
+          fmt::format("{}: --contacts is for LAMMPS/LIGGGHTS dumps; our snapshots hold their contacts", in.input));
     }
     if (!in.type_names.empty() || !in.fixed_types.empty()) {
       throw InputError(
-          fmt::format("{} and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and "
+          fmt::format("{}: {} and --fixed-types are for LAMMPS/LIGGGHTS dumps (our files name species and "
                       "mark prescribed particles)",
-                      in.type_names_option));
+                      in.input, in.type_names_option));
     }
+  }
+  return format;
+}
+
+analysis::Dataset load_analysis_input(AnalysisInput& in, std::vector<double>* annulus) {
+  using namespace analysis;
+  const std::string format = resolve_input_format(in);
+  if (!(in.to >= in.from)) throw InputError(fmt::format("--from {} --to {}: empty time window", in.from, in.to));
+  if (in.dt < 0) throw InputError(fmt::format("--dt {}: must be >= 0", in.dt));
+  if (format == "ours") default_window_to_shear(in);
+  Dataset d;
+  if (format == "ours") {
     d = read_snapshots(in.input);
     if (in.box.empty()) d.box = box_from_run_dir(in.input, annulus);
   } else {
     DumpOptions dopt;
     dopt.dt = in.dt;
     dopt.liggghts = format == "liggghts";
+    dopt.require_velocity = in.require_velocity;
     for (const std::string& item : split_list(in.type_names)) {
       const std::size_t eq = item.find('=');
       if (eq == std::string::npos) {

@@ -16,12 +16,19 @@ struct AnalysisInput {
   double from = -std::numeric_limits<double>::infinity(), to = std::numeric_limits<double>::infinity();
   double dt = 0.0;
   const char* type_names_option = "--type-names";  ///< how the command calls `type_names`, for messages
+  bool require_velocity = true;  ///< false: a dump may lack vx vy vz (`image render` needs positions only)
 };
 
 /// "a,b,c" → {"a", "b", "c"} (empty: none).
 std::vector<std::string> split_list(const std::string& s);
 /// An integer option value, or InputError naming the option.
 int parse_int(const std::string& s, const char* opt);
+
+/// Which reader the input takes: "ours", "lammps" or "liggghts" (--format, else ours for a
+/// directory or a .h5 file, lammps otherwise). A run directory becomes its snapshots.h5 in
+/// `in.input`. Throws InputError naming the file for an unknown --format, a directory without
+/// snapshots.h5, and the dump options (--species, --fixed-types, --contacts) given for our files.
+std::string resolve_input_format(AnalysisInput& in);
 
 /// Reads the input (a run directory stands for its snapshots.h5, and `in.input` is set to it),
 /// then applies --box and --periodic. Without --from, a run of ours starts its window at the shear

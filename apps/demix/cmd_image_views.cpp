@@ -9,6 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "analyze_input.hpp"
 #include "commands.hpp"
 #include "demix/core/atomic_file.hpp"
 #include "demix/core/csv.hpp"
@@ -27,8 +28,11 @@ namespace {
 namespace fs = std::filesystem;
 using namespace demix::imaging;
 
+/// The input as `demix analyze` reads it (a run directory, a snapshots.h5, a LAMMPS/LIGGGHTS
+/// dump with --format, --species, --fixed-types, --dt) and the view.
 struct RenderCmdOptions {
-  std::string run_dir, out_dir, camera_file;
+  std::string input, out_dir, camera_file, format, type_names, fixed_types;
+  double dt = 0.0;
   std::vector<double> center, grey, axis;
   std::vector<int> size;
   std::vector<std::string> colours;
@@ -46,6 +50,21 @@ std::array<int, 3> parse_colour(const std::string& s) {
   }
   const int v = std::stoi(hex, nullptr, 16);
   return {v & 0xff, (v >> 8) & 0xff, (v >> 16) & 0xff};  // BGR
+}
+
+/// Renders our snapshots frame by frame (SnapshotFile), a dump through the analysis reader.
+int render_input(const RenderCmdOptions& o, const RenderOptions& ro) {
+  AnalysisInput in;
+  in.input = o.input;
+  in.format = o.format;
+  in.type_names = o.type_names;
+  in.fixed_types = o.fixed_types;
+  in.dt = o.dt;
+  in.type_names_option = "--species";
+  in.require_velocity = false;
+  if (resolve_input_format(in) == "ours") return render_snapshots(in.input, o.out_dir, ro, o.every);
+  if (o.every < 1) throw InputError("--every must be >= 1, got " + std::to_string(o.every));
+  return render_dataset(load_analysis_input(in), o.out_dir, ro, o.every);
 }
 
 int run_render(const RenderCmdOptions& o) {
@@ -84,7 +103,7 @@ int run_render(const RenderCmdOptions& o) {
   if (!(o.thickness >= 0.0)) throw InputError("--thickness must be >= 0 mm (0: a cut through the plane)");
   ro.section_at = o.at;
   ro.thickness_mm = o.thickness;
-  const int n = render_run(o.run_dir, o.out_dir, ro, o.every);
+  const int n = render_input(o, ro);
   if (o.json) {
     std::cout << nlohmann::json{{"frames_written", n},
                                 {"out", o.out_dir},
@@ -248,8 +267,18 @@ int run_overlay(const OverlayCmdOptions& o) {
 
 void add_image_view_commands(CLI::App* img, Action& action) {
   auto r = std::make_shared<RenderCmdOptions>();
-  CLI::App* re = img->add_subcommand("render", "Top views or vertical sections of RUN_DIR/snapshots.h5 as PNG frames");
-  re->add_option("run_dir", r->run_dir, "Run folder holding snapshots.h5")->required();
+  CLI::App* re = img->add_subcommand(
+      "render", "Top views or vertical sections of a run (snapshots.h5) or a LAMMPS/LIGGGHTS dump as PNG frames");
+  re->add_option("input", r->input,
+                 "a run directory or its snapshots.h5, or a LAMMPS/LIGGGHTS 'dump custom' text file "
+                 "(columns id type x y z radius)")
+      ->required();
+  // Checked with the input (resolve_input_format), so that the message names the file.
+  re->add_option("--format", r->format, "ours | lammps | liggghts (default: ours for .h5, else lammps)");
+  re->add_option("--species", r->type_names, "LAMMPS: names of atom types, e.g. 1=small,2=large");
+  re->add_option("--fixed-types", r->fixed_types,
+                 "LAMMPS: atom types that are prescribed (frozen), e.g. 3; --hide-prescribed leaves them out");
+  re->add_option("--dt", r->dt, "LAMMPS: seconds per timestep, so that frames.txt holds times in s");
   re->add_option("--out", r->out_dir, "Output folder for frame_NNNNNN.png, frames.txt, camera.json")->required();
   re->add_option("--camera", r->camera_file, "Camera JSON (as written by `image analyze --out`)");
   re->add_option("--center", r->center, "Pixel of the cell axis")->expected(2);

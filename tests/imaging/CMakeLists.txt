@@ -13,7 +13,13 @@ demix_test(test_imaging_errors SOURCES test_imaging_errors.cpp LABELS unit
   LIBS demix_imaging_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(test_imaging_errors PRIVATE DEMIX_BINARY="${PROJECT_BINARY_DIR}/demix")
 add_dependencies(test_imaging_errors demix)
-demix_test(test_imaging_engine_snapshots SOURCES test_engine_snapshots.cpp LABELS unit LIBS demix_imaging demix_io)
+demix_test(test_imaging_engine_snapshots SOURCES test_engine_snapshots.cpp LABELS unit
+  LIBS demix_imaging demix_io demix_analysis)
 demix_test(test_imaging_band_overlay SOURCES test_band_overlay.cpp LABELS unit LIBS demix_imaging demix_analysis demix_test_cli)
 target_compile_definitions(test_imaging_band_overlay PRIVATE DEMIX_BIN="$<TARGET_FILE:demix>")
 add_dependencies(test_imaging_band_overlay demix)
+# `image render` of LAMMPS dumps against our snapshots, through the library and the `demix` binary.
+demix_test(test_imaging_render_dump SOURCES test_render_dump.cpp LABELS unit
+  LIBS demix_imaging_test_support demix_analysis fmt::fmt)
+target_compile_definitions(test_imaging_render_dump PRIVATE DEMIX_BINARY="${PROJECT_BINARY_DIR}/demix")
+add_dependencies(test_imaging_render_dump demix)

@@ -95,7 +95,7 @@ void write_snapshots(const fs::path& file, const std::vector<std::string>& speci
     H5Aclose(sa);
     const std::size_t n = fr.species.size();
     std::vector<long long> id(n);
-    std::vector<int> motion(n, -1);
+    const std::vector<int> motion = fr.motion.empty() ? std::vector<int>(n, -1) : fr.motion;
     std::vector<double> pos(3 * n), zeros(3 * n, 0.0);
     for (std::size_t k = 0; k < n; ++k) {
       id[k] = static_cast<long long>(k);

@@ -32,6 +32,7 @@ struct SnapFrame {
   std::vector<int> species;
   std::vector<double> radius;
   std::vector<std::array<double, 3>> position;
+  std::vector<int> motion;  ///< −1 free, ≥ 0 prescribed; empty: all free
 };
 
 /// Writes dir/snapshots.h5 in the layout of docs/file-formats.md (all datasets, chunked, gzip).

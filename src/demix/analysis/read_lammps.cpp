@@ -195,9 +195,13 @@ Dataset read_lammps_dump(const std::string& path, const DumpOptions& opt) {
     if (c_r < 0 && c_d < 0) missing += " radius";
     for (int k = 0; k < 3; ++k) {
       if (c_x[k] < 0) missing += fmt::format(" {}", "xyz"[k]);
-      if (c_v[k] < 0) missing += fmt::format(" v{}", "xyz"[k]);
+      if (c_v[k] < 0 && opt.require_velocity) missing += fmt::format(" v{}", "xyz"[k]);
     }
-    if (!missing.empty()) r.fail(fmt::format("the ATOMS columns lack{} (need id type radius x y z vx vy vz)", missing));
+    if (!missing.empty()) {
+      r.fail(fmt::format("the ATOMS columns lack{} (need id type radius x y z{})", missing,
+                         opt.require_velocity ? " vx vy vz" : ""));
+    }
+    const bool have_v = c_v[0] >= 0 && c_v[1] >= 0 && c_v[2] >= 0;
     if (scaled && !h.box.known) r.fail("scaled coordinates without a box");
     const bool have_w = c_w[0] >= 0 && c_w[1] >= 0 && c_w[2] >= 0;
     Frame f;
@@ -224,7 +228,7 @@ Dataset read_lammps_dump(const std::string& path, const DumpOptions& opt) {
         double x = val(c_x[k], "position");
         if (scaled) x = h.box.lo[k] + x * h.box.length(k);
         f.pos[i][k] = x;
-        f.vel[i][k] = val(c_v[k], "velocity");
+        f.vel[i][k] = have_v ? val(c_v[k], "velocity") : 0.0;
         if (have_w) f.omega[i][k] = val(c_w[k], "angular velocity");
       }
       if (std::find(opt.fixed_types.begin(), opt.fixed_types.end(), t[i]) != opt.fixed_types.end()) f.motion[i] = 0;

@@ -21,11 +21,15 @@ struct DumpOptions {
   /// Seconds per step, to turn timesteps into times; 0: time = step.
   double dt = 0.0;
   bool liggghts = false;  ///< only changes the wording of messages
+  /// false: vx vy vz may be absent (velocities 0), for readers that need only where the particles
+  /// are (`demix image render`).
+  bool require_velocity = true;
 };
 
 /// Reads a LAMMPS (or LIGGGHTS) `dump custom` text file: every frame, columns in any order;
-/// needs id, type, radius (or diameter), x y z (or xu yu zu, or xs ys zs), vx vy vz; omegax/y/z
-/// optional. Triclinic boxes are refused. Species are the atom types in increasing order.
+/// needs id, type, radius (or diameter), x y z (or xu yu zu, or xs ys zs), vx vy vz (unless
+/// !require_velocity); omegax/y/z optional. Triclinic boxes are refused. Species are the atom types in increasing
+/// order.
 Dataset read_lammps_dump(const std::string& path, const DumpOptions& opt);
 
 /// Column layout of a local contact dump: 1-based column numbers of the first component.

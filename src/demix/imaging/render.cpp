@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -294,20 +295,33 @@ cv::Mat render_view(const Snapshot& s, const RenderOptions& o, int n_species) {
   return o.view == View::top ? render_top_view(s, o, n_species) : render_section(s, o, n_species);
 }
 
-int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOptions& o, int every) {
-  if (every < 1) throw InputError("--every must be >= 1, got " + std::to_string(every));
-  check_camera(o.camera);
-  const SnapshotFile file(run_dir / "snapshots.h5");
+Snapshot snapshot_of(const analysis::Frame& f) {
+  Snapshot s;
+  s.time = f.time;
+  s.species = f.species;
+  s.motion = f.motion;
+  s.radius = f.radius;
+  s.position.resize(f.pos.size());
+  for (std::size_t k = 0; k < f.pos.size(); ++k) s.position[k] = {f.pos[k].x, f.pos[k].y, f.pos[k].z};
+  return s;
+}
+
+namespace {
+
+/// Renders frames 0, every, 2 every, ... of n (frame(i) reads frame i) into out_dir with
+/// frames.txt and camera.json: the one output path of our runs and of dumps. n_species: how many
+/// species the file names (a frame's larger species index counts too).
+int render_sequence(std::size_t n, int n_species, const std::function<Snapshot(std::size_t)>& frame,
+                    const fs::path& out_dir, const RenderOptions& o, int every) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (!fs::is_directory(out_dir, ec)) throw InputError("cannot create output folder '" + out_dir.string() + "'");
-  int n_species = static_cast<int>(file.species_names().size());
   std::ostringstream list_text;
   list_text.precision(17);
   list_text << "# demix image render: frame time_s\n";
   int written = 0;
-  for (std::size_t i = 0; i < file.frame_names().size(); i += static_cast<std::size_t>(every)) {
-    const Snapshot s = file.read(i);
+  for (std::size_t i = 0; i < n; i += static_cast<std::size_t>(every)) {
+    const Snapshot s = frame(i);
     int ns = n_species;
     for (int sp : s.species) ns = std::max(ns, sp + 1);
     char name[32];
@@ -319,6 +333,33 @@ int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOpt
   write_file_atomically(out_dir / "frames.txt", list_text.str());
   save_camera(out_dir / "camera.json", o.camera);
   return written;
+}
+
+void check_render_call(const RenderOptions& o, int every) {
+  if (every < 1) throw InputError("--every must be >= 1, got " + std::to_string(every));
+  check_camera(o.camera);
+}
+
+}  // namespace
+
+int render_snapshots(const fs::path& snapshots, const fs::path& out_dir, const RenderOptions& o, int every) {
+  check_render_call(o, every);
+  const SnapshotFile file(snapshots);
+  return render_sequence(
+      file.frame_names().size(), static_cast<int>(file.species_names().size()),
+      [&file](std::size_t i) { return file.read(i); }, out_dir, o, every);
+}
+
+int render_run(const fs::path& run_dir, const fs::path& out_dir, const RenderOptions& o, int every) {
+  return render_snapshots(run_dir / "snapshots.h5", out_dir, o, every);
+}
+
+int render_dataset(const analysis::Dataset& d, const fs::path& out_dir, const RenderOptions& o, int every) {
+  check_render_call(o, every);
+  if (d.frames.empty()) throw InputError("'" + d.source + "' holds no frame to render");
+  return render_sequence(
+      d.frames.size(), static_cast<int>(d.species_names.size()),
+      [&d](std::size_t i) { return snapshot_of(d.frames[i]); }, out_dir, o, every);
 }
 
 }  // namespace demix::imaging

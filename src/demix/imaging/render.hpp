@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/analysis/dataset.hpp"
 #include "demix/core/enum_names.hpp"
 
 namespace demix::imaging {
@@ -28,7 +29,7 @@ void save_camera(const std::filesystem::path& p, const Camera& c);
 /// Throws InputError unless the camera has a positive scale and size.
 void check_camera(const Camera& c);
 
-/// One frame of a run: particles in SI units.
+/// One frame of a run, or of a LAMMPS/LIGGGHTS dump: particles in SI units.
 struct Snapshot {
   double time = 0.0;
   std::vector<int> species;
@@ -106,10 +107,23 @@ cv::Mat render_section(const Snapshot& s, const RenderOptions& o, int n_species)
 /// render_top_view or render_section, as o.view says.
 cv::Mat render_view(const Snapshot& s, const RenderOptions& o, int n_species);
 
+/// What the renderer draws of a frame read by the analysis readers (analysis/readers.hpp: our
+/// snapshots.h5, a LAMMPS or LIGGGHTS dump): species, radii, positions, prescribed flags.
+Snapshot snapshot_of(const analysis::Frame& f);
+
 /// Renders every `every`-th frame of run_dir/snapshots.h5 into out_dir as frame_NNNNNN.png
 /// (written atomically), plus frames.txt ("NAME TIME" per line, the list `image analyze --list`
 /// reads) and camera.json. Returns the number of frames written.
 int render_run(const std::filesystem::path& run_dir, const std::filesystem::path& out_dir, const RenderOptions& o,
                int every = 1);
+
+/// render_run of a snapshots.h5 given by its path. The frames are read one at a time.
+int render_snapshots(const std::filesystem::path& snapshots, const std::filesystem::path& out_dir,
+                     const RenderOptions& o, int every = 1);
+
+/// The same output from the frames of a data set (e.g. a LAMMPS dump read by
+/// analysis::read_lammps_dump): species index s is d.species_names[s]; times are Frame::time.
+int render_dataset(const analysis::Dataset& d, const std::filesystem::path& out_dir, const RenderOptions& o,
+                   int every = 1);
 
 }  // namespace demix::imaging
