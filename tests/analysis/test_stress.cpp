@@ -1,6 +1,8 @@
 // Contact stress [6.23]–[6.25] of hand-computed configurations; kinetic stress and ψ, R.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -195,17 +197,21 @@ TEST(ContactStress, PairTypesSplitTheStressAndAddUpToIt) {
               p.pair_sigma_c[0].sigma_c[0][1] + 0.5 * p.pair_sigma_c[1].sigma_c[0][1] + p.pair_sigma_c[2].sigma_c[0][1],
               1e-9);
   const Table t = profile_table(p);
-  ASSERT_GE(t.head.size(), 6u);
-  EXPECT_EQ(std::vector<std::string>(t.head.end() - 6, t.head.end()),
+  // The pair columns, then (two species: s and l) the same pairs under the names of Fig 6.6a.
+  ASSERT_GE(t.head.size(), 9u);
+  EXPECT_EQ(std::vector<std::string>(t.head.end() - 9, t.head.end() - 3),
             (std::vector<std::string>{"sigma_c_yy_s_s", "sigma_c_yy_s_l", "sigma_c_yy_s_wall", "sigma_c_yy_l_l",
                                       "sigma_c_yy_l_wall", "sigma_c_yy_wall_wall"}));
-  EXPECT_NEAR(t.rows[0][t.head.size() - 2], 11.0 * 1.2e-3 / V, 1e-9);  // l_wall
+  EXPECT_EQ(std::vector<std::string>(t.head.end() - 3, t.head.end()),
+            (std::vector<std::string>{"sigma_c_yy_ss", "sigma_c_yy_sl", "sigma_c_yy_ll"}));
+  EXPECT_NEAR(t.rows[0][t.head.size() - 5], 11.0 * 1.2e-3 / V, 1e-9);  // l_wall
 
   // Counting the fixed particle makes "rough" a species of its own: its contact moves to l_rough.
   ProfileOptions with_fixed = one_bin(StressMethod::point);
   with_fixed.include_fixed = true;
   const Profiles q = compute_profiles(d, with_fixed);
   ASSERT_EQ(q.pair_sigma_c.size(), 10u);
+  EXPECT_TRUE(q.size_pair_sigma_c.empty());  // three species: no s and l
   for (const PairStress& ps : q.pair_sigma_c) {
     if (ps.name == "l_rough") {
       EXPECT_NEAR(ps.sigma_c[0][1], 11.0 * 1.2e-3 / V, 1e-9);
@@ -213,4 +219,81 @@ TEST(ContactStress, PairTypesSplitTheStressAndAddUpToIt) {
       EXPECT_EQ(ps.sigma_c[0][1], 0.0);
     }
   }
+}
+
+namespace {
+
+/// Two species named names[0], names[1] of radii r0, r1 in one bin, with a 0–1 contact (P = 2 N),
+/// a 0–0 contact (3 N) and a 1–1 contact (5 N), each along y with a tangential part.
+Dataset three_contacts(const std::vector<std::string>& names, double r0, double r1) {
+  Dataset d;
+  d.species_names = names;
+  Frame f;
+  add(f, 1, 0, r0, {0.004, 0.004, 0.01});
+  add(f, 2, 1, r1, {0.004, 0.004 + r0 + r1 - 1e-5, 0.01});
+  add(f, 3, 0, r0, {0.012, 0.004, 0.01});
+  add(f, 4, 0, r0, {0.012, 0.004 + 2 * r0 - 1e-5, 0.01});
+  add(f, 5, 1, r1, {0.004, 0.014, 0.01});
+  add(f, 6, 1, r1, {0.004, 0.014 + 2 * r1 - 1e-5, 0.01});
+  f.has_contacts = true;
+  const std::vector<std::array<std::int64_t, 2>> pairs{{1, 2}, {3, 4}, {5, 6}};
+  const double P[3] = {2.0, 3.0, 5.0};
+  for (std::size_t c = 0; c < 3; ++c) {
+    const Vec3 xi = f.pos[static_cast<std::size_t>(pairs[c][0] - 1)],
+               xj = f.pos[static_cast<std::size_t>(pairs[c][1] - 1)];
+    const Vec3 l{0, xj.y - xi.y, 0};
+    f.contacts.push_back(
+        {pairs[c][0], pairs[c][1], {0.1 * P[c], -P[c], 0.2 * P[c]}, l, {xi.x, xi.y + 0.5 * l.y, xi.z}});
+  }
+  d.frames.push_back(f);
+  return d;
+}
+
+double column(const Table& t, const std::string& name) {
+  const auto it = std::find(t.head.begin(), t.head.end(), name);
+  if (it == t.head.end()) {
+    ADD_FAILURE() << "no column " << name;
+    return std::nan("");
+  }
+  return t.rows.at(0).at(static_cast<std::size_t>(it - t.head.begin()));
+}
+
+}  // namespace
+
+// Fig 6.6a's σ^{c,ss}, σ^{c,sl}, σ^{c,ll} of a two-species mixture: s is the species of smaller
+// mean diameter, whichever is listed first; the columns equal the named pairs' and come after
+// every other column; equal radii leave them out.
+TEST(ContactStress, SmallLargePairColumnsFollowTheDiameters) {
+  const double V = 8e-6;
+  for (const bool large_first : {false, true}) {
+    const std::vector<std::string> names =
+        large_first ? std::vector<std::string>{"big", "tiny"} : std::vector<std::string>{"tiny", "big"};
+    const double r0 = large_first ? 1.5e-3 : 1e-3, r1 = large_first ? 1e-3 : 1.5e-3;
+    const Profiles p = compute_profiles(three_contacts(names, r0, r1), one_bin(StressMethod::point));
+    const Table t = profile_table(p);
+    // Only appended: the header without the last three columns is the table without them.
+    Profiles without = p;
+    without.size_pair_sigma_c.clear();
+    const Table t0 = profile_table(without);
+    ASSERT_EQ(t.head.size(), t0.head.size() + 3) << large_first;
+    EXPECT_EQ(std::vector<std::string>(t.head.begin(), t.head.end() - 3), t0.head);
+    EXPECT_EQ(std::vector<std::string>(t.head.end() - 3, t.head.end()),
+              (std::vector<std::string>{"sigma_c_yy_ss", "sigma_c_yy_sl", "sigma_c_yy_ll"}));
+    EXPECT_EQ(column(t, "sigma_c_yy_ss"), column(t, "sigma_c_yy_tiny_tiny"));
+    EXPECT_EQ(column(t, "sigma_c_yy_ll"), column(t, "sigma_c_yy_big_big"));
+    EXPECT_EQ(column(t, "sigma_c_yy_sl"), column(t, large_first ? "sigma_c_yy_big_tiny" : "sigma_c_yy_tiny_big"));
+    // The values themselves, P l / V: the 0–0 contact (3 N) is the small–small one when the small
+    // species is listed first, else the large–large one; the 1–1 contact (5 N) the other.
+    const double P_ss = large_first ? 5.0 : 3.0, P_ll = large_first ? 3.0 : 5.0;
+    EXPECT_NEAR(column(t, "sigma_c_yy_ss"), P_ss * (2e-3 - 1e-5) / V, 1e-9) << large_first;
+    EXPECT_NEAR(column(t, "sigma_c_yy_sl"), 2.0 * (2.5e-3 - 1e-5) / V, 1e-9) << large_first;
+    EXPECT_NEAR(column(t, "sigma_c_yy_ll"), P_ll * (3e-3 - 1e-5) / V, 1e-9) << large_first;
+  }
+  // Equal radii: which is s cannot be decided, so no alias columns.
+  const Profiles e = compute_profiles(three_contacts({"a", "b"}, 1e-3, 1e-3), one_bin(StressMethod::point));
+  EXPECT_FALSE(e.pair_sigma_c.empty());
+  EXPECT_TRUE(e.size_pair_sigma_c.empty());
+  // A species named like an alias would give two columns of one name: no aliases either.
+  const Profiles n = compute_profiles(three_contacts({"ss", "ll"}, 1e-3, 1.5e-3), one_bin(StressMethod::point));
+  EXPECT_TRUE(n.size_pair_sigma_c.empty());
 }

@@ -47,6 +47,8 @@ Table profile_table(const Profiles& p) {
   for (const auto& [name, col] : p.extra) head.push_back(name);
   // After every other column, so that adding the pair split moved none of them.
   for (const auto& q : p.pair_sigma_c) head.push_back("sigma_c_yy_" + q.name);
+  // Then the pair columns under Fig 6.6a's names (two species only), again appended at the end.
+  for (const auto& q : p.size_pair_sigma_c) head.push_back("sigma_c_yy_" + q.name);
   for (std::size_t k = 0; k < p.center.size(); ++k) {
     std::vector<double> row{p.lo[k], p.hi[k], p.center[k]};
     if (p.grid) {
@@ -80,6 +82,7 @@ Table profile_table(const Profiles& p) {
     }
     for (const auto& [name, col] : p.extra) row.push_back(col[k]);
     for (const auto& q : p.pair_sigma_c) row.push_back(q.sigma_c[k][1]);
+    for (const auto& q : p.size_pair_sigma_c) row.push_back(q.sigma_c[k][1]);
     t.rows.push_back(std::move(row));
   }
   return t;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <unordered_map>
 
 #include "demix/analysis/momentum_balance.hpp"
@@ -74,6 +75,33 @@ void kernel_parts(const Bins& bins, const Vec3& a, const Vec3& b, double W, std:
       below = above;
     }
   }
+}
+
+/// Fig 6.6a's small and large species of a two-species mixture: {s, l} (indices of `two`, as
+/// species indices) by the mean radius of the counted particles of each over every frame of the
+/// data; none when the means are equal (to 1e-9 relative), a species has no counted particle, or
+/// a species is itself named ss, sl or ll (its own column would share the alias's name).
+std::optional<std::array<std::size_t, 2>> small_and_large(const Dataset& d, const ProfileOptions& o,
+                                                          const std::array<std::size_t, 2>& two) {
+  for (const std::size_t s : two) {
+    const std::string& n = d.species_names[s];
+    if (n == "ss" || n == "sl" || n == "ll") return std::nullopt;
+  }
+  std::array<double, 2> sum{0.0, 0.0}, count{0.0, 0.0};
+  for (const Frame& f : d.frames) {
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (!(o.include_fixed || f.motion[i] < 0)) continue;
+      for (std::size_t q = 0; q < 2; ++q) {
+        if (static_cast<std::size_t>(f.species[i]) != two[q]) continue;
+        sum[q] += f.radius[i];
+        count[q] += 1.0;
+      }
+    }
+  }
+  if (count[0] == 0.0 || count[1] == 0.0) return std::nullopt;
+  const double r0 = sum[0] / count[0], r1 = sum[1] / count[1];
+  if (!(std::fabs(r0 - r1) > 1e-9 * std::max(r0, r1))) return std::nullopt;
+  return r0 < r1 ? std::array<std::size_t, 2>{two[0], two[1]} : std::array<std::size_t, 2>{two[1], two[0]};
 }
 
 }  // namespace
@@ -381,15 +409,27 @@ Profiles compute_profiles(const Dataset& d, const ProfileOptions& o) {
     kind.push_back(S);
     auto name = [&](std::size_t q) { return q == S ? std::string(kWallPartner) : d.species_names[q]; };
     const double nc = static_cast<double>(p.contact_frames);
+    // The stress of the contacts between kinds a and b (species indices, or S for the wall).
+    auto pair_stress = [&](std::size_t a, std::size_t b, std::string pair_name) {
+      PairStress ps{std::move(pair_name), std::vector<Sym6>(nb)};
+      const std::vector<Sym6>& sum = sig_pair[std::min(a, b) * kinds + std::max(a, b)];
+      for (std::size_t k = 0; k < nb; ++k) {
+        const double vbin = bins.volume(static_cast<int>(k));
+        for (std::size_t c = 0; c < 6; ++c) ps.sigma_c[k][c] = sum[k][c] / (nc * vbin);
+      }
+      return ps;
+    };
     for (std::size_t a = 0; a < kind.size(); ++a) {
       for (std::size_t b = a; b < kind.size(); ++b) {
-        PairStress ps{name(kind[a]) + "_" + name(kind[b]), std::vector<Sym6>(nb)};
-        const std::vector<Sym6>& sum = sig_pair[std::min(kind[a], kind[b]) * kinds + std::max(kind[a], kind[b])];
-        for (std::size_t k = 0; k < nb; ++k) {
-          const double vbin = bins.volume(static_cast<int>(k));
-          for (std::size_t c = 0; c < 6; ++c) ps.sigma_c[k][c] = sum[k][c] / (nc * vbin);
-        }
-        p.pair_sigma_c.push_back(std::move(ps));
+        p.pair_sigma_c.push_back(pair_stress(kind[a], kind[b], name(kind[a]) + "_" + name(kind[b])));
+      }
+    }
+    if (which.size() == 2) {
+      if (const auto sl = small_and_large(d, o, {which[0], which[1]})) {
+        const std::size_t small = (*sl)[0], large = (*sl)[1];
+        p.size_pair_sigma_c.push_back(pair_stress(small, small, "ss"));
+        p.size_pair_sigma_c.push_back(pair_stress(small, large, "sl"));
+        p.size_pair_sigma_c.push_back(pair_stress(large, large, "ll"));
       }
     }
   }

@@ -96,6 +96,11 @@ struct Profiles {
   /// end's species counts). Each contact is in exactly one pair, so the pairs add up to
   /// mix.sigma_c (up to rounding). Empty without contacts.
   std::vector<PairStress> pair_sigma_c;
+  /// The same pairs under the names of Fig 6.6a for a mixture of exactly two listed species:
+  /// "ss", "sl", "ll" with s the species of smaller mean particle radius (counted particles of
+  /// every frame of the data) and l the larger. Empty without contacts, with another number of
+  /// species, with equal mean radii, or when a species is itself named ss, sl or ll.
+  std::vector<PairStress> size_pair_sigma_c;
   std::vector<double> d_mean;  ///< volume-weighted mean diameter of the counted particles, m
   int frames = 0, contact_frames = 0;
   bool have_contacts = false;
