@@ -68,8 +68,12 @@ def _log(progress, text):
 
 
 def read_config(run_dir: str) -> dict:
-    """The run's resolved config.toml."""
-    with open(os.path.join(run_dir, "config.toml"), "rb") as f:
+    """The run's resolved config.toml (InputError when the folder is not a run directory)."""
+    path = os.path.join(run_dir, "config.toml")
+    if not os.path.isfile(path) or not os.path.isfile(os.path.join(run_dir, "snapshots.h5")):
+        raise demix.InputError(f"'{run_dir}' is not a run directory (config.toml and snapshots.h5 of demix run "
+                               "expected)")
+    with open(path, "rb") as f:
         return tomllib.load(f)
 
 
@@ -384,6 +388,7 @@ def key_numbers(run_dir: str, plan: Plan, tables: dict, fits: dict) -> list[dict
 def build(run_dir: str, out_dir: str | None = None, progress: bool = True) -> str:
     """Writes the report; returns the path of its index.html."""
     run_dir = os.path.abspath(run_dir)
+    read_config(run_dir)  # a clear error before anything is written
     out_dir = os.path.abspath(out_dir or os.path.join(run_dir, "report"))
     os.makedirs(os.path.join(out_dir, "data"), exist_ok=True)
     t0 = time.time()

@@ -75,8 +75,6 @@ class Run {
     kw.take("contact_columns", in_.contact_columns);
     take_window(kw, in_.from, in_.to);
     kw.finish();
-    if (!in_.format.empty() && in_.format != "ours" && in_.format != "lammps" && in_.format != "liggghts")
-      throw InputError("format '" + in_.format + "': allowed: ours, lammps, liggghts");
     d_ = app::load_analysis_input(in_, &annulus_);
   }
 

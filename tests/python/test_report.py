@@ -146,3 +146,17 @@ def test_figures_plot_the_analysis_output(demix_bin, tiny_run, tmp_path):
     for k, t in enumerate(times):
         rows = m["t"] == t
         np.testing.assert_allclose(grid[:, k], m[f"phi_{large}"][rows], rtol=2e-9)
+
+
+def test_run_with_report_writes_it_at_the_end(demix_bin, tiny_config, tmp_path):
+    """`demix run CONFIG --out DIR --report`: the run, then DIR/report/index.html with its figures."""
+    out = tmp_path / "run"
+    run_cli(demix_bin, "run", tiny_config, "--out", out, "--quiet", "--report")
+    page = (out / "report" / "index.html").read_text()
+    for name in FIGURES["chute"]:
+        assert (out / "report" / f"{name}.png").is_file(), name
+        assert f'src="{name}.png"' in page
+    assert (out / "report" / "data" / "profiles.csv").is_file()
+    # Bad input to the report: exit code 2 and the message of the package.
+    p = run_cli(demix_bin, "report", tmp_path / "no-such-run", check=False)
+    assert p.returncode == 2 and "demix: error:" in p.stderr and "no-such-run" in p.stderr
