@@ -65,6 +65,7 @@ def browser_check(index, screenshot):
 @pytest.mark.parametrize("example,duration,snapshot,settle", [
     ("chute.toml", 0.004, 0.0005, None),
     ("parallel_split_bottom.toml", 0.004, 0.0005, dict(min_time=0.01, kinetic_energy=1e-7)),
+    ("parallel_split_bottom_soft.toml", 0.04, 0.005, dict(min_time=0.01, kinetic_energy=1e-7)),
     ("circular_split_bottom.toml", 0.04, 0.005, dict(min_time=0.01, kinetic_energy=1e-7)),
 ])
 def test_report_of_each_quick_example(demix_bin, tmp_path, example, duration, snapshot, settle):
@@ -84,13 +85,13 @@ def test_report_of_each_quick_example(demix_bin, tmp_path, example, duration, sn
     for name in FIGURES[scenario]:
         assert f'src="{name}.png"' in page
     assert "http://" not in page and "https://" not in page  # offline: nothing from the network
-    screenshot = tmp_path / f"report-{scenario}.png"
+    screenshot = tmp_path / f"report-{example.removesuffix('.toml')}.png"
     attrs, console = browser_check(out / "index.html", screenshot)
     n = len(FIGURES[scenario]) + len(RENDERS)
     assert attrs.get("images-loaded") == f"{n}/{n}", attrs
     assert attrs.get("errors") == "0", attrs
     assert not console, console
-    keep = os.environ.get("DEMIX_REPORT_SCREENSHOTS")
+    keep = os.environ.get("DEMIX_REPORT_SCREENSHOTS")  # ctest: build-tests/report-screenshots
     if keep:
         os.makedirs(keep, exist_ok=True)
         shutil.copyfile(screenshot, os.path.join(keep, screenshot.name))
