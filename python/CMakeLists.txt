@@ -4,7 +4,9 @@
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(demix_python MODULE
+# NO_EXTRAS: no link-time optimisation of the module (the libraries it links are not LTO objects, and
+# its LTO link runs serially over every object of the engine, slow on two cores).
+pybind11_add_module(demix_python MODULE NO_EXTRAS
   src/module.cpp
   src/convert.cpp
   src/run_bindings.cpp

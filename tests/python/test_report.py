@@ -95,6 +95,30 @@ def test_report_of_each_quick_example(demix_bin, tmp_path, example, duration, sn
     if keep:
         os.makedirs(keep, exist_ok=True)
         shutil.copyfile(screenshot, os.path.join(keep, screenshot.name))
+    if scenario == "circular_split_bottom":
+        check_shear_band_figure(demix_bin, run_dir, tmp_path)
+
+
+def check_shear_band_figure(demix_bin, run_dir, tmp_path):
+    """The shear-band figure plots `analyze erf`'s grid ω̄/Ω(r) and its R_c(z) table."""
+    plan, tables, fits = report.collect(str(run_dir), progress=False)
+    fig = {f.name: f.figure for f in report.make_figures(plan, tables, fits)}["shear_band"]
+    e = plan.erf
+    out, grid = tmp_path / "erf.csv", tmp_path / "grid.csv"
+    run_cli(demix_bin, "analyze", "erf", run_dir, "--out", out, "--grid", grid, "--quiet", "--r-bins", e["r_bins"],
+            "--r-range", *e["r_range"], "--z-bins", e["z_bins"], "--z-range", *e["z_range"], "--omega", e["omega"],
+            "--fill-height", e["fill_height"], "--split", e["split"])
+    g, t = read_csv(grid), read_csv(out)
+    lines = _lines(fig)
+    for z in np.unique(g["z_center"]):
+        label = f"z = {z * 1e3:.1f} mm"
+        if label in lines:
+            rows = g["z_center"] == z
+            np.testing.assert_allclose(lines[label].get_xdata(), g["r_center"][rows] * 1e3, rtol=1e-12)
+            np.testing.assert_allclose(lines[label].get_ydata(), g["omega_ratio"][rows], rtol=1e-12, equal_nan=True)
+    pred = lines["prediction [2.2]"]
+    np.testing.assert_allclose(pred.get_xdata(), t["R_c_pred"] * 1e3, rtol=1e-12)
+    np.testing.assert_allclose(pred.get_ydata(), t["z_center"] * 1e3, rtol=1e-12)
 
 
 def _lines(fig):
@@ -138,6 +162,19 @@ def test_figures_plot_the_analysis_output(demix_bin, tiny_run, tmp_path):
     kt = _lines(figures["kinetic"])
     same(kt["kinetic theory [4.11]"], "bin_center", "v_rel_pred", read_csv(out))
     same(kt["measured v̄_s − v̄_l"], "bin_center", "v_rel_meas", read_csv(out))
+
+    # The section map: φ_large of `analyze --grid y,z` (the mesh) and the arrows (v_mix, w_mix).
+    run_cli(demix_bin, "analyze", tiny_run, "--out", out, "--quiet", "--grid", plan.grid, "--bins", plan.bins,
+            "--range", lo, hi, "--bins2", plan.bins2, "--range2", *plan.range2)
+    g = read_csv(out)
+    ax = figures["flow_map"].axes[0]
+    ys, zs = np.unique(g["y_center"]), np.unique(g["z_center"])
+    mesh = np.asarray(ax.collections[0].get_array()).reshape(len(zs), len(ys))
+    cells = mesh[np.searchsorted(zs, g["z_center"]), np.searchsorted(ys, g["y_center"])]
+    np.testing.assert_allclose(cells, g[f"phi_{large}"], rtol=2e-9, equal_nan=True)
+    arrows = [c for c in ax.collections if c.__class__.__name__ == "Quiver"][0]
+    np.testing.assert_allclose(arrows.U, np.nan_to_num(g["v_mix"]), rtol=2e-9, atol=1e-15)
+    np.testing.assert_allclose(arrows.V, np.nan_to_num(g["w_mix"]), rtol=2e-9, atol=1e-15)
 
     run_cli(demix_bin, "analyze", tiny_run, "--out", out, "--quiet", *base, "--window", plan.window)
     m = read_csv(out)
