@@ -17,7 +17,7 @@ add_library(demix_cli STATIC
 )
 target_include_directories(demix_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(demix_cli PUBLIC demix_dem demix_scenario demix_io demix_run demix_imaging demix_continuum
-                      demix_analysis tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      demix_analysis demix_build_info tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(DEMIX_PYTHON)
   target_compile_definitions(demix_cli PRIVATE DEMIX_PYTHON_PACKAGE_DIR="${PROJECT_BINARY_DIR}/python"

@@ -29,3 +29,23 @@ target_compile_definitions(test_phases PRIVATE DEMIX_BINARY="$<TARGET_FILE:demix
 add_dependencies(test_phases demix)
 # The soft parallel cell at V_s = 0.05 m/s that glued beads reaching across the split made abort, shortened.
 demix_test(test_split_bottom_soft SOURCES test_split_bottom_soft.cpp LABELS slow LIBS demix_scenario)
+# `demix --version` and build_info() (the commit, compiler, options), and the script that reads
+# the commit at every build (cmake/git_version.cmake) on scratch repositories.
+demix_test(test_version SOURCES test_version.cpp LABELS unit LIBS demix_build_info demix_test_cli)
+if(DEMIX_SANITIZE)
+  set(expected_sanitizers "address,undefined")
+else()
+  set(expected_sanitizers "no")
+endif()
+if(DEMIX_PYTHON)
+  set(expected_python "yes")
+else()
+  set(expected_python "no")
+endif()
+target_compile_definitions(test_version PRIVATE DEMIX_BINARY="$<TARGET_FILE:demix>"
+  DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DEMIX_CMAKE_COMMAND="${CMAKE_COMMAND}"
+  DEMIX_GIT_VERSION_SCRIPT="${PROJECT_SOURCE_DIR}/cmake/git_version.cmake"
+  DEMIX_EXPECTED_VERSION="${PROJECT_VERSION}" DEMIX_EXPECTED_BUILD_TYPE="$<CONFIG>"
+  DEMIX_EXPECTED_OPENMP="${OpenMP_CXX_VERSION}" DEMIX_EXPECTED_SANITIZERS="${expected_sanitizers}"
+  DEMIX_EXPECTED_PYTHON="${expected_python}")
+add_dependencies(test_version demix)
