@@ -21,12 +21,12 @@ import os as _os
 import tempfile as _tempfile
 
 from . import _core
-from ._core import InputError, SimulationError, command
+from ._core import InputError, SimulationError, build_info, command
 from ._toml import dumps as _toml_dumps
 
 __all__ = ["open", "Run", "Simulation", "InputError", "SimulationError", "command", "run", "profile_fit",
-           "continuum"]
-__version__ = "0.1.0"
+           "continuum", "build_info"]
+__version__ = _core.__version__
 
 
 def _type_names(species):

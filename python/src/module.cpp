@@ -2,6 +2,7 @@
 // (docs/python.md). Errors of the library become Python exceptions with the command line's
 // message: InputError (bad input; a ValueError) and SimulationError (a run gone physically wrong).
 #include "bindings.hpp"
+#include "demix/core/build_info.hpp"
 #include "demix/core/error.hpp"
 
 PYBIND11_MODULE(_core, m) {
@@ -18,6 +19,10 @@ PYBIND11_MODULE(_core, m) {
       simulation_error(e.what());
     }
   });
+  m.attr("__version__") = demix::build_info().version;
+  m.def(
+      "build_info", [] { return demix::build_info_text(); },
+      "What this build is: version, commit, compiler, options (as `demix --version` prints)");
   bind_runs(m);
   bind_simulation(m);
   bind_commands(m);

@@ -189,3 +189,10 @@ def test_command_runs_in_process_and_raises(tmp_path):
         demix.command(["run", str(tmp_path / "no-such.toml"), "--out", str(tmp_path / "r")])
     with pytest.raises(demix.InputError):
         demix.command(["analyze", "--no-such-flag"])
+
+
+def test_version_is_the_build_of_the_command(demix_bin):
+    """demix.__version__ and demix.build_info() are those of `demix --version` of the same build."""
+    cli = run_cli(demix_bin, "--version").stdout.strip()
+    assert demix.build_info() == cli
+    assert cli.splitlines()[0] == f"demix {demix.__version__}"
