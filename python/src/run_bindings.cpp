@@ -182,12 +182,7 @@ class Run {
     kw.take("restitution", a.restitution);
     kw.take("pressure", a.pressure);
     kw.take("z_range", a.z_range);
-    ScratchDir dir;
-    analysis::DerivedOutput o = output(kw, dir);
-    kw.finish();
-    analysis::check_kinetic_args(a);
-    analysis::kinetic_command(d_, o, a);
-    return csv_dict(o.out);
+    return table_of(kw, a, analysis::check_kinetic_args, analysis::kinetic_command);
   }
 
   /// `analyze regions`: {column: array}; regions as ["NAME=LO,HI", ...], differences ["A-B", ...].
@@ -200,12 +195,7 @@ class Run {
     kw.take("regions", a.regions);
     kw.take("differences", a.differences);
     kw.take("window", a.window);
-    ScratchDir dir;
-    analysis::DerivedOutput o = output(kw, dir);
-    kw.finish();
-    analysis::check_regions_args(a);
-    analysis::regions_command(d_, o, a);
-    return csv_dict(o.out);
+    return table_of(kw, a, analysis::check_regions_args, analysis::regions_command);
   }
 
   [[nodiscard]] std::string source() const { return d_.source; }
@@ -236,6 +226,18 @@ class Run {
   }
 
  private:
+  /// A derived analysis that writes one table: its checks, the command (the CSV written into a
+  /// scratch folder) and the CSV as a dict.
+  template <class Args, class Check, class Command>
+  py::dict table_of(Options& kw, const Args& a, Check check, Command command) const {
+    ScratchDir dir;
+    const analysis::DerivedOutput o = output(kw, dir);
+    kw.finish();
+    check(a);
+    command(d_, o, a);
+    return csv_dict(o.out);
+  }
+
   /// The output file and the window and prescribed-particle keywords every derived analysis takes.
   analysis::DerivedOutput output(Options& kw, const ScratchDir& dir) const {
     analysis::DerivedOutput o{dir.file("out.csv"), false, in_.from, in_.to};

@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "../support/input_error.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/analysis.hpp"
 #include "demix/imaging/render.hpp"
@@ -25,15 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string input_error_message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const demix::InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
-}
+using demix::test_support::input_error_message;
 
 AnalysisOptions calibrated(const SyntheticCell& c) {
   AnalysisOptions o;

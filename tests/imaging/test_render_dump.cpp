@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 
+#include "../support/input_error.hpp"
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
 #include "demix/imaging/render.hpp"
@@ -137,15 +138,7 @@ CommandRun run_demix(const std::string& args, const fs::path& scratch) {
   return r;
 }
 
-std::string input_error_message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const demix::InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
-}
+using demix::test_support::input_error_message;
 
 }  // namespace
 
