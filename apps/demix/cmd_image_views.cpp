@@ -37,7 +37,7 @@ struct RenderCmdOptions {
   std::vector<int> size;
   std::vector<std::string> colours;
   double px_per_mm = 0.0, background = 0.0, ambient = 0.35, sector = 0.0;
-  bool shading = false, hide_prescribed = false, json = false;
+  bool shading = false, hide_prescribed = false, json = false, quiet = false;
   int every = 1;
   std::string view = "top";
   double at = 0.0, thickness = 0.0;
@@ -110,7 +110,7 @@ int run_render(const RenderCmdOptions& o) {
                                 {"list", (fs::path(o.out_dir) / "frames.txt").string()}}
                      .dump(2)
               << '\n';
-  } else {
+  } else if (!o.quiet) {
     std::cout << "wrote " << n << " frames to " << o.out_dir << " (times in "
               << (fs::path(o.out_dir) / "frames.txt").string() << ")\n";
   }
@@ -300,6 +300,7 @@ void add_image_view_commands(CLI::App* img, Action& action) {
   re->add_option("--thickness", r->thickness,
                  "Sections: 0 (default) cuts the plane; > 0 draws whole the spheres within half of it, mm");
   re->add_flag("--json", r->json, "Print JSON");
+  re->add_flag("--quiet", r->quiet, "No summary line");
   re->callback([r, &action] { action = [r] { return run_render(*r); }; });
 
   auto fl = std::make_shared<FlowCmdOptions>();

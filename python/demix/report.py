@@ -175,16 +175,16 @@ def write_csv(table: dict, path: str) -> None:
     os.replace(tmp, path)
 
 
-def collect(run_dir: str, progress: bool = True) -> tuple[Plan, dict, dict]:
-    """Reads the run and computes every table of the report: (plan, tables, fits)."""
+def collect(run_dir: str, progress: bool = True, run: demix.Run | None = None) -> tuple[Plan, dict, dict]:
+    """Reads the run (unless given) and computes every table of the report: (plan, tables, fits)."""
     cfg = read_config(run_dir)
-    run = demix.open(run_dir)
+    run = run or demix.open(run_dir)
     plan = make_plan(run, cfg)
     bins = dict(axis=plan.axis, bins=plan.bins, range=plan.range)
     tables: dict[str, dict] = {}
     fits: dict[str, dict] = {}
     steps = ["thermo", "profiles", "space-time map", "segregation index", "clusters", "kinetic theory", "grid map",
-             "continuum fit", "shear band" if plan.erf else None, "renders"]
+             "continuum fit", "shear band" if plan.erf else None]
     steps = [s for s in steps if s]
     k = 0
 
@@ -309,13 +309,13 @@ def make_figures(plan: Plan, tables: dict, fits: dict) -> list[Figure]:
     return out
 
 
-def render_views(run_dir: str, plan: Plan, out_dir: str, progress: bool) -> list[dict]:
-    """Species-coloured renders of the last snapshot (`demix image render`)."""
+def render_views(run_dir: str, plan: Plan, out_dir: str, frames: int) -> list[dict]:
+    """Species-coloured renders of the last of the run's `frames` snapshots (`demix image render`)."""
     done = []
-    n = len(demix.open(run_dir))
+    n = frames
     for view in plan.render:
         with tempfile.TemporaryDirectory(prefix="demix-render-") as d:
-            args = ["image", "render", run_dir, "--out", d, "--colours", "0072b2,e69f00,7f7f7f", "--shading",
+            args = ["image", "render", run_dir, "--out", d, "--quiet", "--colours", "0072b2,e69f00,7f7f7f", "--shading",
                     "--every", str(max(1, n - 1))] + [str(a) for a in view["args"]]
             demix.command(args)
             frames = sorted(f for f in os.listdir(d) if f.startswith("frame_") and f.endswith(".png"))
@@ -335,9 +335,8 @@ def _param(fit: dict | None, key: str):
     return fit.get(key), fit.get(f"{key}_std_error")
 
 
-def key_numbers(run_dir: str, plan: Plan, tables: dict, fits: dict) -> list[dict]:
+def key_numbers(run: demix.Run, cfg: dict, plan: Plan, tables: dict, fits: dict) -> list[dict]:
     """The table of the page: run parameters, steady velocities, fitted constants."""
-    cfg = read_config(run_dir)
     rows = []
 
     def row(group, name, value, unit="", error=None, converged=None, note=""):
@@ -347,7 +346,7 @@ def key_numbers(run_dir: str, plan: Plan, tables: dict, fits: dict) -> list[dict
     row("run", "scenario", plan.scenario)
     row("run", "duration", r.get("duration"), "s")
     row("run", "time step", r.get("dt"), "s")
-    f0 = demix.open(run_dir).frame(-1)
+    f0 = run.frame(-1)
     row("run", "flowing particles", int(np.sum(f0["motion"] < 0)))
     row("run", "species (small, large)", f"{plan.small}, {plan.large}")
     row("run", "diameters", ", ".join(f"{d * 1e3:g}" for d in cfg.get("mixture", {}).get("diameters", [])), "mm")
@@ -392,7 +391,8 @@ def build(run_dir: str, out_dir: str | None = None, progress: bool = True) -> st
     out_dir = os.path.abspath(out_dir or os.path.join(run_dir, "report"))
     os.makedirs(os.path.join(out_dir, "data"), exist_ok=True)
     t0 = time.time()
-    plan, tables, fits = collect(run_dir, progress)
+    run = demix.open(run_dir)
+    plan, tables, fits = collect(run_dir, progress, run)
     for name, t in tables.items():
         write_csv(t, os.path.join(out_dir, "data", f"{name}.csv"))
     with open(os.path.join(out_dir, "data", "fits.json"), "w") as f:
@@ -405,8 +405,9 @@ def build(run_dir: str, out_dir: str | None = None, progress: bool = True) -> st
         for ext in ("png", "pdf"):
             fig.figure.savefig(os.path.join(out_dir, f"{fig.name}.{ext}"), dpi=120)
         plt.close(fig.figure)
-    renders = render_views(run_dir, plan, out_dir, progress) if plan.render else []
-    rows = key_numbers(run_dir, plan, tables, fits)
+    _log(progress, "rendering the last snapshot")
+    renders = render_views(run_dir, plan, out_dir, len(run)) if plan.render else []
+    rows = key_numbers(run, read_config(run_dir), plan, tables, fits)
     page = report_page.html(run_dir, plan, figures, renders, rows, elapsed=time.time() - t0)
     tmp = os.path.join(out_dir, "index.html.tmp")
     with open(tmp, "w") as f:
