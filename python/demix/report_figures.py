@@ -93,8 +93,9 @@ def segregation_index(index: dict, fit: dict | None):
     a.plot(index["time"], index["sigma"], label="σ̄(t) measured", **style(0))
     if fit is not None and "sigma_fit" in index:
         ok = fit.get("converged", False)
-        a.plot(index["time"], index["sigma_fit"], label="fit " + ("" if ok else "(not a result: " + str(fit.get(
-            "reason", "")) + ")"), **style(2, 0))
+        # The reason of a fit that is not a result is in the key-number table (too long for a legend).
+        a.plot(index["time"], index["sigma_fit"], label="fit" if ok else "fit: not a result (see the key numbers)",
+               **style(2, 0))
     a.set(xlabel="t (s)", ylabel="segregation index σ̄", title="segregation index (SPEC §3.3)")
     a.legend(fontsize=8)
     return fig
