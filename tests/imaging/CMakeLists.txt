@@ -20,6 +20,6 @@ target_compile_definitions(test_imaging_band_overlay PRIVATE DEMIX_BIN="$<TARGET
 add_dependencies(test_imaging_band_overlay demix)
 # `image render` of LAMMPS dumps against our snapshots, through the library and the `demix` binary.
 demix_test(test_imaging_render_dump SOURCES test_render_dump.cpp LABELS unit
-  LIBS demix_imaging_test_support demix_analysis fmt::fmt)
+  LIBS demix_imaging_test_support demix_analysis demix_test_cli fmt::fmt)
 target_compile_definitions(test_imaging_render_dump PRIVATE DEMIX_BINARY="${PROJECT_BINARY_DIR}/demix")
 add_dependencies(test_imaging_render_dump demix)

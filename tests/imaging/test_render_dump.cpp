@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 
+#include "../support/cli.hpp"
 #include "../support/input_error.hpp"
 #include "demix/analysis/readers.hpp"
 #include "demix/core/error.hpp"
@@ -69,12 +70,7 @@ void write_dump(const fs::path& p, const std::vector<SnapFrame>& frames) {
   }
 }
 
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string bytes(const fs::path& p) { return demix::test_support::slurp(p); }
 
 /// Every file of a render (frames, camera.json) but frames.txt: the same bytes in both folders.
 /// Returns how many frames were compared.
@@ -127,14 +123,10 @@ struct CommandRun {
   std::string err;
 };
 
+/// The binary with `args` (tests/support/cli.hpp), its exit code and standard error.
 CommandRun run_demix(const std::string& args, const fs::path& scratch) {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string cmd =
-      std::string("'") + DEMIX_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
   CommandRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = bytes(err);
+  r.code = demix::test_support::run_demix(DEMIX_BINARY, args, scratch, r.err);
   return r;
 }
 
